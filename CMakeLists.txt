@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.25)
+project(brickvox VERSION 0.1.0 LANGUAGES CXX)
+
+option(BRICKVOX_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(BRICKVOX_BUILD_TOOLS "Build the brickvox command-line tool" ON)
+option(BRICKVOX_BUILD_SAMPLES "Build the samples" ON)
+option(BRICKVOX_WITH_OPENVDB "Build brickvox::vdb (OpenVDB export and validation)" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(glm CONFIG REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(lib)
+if(BRICKVOX_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+if(BRICKVOX_BUILD_SAMPLES)
+  add_subdirectory(samples)
+endif()
+if(BRICKVOX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,56 @@
+# brickvox::brickvox — core, CPU reference backend, loaders.
+add_library(brickvox
+  src/core/brickmap.cpp
+  src/core/grid.cpp
+  src/core/raster.cpp
+  src/core/snap.cpp
+  src/cpu/setup.cpp
+  src/cpu/coarse.cpp
+  src/cpu/fine.cpp
+  src/cpu/builder_cpu.cpp
+  src/io/gltf.cpp
+  src/io/obj.cpp
+  src/io/scene.cpp
+  src/io/builtin_scene.cpp
+)
+add_library(brickvox::brickvox ALIAS brickvox)
+set(BRICKVOX_WARNINGS -Wall -Wextra)
+target_compile_options(brickvox PRIVATE ${BRICKVOX_WARNINGS})
+# The lattice snap must round identically on CPU and GPU: no FMA contraction.
+set_source_files_properties(src/core/snap.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+target_include_directories(brickvox
+  PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/shaders>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(brickvox PUBLIC glm::glm PRIVATE TinyGLTF::TinyGLTF Threads::Threads)
+set_target_properties(brickvox PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME brickvox)
+set(BRICKVOX_EXPORTED brickvox)
+
+if(BRICKVOX_WITH_OPENVDB)
+  list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+  find_package(OpenVDB REQUIRED COMPONENTS openvdb)
+  # brickvox::vdb — OpenVDB export and validation, kept apart so the core does not need OpenVDB.
+  add_library(brickvox_vdb src/vdb/vdb.cpp)
+  add_library(brickvox::vdb ALIAS brickvox_vdb)
+  target_compile_options(brickvox_vdb PRIVATE ${BRICKVOX_WARNINGS})
+  target_link_libraries(brickvox_vdb PUBLIC brickvox PRIVATE OpenVDB::openvdb)
+  target_include_directories(brickvox_vdb PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  set_target_properties(brickvox_vdb PROPERTIES EXPORT_NAME vdb POSITION_INDEPENDENT_CODE ON)
+  list(APPEND BRICKVOX_EXPORTED brickvox_vdb)
+endif()
+
+install(TARGETS ${BRICKVOX_EXPORTED} EXPORT brickvoxTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/brickvox DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/shaders/brickvox_layout.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT brickvoxTargets NAMESPACE brickvox:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brickvox)
+set(BRICKVOX_CONFIG_WITH_OPENVDB ${BRICKVOX_WITH_OPENVDB})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/brickvoxConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/brickvoxConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brickvox)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/brickvoxConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/brickvoxConfig.cmake ${PROJECT_BINARY_DIR}/brickvoxConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brickvox)

@@ -1,0 +1,49 @@
+// Caller-owned triangle input: a view over positions and indices, no copy required.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace bvx {
+
+enum class IndexType : std::uint8_t { None, U16, U32 };
+
+// A view of one mesh's world-space triangles.
+// Preconditions: `positions` points to `vertexCount` records `positionStride` bytes apart, each
+// starting with 3 floats (x,y,z). With IndexType::None, triangle t uses vertices 3t..3t+2;
+// otherwise `indices` holds `triangleCount` triples of `indexType`, `indexStride` bytes between
+// triangles (0 = tightly packed). Memory must stay valid during the build call only.
+struct MeshView {
+    const void* positions = nullptr;
+    std::size_t positionStride = 3 * sizeof(float);
+    std::size_t vertexCount = 0;
+    const void* indices = nullptr;
+    IndexType indexType = IndexType::None;
+    std::size_t indexStride = 0;
+    std::size_t triangleCount = 0;
+    std::uint32_t meshId = 0;      // copied into TriRecord::meshId
+    std::uint32_t instanceId = 0;  // copied into TriRecord::instanceId
+};
+
+// An owning world-space triangle mesh, as loaders produce it.
+struct Mesh {
+    std::string name;
+    std::vector<glm::vec3> positions;
+    std::vector<std::uint32_t> indices;  // 3 per triangle
+    std::size_t triangleCount() const { return indices.size() / 3; }
+    MeshView view(std::uint32_t meshId = 0) const;
+};
+
+// A set of meshes, e.g. one loaded file or the built-in procedural scene.
+struct Scene {
+    std::string source;  // file path, or "builtin:<name>"
+    std::vector<Mesh> meshes;
+    std::vector<std::string> warnings;  // things skipped while loading (named)
+    std::size_t triangleCount() const;
+    std::vector<MeshView> views() const;  // meshId = index in `meshes`
+};
+
+}  // namespace bvx

@@ -1,0 +1,77 @@
+#include <bit>
+
+#include "brickvox/brickmap.h"
+#include "brickvox/builder.h"
+#include "brickvox/mesh.h"
+#include "brickvox/status.h"
+
+namespace bvx {
+
+std::uint64_t Brickmap::occupiedSubCells() const {
+    std::uint64_t n = 0;
+    for (std::uint64_t m : brickMask) n += std::popcount(m);
+    return n;
+}
+
+std::uint64_t Brickmap::byteSize() const {
+    auto bytes = [](const auto& v) { return std::uint64_t(v.size()) * sizeof(v[0]); };
+    return sizeof(GridDesc) + bytes(cellBrick) + bytes(cellTriBegin) + bytes(cellTris) + bytes(brickCell) +
+           bytes(brickMask) + bytes(brickTriBegin) + bytes(brickTris) + bytes(triangles);
+}
+
+bool Brickmap::subCellOccupied(std::uint32_t x, std::uint32_t y, std::uint32_t z) const {
+    if (x >= grid.dims.x * kBrickDim || y >= grid.dims.y * kBrickDim || z >= grid.dims.z * kBrickDim) return false;
+    std::uint32_t b = cellBrick[cellIndex64(grid, x / kBrickDim, y / kBrickDim, z / kBrickDim)];
+    if (b == kEmpty) return false;
+    return brickMask[b] >> layout::bvxSubIndex(layout::uvec3(x % kBrickDim, y % kBrickDim, z % kBrickDim)) & 1;
+}
+
+MeshView Mesh::view(std::uint32_t meshId) const {
+    MeshView v;
+    v.positions = positions.data();
+    v.positionStride = sizeof(glm::vec3);
+    v.vertexCount = positions.size();
+    v.indices = indices.data();
+    v.indexType = IndexType::U32;
+    v.triangleCount = triangleCount();
+    v.meshId = meshId;
+    return v;
+}
+
+std::size_t Scene::triangleCount() const {
+    std::size_t n = 0;
+    for (const auto& m : meshes) n += m.triangleCount();
+    return n;
+}
+
+std::vector<MeshView> Scene::views() const {
+    std::vector<MeshView> v;
+    for (std::size_t i = 0; i < meshes.size(); ++i) v.push_back(meshes[i].view(std::uint32_t(i)));
+    return v;
+}
+
+const char* toString(ErrorCode c) {
+    switch (c) {
+        case ErrorCode::Ok: return "ok";
+        case ErrorCode::InvalidArgument: return "invalid argument";
+        case ErrorCode::IoError: return "i/o error";
+        case ErrorCode::ParseError: return "parse error";
+        case ErrorCode::Unsupported: return "unsupported";
+        case ErrorCode::OutOfMemory: return "out of memory";
+        case ErrorCode::DeviceError: return "device error";
+    }
+    return "unknown";
+}
+
+const char* toString(Backend b) { return b == Backend::Cpu ? "cpu" : "vulkan"; }
+
+namespace cpu {
+std::unique_ptr<Builder> createCpuBuilder(const BuilderDesc& d);
+}
+
+Result<std::unique_ptr<Builder>> Builder::create(const BuilderDesc& desc) {
+    if (desc.backend == Backend::Cpu) return cpu::createCpuBuilder(desc);
+    return Status(ErrorCode::Unsupported, "the Vulkan backend is not built yet; use Backend::Cpu");
+}
+
+}  // namespace bvx

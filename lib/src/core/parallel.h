@@ -1,0 +1,40 @@
+// A minimal fork-join loop over index blocks; deterministic block boundaries.
+#pragma once
+#include <algorithm>
+#include <cstddef>
+#include <thread>
+#include <vector>
+
+namespace bvx::detail {
+
+inline unsigned resolveThreads(unsigned requested) {
+    unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    return requested == 0 ? hw : requested;
+}
+
+// Splits [0, count) into `blocks` contiguous ranges and runs fn(begin, end, block) for each,
+// on up to `threads` threads. Block b always covers the same range, whatever the thread count.
+template <typename Fn>
+void parallelBlocks(std::size_t count, std::size_t blocks, unsigned threads, Fn&& fn) {
+    blocks = std::max<std::size_t>(1, blocks);
+    auto range = [&](std::size_t b) { return std::pair{count * b / blocks, count * (b + 1) / blocks}; };
+    if (threads <= 1 || blocks == 1 || count < 2) {
+        for (std::size_t b = 0; b < blocks; ++b) {
+            auto [lo, hi] = range(b);
+            fn(lo, hi, b);
+        }
+        return;
+    }
+    std::vector<std::thread> pool;
+    const unsigned n = unsigned(std::min<std::size_t>(threads, blocks));
+    for (unsigned t = 0; t < n; ++t)
+        pool.emplace_back([&, t] {
+            for (std::size_t b = t; b < blocks; b += n) {
+                auto [lo, hi] = range(b);
+                fn(lo, hi, b);
+            }
+        });
+    for (auto& th : pool) th.join();
+}
+
+}  // namespace bvx::detail

@@ -1,0 +1,69 @@
+// The CPU reference backend behind the Builder interface.
+#include <chrono>
+
+#include "brickvox/builder.h"
+#include "core/parallel.h"
+#include "cpu/stages.h"
+
+namespace bvx::cpu {
+
+namespace {
+class CpuBuilder final : public Builder {
+public:
+    explicit CpuBuilder(const BuilderDesc& d) : mThreads(detail::resolveThreads(d.threads)) {}
+
+    Status build(std::span<const MeshView> meshes, const GridSpec& spec) override {
+        using clock = std::chrono::steady_clock;
+        auto t0 = clock::now();
+        BuildStats st;
+        auto lap = [&](const char* stage) {
+            auto t1 = clock::now();
+            st.stages.push_back({stage, std::chrono::duration<double, std::milli>(t1 - t0).count()});
+            t0 = t1;
+        };
+        Result<GridDesc> grid = resolveGrid(spec, meshes);
+        if (!grid) return grid.status();
+        Brickmap map;
+        map.grid = *grid;
+        FrameTriangles tris;
+        if (Status s = stageSetup(meshes, map.grid, tris); !s) return s;
+        lap("setup");
+        Result<std::uint64_t> outside = stageCoarse(tris, map.grid, mThreads, map);
+        if (!outside) return outside.status();
+        lap("coarse");
+        stageBricks(map);
+        lap("bricks");
+        if (Status s = stageFine(tris, mThreads, map); !s) return s;
+        lap("fine");
+        map.triangles = std::move(tris.records);
+
+        st.inputTriangles = tris.input;
+        st.acceptedTriangles = map.triangles.size();
+        st.rejectedTriangles = tris.rejected;
+        st.clippedTriangles = tris.clipped;
+        st.outsideTriangles = *outside;
+        st.occupiedCells = map.brickCount();
+        st.bricks = map.brickCount();
+        st.occupiedSubCells = map.occupiedSubCells();
+        st.cellEntries = map.cellTris.size();
+        st.subCellEntries = map.brickTris.size();
+        st.bytes = map.byteSize();
+        for (const auto& s : st.stages) st.totalMs += s.ms;
+        mResult = std::move(map);
+        mStats = std::move(st);
+        return Status::ok();
+    }
+    const Brickmap& result() const override { return mResult; }
+    const BuildStats& stats() const override { return mStats; }
+    Backend backend() const override { return Backend::Cpu; }
+
+private:
+    unsigned mThreads;
+    Brickmap mResult;
+    BuildStats mStats;
+};
+}  // namespace
+
+std::unique_ptr<Builder> createCpuBuilder(const BuilderDesc& d) { return std::make_unique<CpuBuilder>(d); }
+
+}  // namespace bvx::cpu

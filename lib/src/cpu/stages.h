@@ -1,0 +1,41 @@
+// The CPU reference backend's pipeline stages. Each has the name of its shader (shaders/) and of
+// its test: setup -> coarse -> bricks -> fine.
+#pragma once
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "brickvox/brickmap.h"
+#include "brickvox/mesh.h"
+#include "brickvox/status.h"
+#include "core/raster.h"
+
+namespace bvx::cpu {
+
+// The frame's accepted triangles with their lattice pieces (CSR: pieces of triangle t are
+// pieces[pieceBegin[t] .. pieceBegin[t+1])). A triangle with no piece misses the grid.
+struct FrameTriangles {
+    std::vector<TriRecord> records;
+    std::vector<detail::SnappedTri> pieces;
+    std::vector<std::uint32_t> pieceBegin{0};
+    std::uint64_t input = 0;
+    std::uint64_t rejected = 0;  // a NaN/Inf coordinate
+    std::uint64_t clipped = 0;
+};
+
+// setup: reads the caller's meshes, rejects non-finite triangles, snaps the rest onto the grid's
+// lattice. Fails (naming mesh, triangle and index) on an index >= vertexCount or a bad view.
+Status stageSetup(std::span<const MeshView> meshes, const GridDesc& grid, FrameTriangles& out);
+
+// coarse: rasterizes every triangle into coarse cells: count -> exclusive scan -> fill, giving
+// cellTriBegin / cellTris sorted by triangle. Returns the number of triangles in no cell.
+Result<std::uint64_t> stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned threads, Brickmap& out);
+
+// bricks: one brick per occupied cell, numbered in cell order: cellBrick, brickCell.
+void stageBricks(Brickmap& out);
+
+// fine: rasterizes each (cell, triangle) pair into the cell's 4x4x4 sub-cells: brickMask and
+// brickTriBegin / brickTris sorted by triangle.
+Status stageFine(const FrameTriangles& tris, unsigned threads, Brickmap& out);
+
+}  // namespace bvx::cpu

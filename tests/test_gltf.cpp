@@ -1,0 +1,2 @@
+#include <gtest/gtest.h>
+TEST(Placeholder, gltf) { GTEST_SKIP() << "not written yet"; }

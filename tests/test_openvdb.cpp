@@ -1,0 +1,2 @@
+#include <gtest/gtest.h>
+TEST(Placeholder, openvdb) { GTEST_SKIP() << "not written yet"; }

@@ -1,0 +1,3 @@
+#include <gtest/gtest.h>
+#include "core/raster.h"
+TEST(Overlap, Smoke) { EXPECT_TRUE(true); }

@@ -1,0 +1,1 @@
+add_executable(brickvox_cli brickvox.cpp)
