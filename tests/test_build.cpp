@@ -1,2 +1,295 @@
+// The CPU builder end to end: CSR lists hold every triangle in exactly the cells and sub-cells it
+// overlaps, results are deterministic, and bad input gives clear errors or documented counts.
 #include <gtest/gtest.h>
-TEST(Placeholder, build) { GTEST_SKIP() << "not written yet"; }
+
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <set>
+
+#include "brickvox/builder.h"
+#include "brickvox/layout.h"
+#include "core/raster.h"
+#include "core/snap.h"
+
+using namespace bvx;
+using detail::i64;
+using detail::IVec3;
+
+namespace {
+struct Soup {
+    std::vector<glm::vec3> pos;
+    MeshView view() const {
+        MeshView v;
+        v.positions = pos.data();
+        v.vertexCount = pos.size();
+        v.triangleCount = pos.size() / 3;
+        return v;
+    }
+};
+
+Soup randomSoup(unsigned seed, int n) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> p(0.0f, 10.0f), d(-1.0f, 1.0f);
+    Soup s;
+    for (int i = 0; i < n; ++i) {
+        glm::vec3 a(p(rng), p(rng), p(rng));
+        float scale = i % 50 == 0 ? 6.0f : 0.6f;
+        s.pos.push_back(a);
+        s.pos.push_back(a + scale * glm::vec3(d(rng), d(rng), d(rng)));
+        s.pos.push_back(a + scale * glm::vec3(d(rng), d(rng), d(rng)));
+    }
+    return s;
+}
+
+std::unique_ptr<Builder> cpuBuilder(unsigned threads = 0) {
+    auto b = Builder::create({Backend::Cpu, threads});
+    EXPECT_TRUE(b.isOk());
+    return std::move(b.value());
+}
+
+// CSR invariants and brick bookkeeping.
+void checkStructure(const Brickmap& m) {
+    const std::uint64_t cells = cellCount(m.grid);
+    ASSERT_EQ(m.cellBrick.size(), cells);
+    ASSERT_EQ(m.cellTriBegin.size(), cells + 1);
+    ASSERT_EQ(m.cellTriBegin.back(), m.cellTris.size());
+    ASSERT_EQ(m.brickTriBegin.size(), m.brickCount() * kBrickCells + 1);
+    ASSERT_EQ(m.brickTriBegin.back(), m.brickTris.size());
+    ASSERT_EQ(m.brickMask.size(), m.brickCount());
+    for (std::uint64_t c = 0; c < cells; ++c) {
+        const bool occupied = m.cellTriBegin[c + 1] > m.cellTriBegin[c];
+        ASSERT_EQ(m.cellBrick[c] != kEmpty, occupied);
+        if (occupied) {
+            ASSERT_EQ(m.brickCell[m.cellBrick[c]], c);
+        }
+        for (auto e = m.cellTriBegin[c] + 1; e < m.cellTriBegin[c + 1]; ++e) ASSERT_LT(m.cellTris[e - 1], m.cellTris[e]);
+    }
+    for (size_t b = 0; b < m.brickCount(); ++b) {
+        ASSERT_NE(m.brickMask[b], 0u) << "an occupied cell has an empty brick";
+        for (std::uint32_t s = 0; s < kBrickCells; ++s) {
+            const auto lo = m.brickTriBegin[b * kBrickCells + s], hi = m.brickTriBegin[b * kBrickCells + s + 1];
+            ASSERT_EQ((m.brickMask[b] >> s & 1) != 0, hi > lo);
+            for (auto e = lo + 1; e < hi; ++e) ASSERT_LT(m.brickTris[e - 1], m.brickTris[e]);
+        }
+    }
+}
+
+bool sameMap(const Brickmap& a, const Brickmap& b) {
+    return a.cellBrick == b.cellBrick && a.cellTriBegin == b.cellTriBegin && a.cellTris == b.cellTris &&
+           a.brickCell == b.brickCell && a.brickMask == b.brickMask && a.brickTriBegin == b.brickTriBegin &&
+           a.brickTris == b.brickTris;
+}
+}  // namespace
+
+// Every triangle is listed in exactly the cells and sub-cells whose grown box it overlaps
+// (exact test over the whole grid), and nowhere else.
+TEST(Build, ListsHoldExactlyTheOverlappedCells) {
+    Soup s = randomSoup(1, 400);
+    MeshView v = s.view();
+    auto b = cpuBuilder();
+    ASSERT_TRUE(b->build({&v, 1}, GridSpec::fit(48)).isOk());
+    const Brickmap& m = b->result();
+    checkStructure(m);
+    std::vector<std::set<std::uint64_t>> cellsOf(m.triangles.size()), subsOf(m.triangles.size());
+    for (std::uint64_t c = 0; c + 1 < m.cellTriBegin.size(); ++c)
+        for (auto e = m.cellTriBegin[c]; e < m.cellTriBegin[c + 1]; ++e) cellsOf[m.cellTris[e]].insert(c);
+    const glm::uvec3 sd = m.grid.dims * kBrickDim;
+    for (size_t br = 0; br < m.brickCount(); ++br) {
+        const std::uint32_t c = m.brickCell[br];
+        const glm::uvec3 cc(c % m.grid.dims.x, (c / m.grid.dims.x) % m.grid.dims.y, c / (m.grid.dims.x * m.grid.dims.y));
+        for (std::uint32_t sidx = 0; sidx < kBrickCells; ++sidx) {
+            const glm::uvec3 sc = cc * kBrickDim + layout::bvxSubCoord(sidx);
+            for (auto e = m.brickTriBegin[br * 64 + sidx]; e < m.brickTriBegin[br * 64 + sidx + 1]; ++e)
+                subsOf[m.brickTris[e]].insert(sc.x + std::uint64_t(sd.x) * (sc.y + std::uint64_t(sd.y) * sc.z));
+        }
+    }
+    const auto sp = detail::snapParams(m.grid);
+    for (size_t t = 0; t < m.triangles.size(); ++t) {
+        const TriRecord& r = m.triangles[t];
+        glm::vec3 p[3] = {r.v0, r.v0 + r.e1, r.v0 + r.e2};
+        // v0 + e1 may round differently from the input vertex: use the input instead.
+        p[1] = s.pos[3 * r.primId + 1];
+        p[2] = s.pos[3 * r.primId + 2];
+        std::vector<detail::SnappedTri> pieces;
+        detail::snapTriangle(sp, p, pieces);
+        ASSERT_EQ(pieces.size(), 1u);
+        std::set<std::uint64_t> cells, subs;
+        for (std::uint32_t z = 0; z < m.grid.dims.z; ++z)
+            for (std::uint32_t y = 0; y < m.grid.dims.y; ++y)
+                for (std::uint32_t x = 0; x < m.grid.dims.x; ++x)
+                    if (detail::overlapsExact(pieces[0], detail::cellBox({x, y, z}, 4 * layout::BVX_LATTICE)))
+                        cells.insert(cellIndex64(m.grid, x, y, z));
+        ASSERT_EQ(cells, cellsOf[t]) << "triangle " << t;
+        for (std::uint64_t c : cells) {
+            const IVec3 cc{i64(c % m.grid.dims.x), i64((c / m.grid.dims.x) % m.grid.dims.y), i64(c / (m.grid.dims.x * m.grid.dims.y))};
+            for (i64 z = 4 * cc[2]; z < 4 * cc[2] + 4; ++z)
+                for (i64 y = 4 * cc[1]; y < 4 * cc[1] + 4; ++y)
+                    for (i64 x = 4 * cc[0]; x < 4 * cc[0] + 4; ++x)
+                        if (detail::overlapsExact(pieces[0], detail::cellBox({x, y, z}, layout::BVX_LATTICE)))
+                            subs.insert(std::uint64_t(x) + sd.x * (std::uint64_t(y) + std::uint64_t(sd.y) * z));
+        }
+        ASSERT_EQ(subs, subsOf[t]) << "triangle " << t;
+    }
+}
+
+TEST(Build, DeterministicAcrossRunsAndThreadCounts) {
+    Soup s = randomSoup(2, 3000);
+    MeshView v = s.view();
+    auto one = cpuBuilder(1), two = cpuBuilder(2), many = cpuBuilder(7);
+    for (auto* b : {one.get(), two.get(), many.get()}) ASSERT_TRUE(b->build({&v, 1}, GridSpec::fit(128)).isOk());
+    EXPECT_TRUE(sameMap(one->result(), two->result()));
+    EXPECT_TRUE(sameMap(one->result(), many->result()));
+    ASSERT_TRUE(two->build({&v, 1}, GridSpec::fit(128)).isOk());
+    EXPECT_TRUE(sameMap(one->result(), two->result()));
+    EXPECT_GT(one->stats().bricks, 100u);
+}
+
+TEST(Build, ZeroTrianglesIsAValidEmptyResult) {
+    auto b = cpuBuilder();
+    ASSERT_TRUE(b->build({}, GridSpec::fit(64)).isOk());
+    checkStructure(b->result());
+    EXPECT_EQ(b->stats().bricks, 0u);
+    EXPECT_EQ(b->result().cellTris.size(), 0u);
+    GridDesc g{{0, 0, 0}, 1.0f, {3, 2, 5}, 0};
+    ASSERT_TRUE(b->build({}, GridSpec::fixed(g)).isOk());
+    EXPECT_EQ(b->result().cellBrick.size(), 30u);
+}
+
+TEST(Build, NonFiniteTrianglesAreRejectedAndCounted) {
+    Soup s = randomSoup(3, 200);
+    MeshView clean = s.view();
+    auto ref = cpuBuilder();
+    GridDesc g{{-1, -1, -1}, 0.5f, {24, 24, 24}, 0};
+    ASSERT_TRUE(ref->build({&clean, 1}, GridSpec::fixed(g)).isOk());
+    Soup bad = s;
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    bad.pos.insert(bad.pos.end(), {{nan, 0, 0}, {1, 1, 1}, {2, 2, 2}, {0, 0, 0}, {inf, 1, 1}, {1, 2, 3}, {0, 0, -inf}, {1, 1, 1}, {2, 2, 2}});
+    MeshView v = bad.view();
+    auto b = cpuBuilder();
+    ASSERT_TRUE(b->build({&v, 1}, GridSpec::fixed(g)).isOk());
+    EXPECT_EQ(b->stats().rejectedTriangles, 3u);
+    EXPECT_EQ(b->stats().acceptedTriangles, 200u);
+    EXPECT_TRUE(sameMap(ref->result(), b->result()));
+    // A fitted grid ignores the non-finite vertices too.
+    ASSERT_TRUE(b->build({&v, 1}, GridSpec::fit(64)).isOk());
+    EXPECT_TRUE(std::isfinite(b->result().grid.cellSize));
+}
+
+TEST(Build, DegenerateTrianglesAreVoxelizedAsSegmentsAndPoints) {
+    GridDesc g{{0, 0, 0}, 1.0f, {4, 4, 4}, 0};
+    // A segment along the diagonal through sub-cell centers, and a point in sub-cell (5, 6, 7).
+    Soup s;
+    s.pos = {{0.1f, 0.1f, 0.1f}, {3.9f, 3.9f, 3.9f}, {3.9f, 3.9f, 3.9f}, {1.375f, 1.625f, 1.875f}, {1.375f, 1.625f, 1.875f}, {1.375f, 1.625f, 1.875f}};
+    MeshView v = s.view();
+    auto b = cpuBuilder();
+    ASSERT_TRUE(b->build({&v, 1}, GridSpec::fixed(g)).isOk());
+    const Brickmap& m = b->result();
+    for (std::uint32_t i = 0; i < 16; ++i) EXPECT_TRUE(m.subCellOccupied(i, i, i)) << i;
+    EXPECT_TRUE(m.subCellOccupied(5, 6, 7));
+    EXPECT_FALSE(m.subCellOccupied(0, 15, 0));
+    EXPECT_EQ(b->stats().outsideTriangles, 0u);
+}
+
+TEST(Build, IndexOutOfRangeFailsAndKeepsThePreviousResult) {
+    Soup s = randomSoup(4, 50);
+    MeshView ok = s.view();
+    auto b = cpuBuilder();
+    ASSERT_TRUE(b->build({&ok, 1}, GridSpec::fit(32)).isOk());
+    const Brickmap before = b->result();
+    std::vector<std::uint32_t> idx = {0, 1, 2, 3, 4, 999};
+    MeshView bad = ok;
+    bad.indices = idx.data();
+    bad.indexType = IndexType::U32;
+    bad.triangleCount = 2;
+    Status st = b->build({&bad, 1}, GridSpec::fit(32));
+    ASSERT_FALSE(st.isOk());
+    EXPECT_NE(st.message().find("triangle 1"), std::string::npos) << st.message();
+    EXPECT_NE(st.message().find("index 999"), std::string::npos) << st.message();
+    EXPECT_TRUE(sameMap(before, b->result()));
+}
+
+TEST(Build, BadResolutionAndGridAreClearErrors) {
+    Soup s = randomSoup(5, 10);
+    MeshView v = s.view();
+    auto b = cpuBuilder();
+    for (std::uint32_t r : {0u, 3u, 4096u, 1000000000u}) {
+        Status st = b->build({&v, 1}, GridSpec::fit(r));
+        ASSERT_FALSE(st.isOk()) << r;
+        EXPECT_NE(st.message().find("resolution " + std::to_string(r)), std::string::npos) << st.message();
+    }
+    GridDesc huge{{0, 0, 0}, 1.0f, {100000, 100000, 100000}, 0};
+    EXPECT_FALSE(b->build({&v, 1}, GridSpec::fixed(huge)).isOk());
+    GridDesc big{{0, 0, 0}, 1.0f, {512, 512, 512}, 0};  // each axis fine, 2^27 cells: at the limit
+    GridDesc over{{0, 0, 0}, 1.0f, {512, 512, 513}, 0};
+    EXPECT_TRUE(validateGrid(big).isOk());
+    EXPECT_FALSE(validateGrid(over).isOk());
+    GridDesc zero{{0, 0, 0}, 0.0f, {4, 4, 4}, 0};
+    EXPECT_FALSE(b->build({&v, 1}, GridSpec::fixed(zero)).isOk());
+    GridDesc nanOrigin{{std::nanf(""), 0, 0}, 1.0f, {4, 4, 4}, 0};
+    EXPECT_FALSE(b->build({&v, 1}, GridSpec::fixed(nanOrigin)).isOk());
+}
+
+TEST(Build, PartlyAndWhollyOutsideTriangles) {
+    GridDesc g{{0, 0, 0}, 1.0f, {4, 4, 4}, 0};
+    Soup s;
+    s.pos = {// wholly outside
+             {10, 10, 10}, {11, 10, 10}, {10, 11, 10},
+             // partly outside: a big floor at z = 2 reaching 1e5 units past the grid
+             {-1e5f, -1e5f, 2.0f}, {1e5f, -1e5f, 2.0f}, {0.0f, 1e5f, 2.0f}};
+    MeshView v = s.view();
+    auto b = cpuBuilder();
+    ASSERT_TRUE(b->build({&v, 1}, GridSpec::fixed(g)).isOk());
+    EXPECT_EQ(b->stats().outsideTriangles, 1u);
+    EXPECT_EQ(b->stats().clippedTriangles, 1u);
+    EXPECT_EQ(b->stats().acceptedTriangles, 2u);
+    // z = 2 is a cell face: cells z = 1 and z = 2 on both sides, every x,y; sub-cells z = 7, 8.
+    EXPECT_EQ(b->stats().occupiedCells, 4u * 4u * 2u);
+    EXPECT_EQ(b->stats().occupiedSubCells, 16u * 16u * 2u);
+    for (std::uint32_t x = 0; x < 16; ++x) EXPECT_TRUE(b->result().subCellOccupied(x, 15 - x, 8));
+}
+
+TEST(Build, StridedAndIndexedInputs) {
+    // Interleaved vertex records (position + normal) and 16-bit indices with a padded stride.
+    struct Vertex {
+        float p[3];
+        float n[3];
+    };
+    std::vector<Vertex> verts = {{{0, 0, 0}, {}}, {{1, 0, 0}, {}}, {{0, 1, 0}, {}}, {{0, 0, 1}, {}}};
+    std::vector<std::uint16_t> idx = {0, 1, 2, 0xBEEF, 0, 2, 3, 0xBEEF};
+    MeshView v;
+    v.positions = verts.data();
+    v.positionStride = sizeof(Vertex);
+    v.vertexCount = verts.size();
+    v.indices = idx.data();
+    v.indexType = IndexType::U16;
+    v.indexStride = 8;
+    v.triangleCount = 2;
+    Soup flat;
+    flat.pos = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    MeshView f = flat.view();
+    GridDesc g{{-0.5f, -0.5f, -0.5f}, 0.5f, {4, 4, 4}, 0};
+    auto a = cpuBuilder(), b = cpuBuilder();
+    ASSERT_TRUE(a->build({&v, 1}, GridSpec::fixed(g)).isOk());
+    ASSERT_TRUE(b->build({&f, 1}, GridSpec::fixed(g)).isOk());
+    EXPECT_TRUE(sameMap(a->result(), b->result()));
+    EXPECT_GT(a->stats().occupiedSubCells, 0u);
+    MeshView badStride = v;
+    badStride.positionStride = 4;
+    EXPECT_FALSE(a->build({&badStride, 1}, GridSpec::fixed(g)).isOk());
+}
+
+TEST(Build, FittedGridCoversTheBoundsWithPadding) {
+    Soup s = randomSoup(6, 100);
+    MeshView v = s.view();
+    const Bounds bb = computeBounds({&v, 1});
+    auto g = fitGrid(bb, 256);
+    ASSERT_TRUE(g.isOk());
+    const float h = g->cellSize / 4;
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_LE(g->origin[i], bb.lo[i] - 0.49f * h);
+        EXPECT_GE(g->origin[i] + g->dims[i] * g->cellSize, bb.hi[i] + 0.49f * h);
+    }
+    EXPECT_EQ(std::max({g->dims.x, g->dims.y, g->dims.z}), 64u);
+}
