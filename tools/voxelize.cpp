@@ -1,0 +1,203 @@
+// brickvox voxelize: build one brickmap and report it.
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+#include <string>
+
+#include <brickvox/builder.h>
+#include <brickvox/io.h>
+#ifdef BRICKVOX_WITH_OPENVDB
+#include <brickvox/vdb.h>
+#endif
+
+#include "args.h"
+#include "commands.h"
+#include "json.h"
+
+namespace bvxtool {
+
+namespace {
+const char* kHelp =
+    "usage: brickvox voxelize [SCENE] [options]\n"
+    "\n"
+    "Builds the brickmap of SCENE (.gltf, .glb or .obj; the built-in scene when omitted) and\n"
+    "prints its statistics.\n"
+    "\n"
+    "options:\n"
+    "  --resolution N     sub-cells along the longest axis of the fitted grid (4..2048, default 256;\n"
+    "                     rounded up to a multiple of 4)\n"
+    "  --grid X,Y,Z,S,NX,NY,NZ\n"
+    "                     explicit grid instead: origin X,Y,Z, coarse cell size S, NX*NY*NZ cells\n"
+    "  --backend cpu      build backend (cpu; vulkan is not built yet)\n"
+    "  --threads N        CPU worker threads (default: all cores)\n"
+    "  --out FILE.vdb     write the occupancy as an OpenVDB BoolGrid 'occupancy'\n"
+    "  --cells            with --out, also write the coarse cells as a BoolGrid 'cells'\n"
+    "  --validate         check the occupancy against OpenVDB's unsigned distance field;\n"
+    "                     exit status 1 unless missed = spurious = 0\n"
+    "  --json             print one JSON object instead of text\n"
+    "  --help             this text\n"
+    "\n"
+    "exit status: 0 success, 1 validation failed, 2 bad usage, input or build failure\n";
+
+bool parseGrid(const std::string& s, bvx::GridDesc& g) {
+    std::istringstream in(s);
+    double v[7];
+    char comma;
+    for (int i = 0; i < 7; ++i) {
+        if (!(in >> v[i])) return false;
+        if (i < 6 && !(in >> comma && comma == ',')) return false;
+    }
+    if (in >> comma) return false;
+    for (int i = 4; i < 7; ++i)
+        if (v[i] < 1 || v[i] > 1e6 || v[i] != double(long(v[i]))) return false;
+    g = bvx::GridDesc{{float(v[0]), float(v[1]), float(v[2])}, float(v[3]), {unsigned(v[4]), unsigned(v[5]), unsigned(v[6])}, 0};
+    return true;
+}
+
+int fail(const std::string& msg) {
+    std::fprintf(stderr, "brickvox voxelize: %s\n", msg.c_str());
+    return 2;
+}
+}  // namespace
+
+int runVoxelize(int argc, char** argv) {
+    Args args;
+    if (std::string e = args.parse(argc, argv, 2, {"resolution", "grid", "backend", "threads", "out"},
+                                   {"validate", "json", "help", "cells"});
+        !e.empty())
+        return fail(e + " (see --help)");
+    if (args.has("help")) {
+        std::fputs(kHelp, stdout);
+        return 0;
+    }
+    if (args.positional().size() > 1) return fail("expected at most one SCENE, got " + std::to_string(args.positional().size()));
+    std::string err;
+    auto res = args.getUnsigned("resolution", 256, err);
+    auto threads = args.getUnsigned("threads", 0, err);
+    if (!res || !threads) return fail(err);
+    if (*res > 1000000) return fail("resolution " + std::to_string(*res) + " is out of range: it must be 4..2048");
+    const std::string backend = args.get("backend", "cpu");
+    if (backend != "cpu") return fail("backend '" + backend + "' is not available (this build has: cpu)");
+#ifndef BRICKVOX_WITH_OPENVDB
+    if (args.has("out") || args.has("validate")) return fail("--out and --validate need a build with OpenVDB");
+#endif
+    bvx::GridSpec spec = bvx::GridSpec::fit(unsigned(*res));
+    if (args.has("grid")) {
+        bvx::GridDesc g;
+        if (!parseGrid(args.get("grid"), g)) return fail("--grid expects X,Y,Z,S,NX,NY,NZ with whole positive cell counts");
+        spec = bvx::GridSpec::fixed(g);
+    }
+
+    using clock = std::chrono::steady_clock;
+    auto t0 = clock::now();
+    bvx::Scene scene;
+    if (args.positional().empty()) {
+        scene = bvx::builtinScene();
+    } else {
+        auto loaded = bvx::loadScene(args.positional()[0]);
+        if (!loaded) return fail(loaded.status().message());
+        scene = std::move(loaded.value());
+    }
+    const double loadMs = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+    for (const auto& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+
+    auto builder = bvx::Builder::create({bvx::Backend::Cpu, unsigned(*threads)});
+    if (!builder) return fail(builder.status().message());
+    const auto views = scene.views();
+    if (bvx::Status s = (*builder)->build(views, spec); !s) return fail("build failed: " + s.message());
+    const bvx::Brickmap& map = (*builder)->result();
+    const bvx::BuildStats& st = (*builder)->stats();
+
+    bool valid = true;
+    bvx::Status outStatus;
+#ifdef BRICKVOX_WITH_OPENVDB
+    if (args.has("out")) {
+        bvx::VdbExportOptions o;
+        o.coarseCells = args.has("cells");
+        outStatus = bvx::exportVdb(map, args.get("out"), o);
+        if (!outStatus) return fail(outStatus.message());
+    }
+    bvx::ValidationCounts vc;
+    double validateMs = 0;
+    if (args.has("validate")) {
+        if (!args.has("json")) std::fprintf(stderr, "validating against OpenVDB...\n");
+        auto t1 = clock::now();
+        auto r = bvx::validateOccupancy(map);
+        if (!r) return fail("validation failed to run: " + r.status().message());
+        vc = *r;
+        validateMs = std::chrono::duration<double, std::milli>(clock::now() - t1).count();
+        valid = vc.missed == 0 && vc.spurious == 0;
+    }
+#endif
+
+    const bvx::GridDesc& g = map.grid;
+    if (args.has("json")) {
+        Json j;
+        j.beginObject();
+        j.value("input", scene.source);
+        j.value("backend", "cpu");
+        j.value("meshes", (unsigned long long)scene.meshes.size());
+        j.value("triangles", (unsigned long long)st.acceptedTriangles);
+        j.value("input_triangles", (unsigned long long)st.inputTriangles);
+        j.value("rejected", (unsigned long long)st.rejectedTriangles);
+        j.value("outside", (unsigned long long)st.outsideTriangles);
+        j.value("clipped", (unsigned long long)st.clippedTriangles);
+        j.beginObject("grid");
+        j.beginArray("origin").value(nullptr, double(g.origin.x)).value(nullptr, double(g.origin.y)).value(nullptr, double(g.origin.z)).endArray();
+        j.value("cell_size", double(g.cellSize));
+        j.value("subcell_size", double(g.cellSize) / 4);
+        j.beginArray("dims").value(nullptr, g.dims.x).value(nullptr, g.dims.y).value(nullptr, g.dims.z).endArray();
+        j.endObject();
+        j.value("occupied_cells", (unsigned long long)st.occupiedCells);
+        j.value("bricks", (unsigned long long)st.bricks);
+        j.value("occupied_subcells", (unsigned long long)st.occupiedSubCells);
+        j.value("cell_entries", (unsigned long long)st.cellEntries);
+        j.value("subcell_entries", (unsigned long long)st.subCellEntries);
+        j.value("bytes", (unsigned long long)st.bytes);
+        j.beginObject("stages_ms");
+        for (const auto& s : st.stages) j.value(s.stage.c_str(), s.ms);
+        j.endObject();
+        j.value("build_ms", st.totalMs);
+        j.value("load_ms", loadMs);
+        j.beginArray("warnings");
+        for (const auto& w : scene.warnings) j.value(nullptr, w);
+        j.endArray();
+        if (args.has("out")) j.value("out", args.get("out"));
+#ifdef BRICKVOX_WITH_OPENVDB
+        if (args.has("validate")) {
+            j.beginObject("validation");
+            j.value("missed", (unsigned long long)vc.missed);
+            j.value("spurious", (unsigned long long)vc.spurious);
+            j.value("checked", (unsigned long long)vc.checked);
+            j.value("ms", validateMs);
+            j.endObject();
+        }
+#endif
+        j.endObject();
+        std::printf("%s\n", j.str().c_str());
+    } else {
+        std::printf("scene      %s (%zu meshes)\n", scene.source.c_str(), scene.meshes.size());
+        std::printf("triangles  %llu accepted, %llu rejected (non-finite), %llu outside, %llu clipped\n",
+                    (unsigned long long)st.acceptedTriangles, (unsigned long long)st.rejectedTriangles,
+                    (unsigned long long)st.outsideTriangles, (unsigned long long)st.clippedTriangles);
+        std::printf("grid       origin (%g, %g, %g), cell %g, %u x %u x %u cells (%u x %u x %u sub-cells)\n", g.origin.x,
+                    g.origin.y, g.origin.z, g.cellSize, g.dims.x, g.dims.y, g.dims.z, 4 * g.dims.x, 4 * g.dims.y, 4 * g.dims.z);
+        std::printf("occupancy  %llu cells (= bricks), %llu sub-cells\n", (unsigned long long)st.occupiedCells,
+                    (unsigned long long)st.occupiedSubCells);
+        std::printf("lists      %llu cell entries, %llu sub-cell entries, %.2f MiB\n", (unsigned long long)st.cellEntries,
+                    (unsigned long long)st.subCellEntries, double(st.bytes) / (1 << 20));
+        std::printf("time       load %.2f ms, build %.2f ms (", loadMs, st.totalMs);
+        for (size_t i = 0; i < st.stages.size(); ++i)
+            std::printf("%s%s %.2f", i ? ", " : "", st.stages[i].stage.c_str(), st.stages[i].ms);
+        std::printf(")\n");
+        if (args.has("out")) std::printf("wrote      %s\n", args.get("out").c_str());
+#ifdef BRICKVOX_WITH_OPENVDB
+        if (args.has("validate"))
+            std::printf("validation %s: missed %llu, spurious %llu, checked %llu (%.0f ms)\n", valid ? "passed" : "FAILED",
+                        (unsigned long long)vc.missed, (unsigned long long)vc.spurious, (unsigned long long)vc.checked, validateMs);
+#endif
+    }
+    return valid ? 0 : 1;
+}
+
+}  // namespace bvxtool
