@@ -1,2 +1,417 @@
+// glTF loading: the sample assets, synthesized files for transforms and primitive modes, bad input.
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
-TEST(Placeholder, gltf) { GTEST_SKIP() << "not written yet"; }
+
+#include "assets.h"
+#include "brickvox/io.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A fresh folder under the system temp directory, removed with everything in it.
+class TempDir {
+public:
+    TempDir() {
+        std::random_device rd;
+        mPath = fs::temp_directory_path() / ("brickvox_gltf_" + std::to_string(rd()) + std::to_string(rd()));
+        fs::create_directories(mPath);
+    }
+    ~TempDir() {
+        std::error_code ec;
+        fs::remove_all(mPath, ec);
+    }
+    std::string write(const std::string& name, const std::string& bytes) const {
+        std::string p = (mPath / name).string();
+        std::ofstream(p, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+        return p;
+    }
+
+private:
+    fs::path mPath;
+};
+
+std::string readFile(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string base64(const std::string& in) {
+    static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (std::size_t i = 0; i < in.size(); i += 3) {
+        std::uint32_t v = std::uint32_t(std::uint8_t(in[i])) << 16;
+        if (i + 1 < in.size()) v |= std::uint32_t(std::uint8_t(in[i + 1])) << 8;
+        if (i + 2 < in.size()) v |= std::uint8_t(in[i + 2]);
+        out += k[v >> 18 & 63];
+        out += k[v >> 12 & 63];
+        out += i + 1 < in.size() ? k[v >> 6 & 63] : '=';
+        out += i + 2 < in.size() ? k[v & 63] : '=';
+    }
+    return out;
+}
+
+// Builds a small .gltf with one embedded base64 buffer. JSON fragments are written by hand so
+// tests can also make them wrong on purpose.
+struct GltfBuilder {
+    std::string bin;
+    std::vector<std::string> views, accessors;
+
+    template <typename T>
+    std::size_t append(const std::vector<T>& data) {
+        while (bin.size() % 4) bin.push_back('\0');
+        std::size_t at = bin.size();
+        bin.append(reinterpret_cast<const char*>(data.data()), data.size() * sizeof(T));
+        return at;
+    }
+    int view(std::size_t offset, std::size_t length, std::size_t stride = 0) {
+        views.push_back("{\"buffer\":0,\"byteOffset\":" + std::to_string(offset) + ",\"byteLength\":" +
+                        std::to_string(length) + (stride ? ",\"byteStride\":" + std::to_string(stride) : "") + "}");
+        return int(views.size() - 1);
+    }
+    int accessor(int view, std::size_t offset, int componentType, std::size_t count, const char* type) {
+        accessors.push_back("{\"bufferView\":" + std::to_string(view) + ",\"byteOffset\":" + std::to_string(offset) +
+                            ",\"componentType\":" + std::to_string(componentType) + ",\"count\":" +
+                            std::to_string(count) + ",\"type\":\"" + type + "\"}");
+        return int(accessors.size() - 1);
+    }
+    int positions(const std::vector<float>& xyz) {
+        std::size_t at = append(xyz);
+        return accessor(view(at, xyz.size() * 4), 0, 5126, xyz.size() / 3, "VEC3");
+    }
+    template <typename T>
+    int indices(const std::vector<T>& idx) {
+        std::size_t at = append(idx);
+        int ct = sizeof(T) == 1 ? 5121 : sizeof(T) == 2 ? 5123 : 5125;
+        return accessor(view(at, idx.size() * sizeof(T)), 0, ct, idx.size(), "SCALAR");
+    }
+    static std::string join(const std::vector<std::string>& v) {
+        std::string s;
+        for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + v[i];
+        return s;
+    }
+    // `meshes` and `nodes` are JSON array bodies; `scenes` may be empty for a file without scenes.
+    std::string json(const std::string& meshes, const std::string& nodes, const std::string& scenes = "") const {
+        std::string s = "{\"asset\":{\"version\":\"2.0\"},";
+        if (!scenes.empty()) s += "\"scene\":0,\"scenes\":[" + scenes + "],";
+        s += "\"nodes\":[" + nodes + "],\"meshes\":[" + meshes + "],";
+        s += "\"buffers\":[{\"byteLength\":" + std::to_string(bin.size()) +
+             ",\"uri\":\"data:application/octet-stream;base64," + base64(bin) + "\"}],";
+        s += "\"bufferViews\":[" + join(views) + "],\"accessors\":[" + join(accessors) + "]}";
+        return s;
+    }
+};
+
+const std::vector<float> kTriangle = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+
+glm::dvec3 normalOf(const bvx::Mesh& m, std::size_t t) {
+    glm::dvec3 a(m.positions[m.indices[3 * t]]), b(m.positions[m.indices[3 * t + 1]]),
+        c(m.positions[m.indices[3 * t + 2]]);
+    return glm::cross(b - a, c - a);
+}
+
+struct AssetCase {
+    const char* file;
+    std::size_t triangles;
+};
+
+void PrintTo(const AssetCase& c, std::ostream* os) { *os << c.file; }
+
+class GltfAsset : public testing::TestWithParam<AssetCase> {};
+
+}  // namespace
+
+TEST_P(GltfAsset, LoadsWithExpectedTriangleCount) {
+    std::string path = bvxtest::asset(GetParam().file);
+    BVX_REQUIRE_ASSET(path);
+    auto r = bvx::loadGltf(path);
+    ASSERT_TRUE(r) << r.status().message();
+    EXPECT_EQ(r->triangleCount(), GetParam().triangles);
+    EXPECT_EQ(r->source, path);
+    for (const auto& m : r->meshes) {
+        EXPECT_NE(m.name.find('#'), std::string::npos) << m.name;
+        for (std::uint32_t i : m.indices) ASSERT_LT(i, m.positions.size()) << m.name;
+        for (const auto& p : m.positions)
+            ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) << m.name;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Gltf, GltfAsset,
+                         testing::Values(AssetCase{"gltf/Box/Box.glb", 12},
+                                         AssetCase{"gltf/BoxAnimated/BoxAnimated.glb", 254},
+                                         AssetCase{"gltf/CesiumMan/CesiumMan.glb", 4672},
+                                         AssetCase{"gltf/RiggedFigure/RiggedFigure.glb", 256},
+                                         AssetCase{"gltf/RiggedSimple/RiggedSimple.glb", 188},
+                                         AssetCase{"gltf/SimpleSkin/SimpleSkin.gltf", 8},
+                                         AssetCase{"gltf/Suzanne/Suzanne.gltf", 3936}),
+                         [](const testing::TestParamInfo<AssetCase>& info) {
+                             return fs::path(info.param.file).stem().string();
+                         });
+
+TEST(Gltf, BoxBoundsAreTheUnitCube) {
+    std::string path = bvxtest::asset("gltf/Box/Box.glb");
+    BVX_REQUIRE_ASSET(path);
+    auto r = bvx::loadGltf(path);
+    ASSERT_TRUE(r) << r.status().message();
+    ASSERT_EQ(r->meshes.size(), 1u);
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    for (const auto& p : r->meshes[0].positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    // Box.glb's root node rotates -90 degrees about X, which maps the cube onto itself.
+    for (int a = 0; a < 3; ++a) {
+        EXPECT_NEAR(lo[a], -0.5f, 1e-6f) << a;
+        EXPECT_NEAR(hi[a], 0.5f, 1e-6f) << a;
+    }
+    // Every vertex is a cube corner, so every face is axis-aligned.
+    for (const auto& p : r->meshes[0].positions)
+        for (int a = 0; a < 3; ++a) EXPECT_NEAR(std::abs(p[a]), 0.5f, 1e-6f);
+}
+
+TEST(Gltf, SuzanneLoadsDespiteMissingTextures) {
+    std::string path = bvxtest::asset("gltf/Suzanne/Suzanne.gltf");
+    BVX_REQUIRE_ASSET(path);
+    auto r = bvx::loadGltf(path);
+    ASSERT_TRUE(r) << r.status().message();
+    EXPECT_EQ(r->triangleCount(), 3936u);
+}
+
+TEST(Gltf, AppliesNodeTransforms) {
+    TempDir dir;
+    GltfBuilder b;
+    b.positions(kTriangle);
+    // Parent: translate (10,0,0); child: rotate 90 degrees about Z, then scale by 2; a third node
+    // places the mesh with a column-major matrix translating by (0,0,-5).
+    std::string nodes = R"({"translation":[10,0,0],"children":[1]},
+        {"rotation":[0,0,0.70710678118,0.70710678118],"scale":[2,2,2],"mesh":0},
+        {"matrix":[1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,-5,1],"mesh":0})";
+    std::string path = dir.write("xf.gltf", b.json(R"({"name":"tri","primitives":[{"attributes":{"POSITION":0}}]})",
+                                                   nodes, R"({"nodes":[0,2]})"));
+    auto r = bvx::loadGltf(path);
+    ASSERT_TRUE(r) << r.status().message();
+    ASSERT_EQ(r->meshes.size(), 2u);
+    const auto& m = r->meshes[0];
+    EXPECT_EQ(m.name, "tri#0");
+    ASSERT_EQ(m.positions.size(), 3u);
+    // (1,0,0) -> scale (2,0,0) -> rotate (0,2,0) -> translate (10,2,0).
+    const glm::vec3 want[3] = {{10, 0, 0}, {10, 2, 0}, {8, 0, 0}};
+    for (int i = 0; i < 3; ++i)
+        for (int a = 0; a < 3; ++a) EXPECT_NEAR(m.positions[i][a], want[i][a], 1e-5f) << i << "," << a;
+    EXPECT_EQ(r->meshes[1].positions[1], glm::vec3(1, 0, -5));
+    EXPECT_EQ(m.indices, (std::vector<std::uint32_t>{0, 1, 2}));  // non-indexed: 0..n-1
+}
+
+TEST(Gltf, WithoutScenesLoadsParentlessNodes) {
+    TempDir dir;
+    GltfBuilder b;
+    b.positions(kTriangle);
+    std::string path = dir.write("noscene.gltf",
+                                 b.json(R"({"primitives":[{"attributes":{"POSITION":0}}]})",
+                                        R"({"children":[1],"translation":[0,1,0]},{"mesh":0},{"mesh":0})"));
+    auto r = bvx::loadGltf(path);
+    ASSERT_TRUE(r) << r.status().message();
+    ASSERT_EQ(r->meshes.size(), 2u);  // node 1 via node 0, and node 2; node 1 is not a root itself
+    EXPECT_EQ(r->meshes[0].name, "mesh0#0");
+    EXPECT_EQ(r->meshes[0].positions[0], glm::vec3(0, 1, 0));
+    EXPECT_EQ(r->meshes[1].positions[0], glm::vec3(0, 0, 0));
+}
+
+TEST(Gltf, RejectsBadNodeHierarchies) {
+    TempDir dir;
+    GltfBuilder b;
+    b.positions(kTriangle);
+    const char* mesh = R"({"primitives":[{"attributes":{"POSITION":0}}]})";
+    const char* cases[][2] = {{R"({"children":[1],"mesh":0},{"children":[0]})", "cycle"},
+                              {R"({"children":[2]},{"children":[2]},{"mesh":0})", "more than one parent"},
+                              {R"({"children":[7]})", "child 7 out of range"},
+                              {R"({"mesh":3})", "mesh 3 out of range"}};
+    for (const auto& c : cases) {
+        std::string path = dir.write("nodes.gltf", b.json(mesh, c[0], R"({"nodes":[0]})"));
+        auto r = bvx::loadGltf(path);
+        ASSERT_FALSE(r) << c[0];
+        EXPECT_EQ(r.status().code(), bvx::ErrorCode::ParseError);
+        EXPECT_NE(r.status().message().find(c[1]), std::string::npos) << r.status().message();
+    }
+}
+
+TEST(Gltf, ConvertsStripsAndFans) {
+    TempDir dir;
+    GltfBuilder b;
+    // A strip zig-zagging along +x and a fan around the origin, all counter-clockwise from +z.
+    b.positions({0, 1, 0, 0, 0, 0, 1, 1, 0, 1, 0, 0, 2, 1, 0, 2, 0, 0});
+    b.positions({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, -1, 1, 0});
+    int strip16 = b.indices(std::vector<std::uint16_t>{0, 1, 2, 3, 4, 5});
+    int fan8 = b.indices(std::vector<std::uint8_t>{0, 1, 2, 3, 4});
+    std::string meshes = "{\"name\":\"s\",\"primitives\":[{\"attributes\":{\"POSITION\":0},\"mode\":5,\"indices\":" +
+                         std::to_string(strip16) + "},{\"attributes\":{\"POSITION\":0},\"mode\":5}," +
+                         "{\"attributes\":{\"POSITION\":1},\"mode\":6,\"indices\":" + std::to_string(fan8) + "}]}";
+    std::string path = dir.write("strip.gltf", b.json(meshes, R"({"mesh":0})", R"({"nodes":[0]})"));
+    auto r = bvx::loadGltf(path);
+    ASSERT_TRUE(r) << r.status().message();
+    ASSERT_EQ(r->meshes.size(), 3u);
+    EXPECT_EQ(r->meshes[0].name, "s#0");
+    EXPECT_EQ(r->meshes[2].name, "s#2");
+    EXPECT_EQ(r->meshes[0].triangleCount(), 4u);
+    EXPECT_EQ(r->meshes[1].triangleCount(), 4u);
+    EXPECT_EQ(r->meshes[2].triangleCount(), 3u);
+    EXPECT_EQ(r->meshes[0].indices, r->meshes[1].indices);
+    for (const auto& m : r->meshes)
+        for (std::size_t t = 0; t < m.triangleCount(); ++t) {
+            glm::dvec3 n = normalOf(m, t);
+            EXPECT_GT(n.z, 0.0) << m.name << " triangle " << t;  // winding kept: all face +z
+            EXPECT_NEAR(std::abs(n.z), glm::length(n), 1e-9);
+        }
+    // The spec's order for strips: (0,1,2), (1,3,2), ...; for fans: (1,2,0), ...
+    EXPECT_EQ(std::vector<std::uint32_t>(r->meshes[0].indices.begin(), r->meshes[0].indices.begin() + 6),
+              (std::vector<std::uint32_t>{0, 1, 2, 1, 3, 2}));
+}
+
+TEST(Gltf, HandlesStrideOffsetAndIndexTypes) {
+    TempDir dir;
+    GltfBuilder b;
+    // Interleaved vertices: position then a 4-byte pad, 16-byte stride, accessor offset 16 skips
+    // a junk vertex. Indices are u32 with an accessor offset of 4.
+    std::vector<float> inter = {99, 99, 99, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0};
+    std::size_t at = b.append(inter);
+    int v = b.view(at, inter.size() * 4, 16);
+    int pos = b.accessor(v, 16, 5126, 3, "VEC3");
+    std::size_t iat = b.append(std::vector<std::uint32_t>{7, 2, 1, 0});
+    int idx = b.accessor(b.view(iat, 16), 4, 5125, 3, "SCALAR");
+    std::string meshes = "{\"name\":\"m\",\"primitives\":[{\"attributes\":{\"POSITION\":" + std::to_string(pos) +
+                         "},\"indices\":" + std::to_string(idx) + "}]}";
+    auto r = bvx::loadGltf(dir.write("stride.gltf", b.json(meshes, R"({"mesh":0})", R"({"nodes":[0]})")));
+    ASSERT_TRUE(r) << r.status().message();
+    ASSERT_EQ(r->meshes.size(), 1u);
+    EXPECT_EQ(r->meshes[0].positions, (std::vector<glm::vec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}));
+    EXPECT_EQ(r->meshes[0].indices, (std::vector<std::uint32_t>{2, 1, 0}));
+}
+
+TEST(Gltf, SkipsLinesWithWarning) {
+    TempDir dir;
+    GltfBuilder b;
+    b.positions(kTriangle);
+    std::string meshes =
+        R"({"name":"wire","primitives":[{"attributes":{"POSITION":0},"mode":1},{"attributes":{"POSITION":0}}]})";
+    auto r = bvx::loadGltf(dir.write("lines.gltf", b.json(meshes, R"({"mesh":0})", R"({"nodes":[0]})")));
+    ASSERT_TRUE(r) << r.status().message();
+    ASSERT_EQ(r->meshes.size(), 1u);
+    EXPECT_EQ(r->meshes[0].name, "wire#1");
+    ASSERT_EQ(r->warnings.size(), 1u);
+    const std::string& w = r->warnings[0];
+    EXPECT_NE(w.find("'wire'"), std::string::npos) << w;
+    EXPECT_NE(w.find("primitive 0"), std::string::npos) << w;
+    EXPECT_NE(w.find("mode 1"), std::string::npos) << w;
+}
+
+TEST(Gltf, MissingFileIsIoError) {
+    std::string path = (fs::temp_directory_path() / "brickvox_no_such_dir" / "missing.glb").string();
+    auto r = bvx::loadGltf(path);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.status().code(), bvx::ErrorCode::IoError);
+    EXPECT_EQ(r.status().message().rfind(path, 0), 0u) << r.status().message();
+}
+
+TEST(Gltf, TruncatedGlbIsParseError) {
+    std::string box = bvxtest::asset("gltf/Box/Box.glb");
+    BVX_REQUIRE_ASSET(box);
+    TempDir dir;
+    std::string bytes = readFile(box);
+    std::string path = dir.write("half.glb", bytes.substr(0, bytes.size() / 2));
+    auto r = bvx::loadGltf(path);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.status().code(), bvx::ErrorCode::ParseError);
+    EXPECT_EQ(r.status().message().rfind(path, 0), 0u) << r.status().message();
+}
+
+TEST(Gltf, CorruptGlbIsParseError) {
+    std::string box = bvxtest::asset("gltf/Box/Box.glb");
+    BVX_REQUIRE_ASSET(box);
+    TempDir dir;
+    std::mt19937 rng(1234);
+    std::string garbage(4096, '\0');
+    for (char& c : garbage) c = char(rng());
+    // Pure garbage, garbage behind a valid GLB magic, and Box.glb with its JSON chunk scrambled.
+    std::string magic = "glTF" + garbage;
+    std::string scrambled = readFile(box);
+    for (std::size_t i = 20; i < 120 && i < scrambled.size(); ++i) scrambled[i] = char(rng());
+    for (const std::string* bytes : {&garbage, &magic, &scrambled}) {
+        std::string path = dir.write("corrupt.glb", *bytes);
+        auto r = bvx::loadGltf(path);
+        ASSERT_FALSE(r);
+        EXPECT_EQ(r.status().code(), bvx::ErrorCode::ParseError);
+        EXPECT_EQ(r.status().message().rfind(path, 0), 0u) << r.status().message();
+    }
+}
+
+TEST(Gltf, IndexOutOfRangeIsNamed) {
+    TempDir dir;
+    GltfBuilder b;
+    b.positions(kTriangle);
+    b.indices(std::vector<std::uint16_t>{0, 1, 7});
+    std::string path = dir.write(
+        "badindex.gltf",
+        b.json(R"({"name":"tri","primitives":[{"attributes":{"POSITION":0},"indices":1}]})", R"({"mesh":0})"));
+    auto r = bvx::loadGltf(path);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.status().code(), bvx::ErrorCode::ParseError);
+    EXPECT_EQ(r.status().message(), path + ": mesh 'tri' primitive 0: index 7 out of range (3 vertices)");
+}
+
+TEST(Gltf, AccessorOutOfBufferBounds) {
+    TempDir dir;
+    GltfBuilder b;
+    std::size_t at = b.append(kTriangle);
+    int v = b.view(at, kTriangle.size() * 4);
+    b.accessor(v, 0, 5126, 4, "VEC3");   // one vertex more than the view holds
+    b.accessor(v, 4, 5126, 3, "VEC3");   // right count, shifted past the end
+    b.accessor(5, 0, 5126, 3, "VEC3");   // bufferView out of range
+    b.view(0, 4096);                     // view past the end of the buffer
+    b.accessor(1, 0, 5126, 3, "VEC3");
+    for (int acc = 0; acc < 4; ++acc) {
+        std::string meshes = "{\"name\":\"m\",\"primitives\":[{\"attributes\":{\"POSITION\":" + std::to_string(acc) + "}}]}";
+        std::string path = dir.write("oob" + std::to_string(acc) + ".gltf", b.json(meshes, R"({"mesh":0})"));
+        auto r = bvx::loadGltf(path);
+        ASSERT_FALSE(r) << acc;
+        EXPECT_EQ(r.status().code(), bvx::ErrorCode::ParseError) << acc;
+        EXPECT_EQ(r.status().message().rfind(path + ": ", 0), 0u) << r.status().message();
+    }
+}
+
+TEST(Gltf, RejectsMissingOrNonFloatPosition) {
+    TempDir dir;
+    GltfBuilder b;
+    b.positions(kTriangle);
+    b.indices(std::vector<std::uint16_t>{0, 1, 2});
+    const char* bad[] = {R"({"name":"np","primitives":[{"attributes":{"NORMAL":0}}]})",
+                         R"({"name":"np","primitives":[{"attributes":{"POSITION":1}}]})",
+                         R"({"name":"np","primitives":[{"attributes":{"POSITION":9}}]})"};
+    for (const char* meshes : bad) {
+        std::string path = dir.write("pos.gltf", b.json(meshes, R"({"mesh":0})"));
+        auto r = bvx::loadGltf(path);
+        ASSERT_FALSE(r) << meshes;
+        EXPECT_EQ(r.status().code(), bvx::ErrorCode::ParseError);
+        EXPECT_NE(r.status().message().find("mesh 'np' primitive 0"), std::string::npos) << r.status().message();
+    }
+}
+
+TEST(Gltf, LoadSceneDispatchesByExtension) {
+    std::string box = bvxtest::asset("gltf/Box/Box.glb");
+    BVX_REQUIRE_ASSET(box);
+    TempDir dir;
+    std::string upper = dir.write("BOX.GLB", readFile(box));
+    auto r = bvx::loadScene(upper);
+    ASSERT_TRUE(r) << r.status().message();
+    EXPECT_EQ(r->triangleCount(), 12u);
+    EXPECT_EQ(r->source, upper);
+    std::string txt = dir.write("box.txt", "hello");
+    auto u = bvx::loadScene(txt);
+    ASSERT_FALSE(u);
+    EXPECT_EQ(u.status().code(), bvx::ErrorCode::Unsupported);
+    EXPECT_EQ(u.status().message().rfind(txt, 0), 0u);
+}

@@ -1,1 +1,151 @@
-// placeholder
+// Wavefront OBJ loader: positions and faces only, one mesh per file.
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <new>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "brickvox/io.h"
+
+namespace bvx {
+namespace {
+
+// Thrown inside this file only; loadObj turns it into a ParseError naming file and line.
+struct LineError {
+    std::string message;
+};
+
+std::vector<std::string_view> splitWords(std::string_view s) {
+    std::vector<std::string_view> words;
+    std::size_t i = 0;
+    while (i < s.size()) {
+        while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
+        std::size_t j = i;
+        while (j < s.size() && s[j] != ' ' && s[j] != '\t') ++j;
+        if (j > i) words.push_back(s.substr(i, j - i));
+        i = j;
+    }
+    return words;
+}
+
+float parseFloat(std::string_view w) {
+    std::string_view s = w;
+    if (!s.empty() && s[0] == '+') s.remove_prefix(1);  // from_chars rejects a leading '+'
+    float v = 0.0f;
+    auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec == std::errc::result_out_of_range && end == s.data() + s.size())
+        throw LineError{"number '" + std::string(w) + "' is out of float range"};
+    if (s.empty() || ec != std::errc() || end != s.data() + s.size())
+        throw LineError{"cannot parse number '" + std::string(w) + "'"};
+    if (!std::isfinite(v)) throw LineError{"non-finite number '" + std::string(w) + "'"};
+    return v;
+}
+
+// One `a`, `a/b`, `a//c` or `a/b/c` reference: only the position index matters here, but the
+// others must still be integers (or empty) for the line to be well-formed.
+std::uint32_t parseVertexRef(std::string_view w, std::size_t vertexCount) {
+    long long idx[3] = {0, 0, 0};
+    std::size_t part = 0, start = 0;
+    for (std::size_t i = 0; i <= w.size(); ++i) {
+        if (i < w.size() && w[i] != '/') continue;
+        if (part >= 3) throw LineError{"bad face vertex '" + std::string(w) + "'"};
+        std::string_view s = w.substr(start, i - start);
+        if (!s.empty()) {
+            auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), idx[part]);
+            if (ec != std::errc() || end != s.data() + s.size())
+                throw LineError{"cannot parse face index '" + std::string(w) + "'"};
+        } else if (part == 0) {
+            throw LineError{"face vertex '" + std::string(w) + "' has no position index"};
+        }
+        ++part;
+        start = i + 1;
+    }
+    long long v = idx[0];
+    if (v == 0) throw LineError{"face index 0 (OBJ indices start at 1)"};
+    long long resolved = v > 0 ? v - 1 : (long long)vertexCount + v;  // negative: relative to the end
+    if (resolved < 0 || resolved >= (long long)vertexCount)
+        throw LineError{"face index " + std::to_string(v) + " out of range (" + std::to_string(vertexCount) +
+                        " vertices so far)"};
+    return std::uint32_t(resolved);
+}
+
+Result<Scene> loadObjImpl(const std::string& path) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (!fs::exists(path, ec)) return Status(ErrorCode::IoError, path + ": file not found");
+    if (!fs::is_regular_file(path, ec)) return Status(ErrorCode::IoError, path + ": not a regular file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return Status(ErrorCode::IoError, path + ": cannot open for reading");
+
+    Mesh mesh;
+    mesh.name = fs::path(path).stem().string();
+    Scene scene;
+    scene.source = path;
+    std::set<std::string> ignored;  // unknown keywords, warned about once each
+    std::size_t skippedLines = 0, skippedPoints = 0;
+    std::vector<std::uint32_t> face;
+    std::string line;
+    std::size_t lineNo = 0;
+    while (std::getline(in, line)) {
+        ++lineNo;
+        try {
+            std::string_view s(line);
+            if (auto hash = s.find('#'); hash != std::string_view::npos) s = s.substr(0, hash);
+            if (!s.empty() && s.back() == '\r') s.remove_suffix(1);
+            std::vector<std::string_view> w = splitWords(s);
+            if (w.empty()) continue;
+            std::string_view key = w[0];
+            if (key == "v") {
+                if (w.size() < 4) throw LineError{"vertex needs 3 coordinates"};
+                // A 4th value (w) or vertex colours may follow; they do not affect positions.
+                for (std::size_t i = 4; i < w.size(); ++i) parseFloat(w[i]);
+                mesh.positions.emplace_back(parseFloat(w[1]), parseFloat(w[2]), parseFloat(w[3]));
+            } else if (key == "f") {
+                if (w.size() < 4)
+                    throw LineError{"face has " + std::to_string(w.size() - 1) + " vertices, needs at least 3"};
+                face.clear();
+                for (std::size_t i = 1; i < w.size(); ++i) face.push_back(parseVertexRef(w[i], mesh.positions.size()));
+                for (std::size_t i = 1; i + 1 < face.size(); ++i)  // fan: fine for the convex cages here
+                    mesh.indices.insert(mesh.indices.end(), {face[0], face[i], face[i + 1]});
+            } else if (key == "l") {
+                ++skippedLines;
+            } else if (key == "p") {
+                ++skippedPoints;
+            } else if (key == "vt" || key == "vn" || key == "vp" || key == "t" || key == "s" || key == "o" ||
+                       key == "g" || key == "usemtl" || key == "mtllib") {
+                // Attributes, groups, materials and OpenSubdiv tags do not change the geometry.
+            } else {
+                ignored.insert(std::string(key));
+            }
+        } catch (const LineError& e) {
+            return Status(ErrorCode::ParseError, path + ":" + std::to_string(lineNo) + ": " + e.message);
+        }
+    }
+    if (in.bad()) return Status(ErrorCode::IoError, path + ": read failed");
+    if (skippedLines) scene.warnings.push_back(path + ": " + std::to_string(skippedLines) + " 'l' line elements skipped");
+    if (skippedPoints) scene.warnings.push_back(path + ": " + std::to_string(skippedPoints) + " 'p' point elements skipped");
+    for (const std::string& k : ignored) scene.warnings.push_back(path + ": unknown keyword '" + k + "' ignored");
+    if (mesh.indices.empty())
+        scene.warnings.push_back(path + ": no faces");
+    else
+        scene.meshes.push_back(std::move(mesh));
+    return scene;
+}
+
+}  // namespace
+
+Result<Scene> loadObj(const std::string& path) {
+    try {
+        return loadObjImpl(path);
+    } catch (const std::bad_alloc&) {
+        return Status(ErrorCode::OutOfMemory, path + ": out of memory while loading");
+    } catch (const std::exception& e) {
+        return Status(ErrorCode::ParseError, path + ": " + e.what());
+    }
+}
+
+}  // namespace bvx
