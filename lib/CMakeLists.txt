@@ -12,7 +12,16 @@ add_library(brickvox
   src/io/obj.cpp
   src/io/scene.cpp
   src/io/builtin_scene.cpp
+  src/vulkan/builder_vulkan.cpp
+  src/vulkan/frame.cpp
+  src/vulkan/pipelines.cpp
 )
+include(src/vulkan/vulkan.cmake)
+add_dependencies(brickvox brickvox_shaders)
+target_include_directories(brickvox PRIVATE ${BRICKVOX_SPV_DIR})
+# Vulkan structs are value-initialized from their sType only ({VK_STRUCTURE_TYPE_...}), on purpose.
+set_source_files_properties(src/vulkan/builder_vulkan.cpp src/vulkan/frame.cpp src/vulkan/pipelines.cpp src/vulkan/context.cpp
+  PROPERTIES COMPILE_OPTIONS "-Wno-missing-field-initializers")
 add_library(brickvox::brickvox ALIAS brickvox)
 set(BRICKVOX_WARNINGS -Wall -Wextra)
 target_compile_options(brickvox PRIVATE ${BRICKVOX_WARNINGS})

@@ -10,6 +10,7 @@
 #include "brickvox/mesh.h"
 #include "brickvox/stats.h"
 #include "brickvox/status.h"
+#include "brickvox/vulkan.h"
 
 namespace bvx {
 
@@ -19,6 +20,16 @@ const char* toString(Backend b);
 struct BuilderDesc {
     Backend backend = Backend::Cpu;
     unsigned threads = 0;  // CPU backend worker threads; 0 = hardware concurrency
+    VulkanDeviceDesc vulkan;  // Vulkan backend: which device, validation
+
+    // Vulkan backend capacities (0 = sized from the first frame). Lists and bricks are counted on
+    // the GPU; when a count exceeds its buffer, the buffer grows and the frame is built again
+    // (rebuildOnOverflow) or build() fails with the previous result intact and the next frame
+    // uses the grown buffers. BuildStats::capacityRebuilds says how often.
+    std::uint32_t initialCellEntries = 0;
+    std::uint32_t initialBricks = 0;
+    std::uint32_t initialSubCellEntries = 0;
+    bool rebuildOnOverflow = true;
 };
 
 // Builds one brickmap per frame.
@@ -35,6 +46,10 @@ public:
     virtual const Brickmap& result() const = 0;
     virtual const BuildStats& stats() const = 0;
     virtual Backend backend() const = 0;
+    // Vulkan backend: the device-side result buffers for an engine's own shaders; nullptr on CPU.
+    virtual const VulkanBrickmapBuffers* vulkanBuffers() const { return nullptr; }
+    // Name of the device the builder runs on ("cpu" for the CPU backend).
+    virtual std::string deviceName() const { return "cpu"; }
 };
 
 }  // namespace bvx

@@ -23,8 +23,11 @@ struct BuildStats {
     std::uint64_t cellEntries = 0;
     std::uint64_t subCellEntries = 0;
     std::uint64_t bytes = 0;
-    std::vector<StageTime> stages;
-    double totalMs = 0.0;
+    std::vector<StageTime> stages;  // CPU: wall time per stage; Vulkan: GPU timestamps per stage
+    double totalMs = 0.0;           // sum of `stages`
+    double hostMs = 0.0;            // wall time of the whole build() call
+    std::uint32_t capacityRebuilds = 0;  // frames built again after growing a buffer
+    std::string capacityNote;            // what grew, e.g. "cellEntries 1024 -> 7936"
 };
 
 }  // namespace bvx

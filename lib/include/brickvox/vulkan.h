@@ -6,6 +6,8 @@
 
 #include <vulkan/vulkan.h>
 
+#include "brickvox/layout.h"
+
 namespace bvx {
 
 enum class VulkanMessageSeverity { Verbose, Info, Warning, Error };
@@ -17,8 +19,8 @@ using VulkanMessageCallback = std::function<void(VulkanMessageSeverity, const ch
 // `deviceName` (case-insensitive substring) picks one instead; the environment variable
 // BRICKVOX_DEVICE (an index or a name substring) does the same when both are unset.
 // External device: set `instance`, `physicalDevice`, `device`, `queueFamily` and `queue`; brickvox
-// uses them and never destroys them. The device must have been created with Vulkan 1.2, the
-// features shaderInt64 and bufferDeviceAddress unused/optional, and a compute-capable queue.
+// uses them and never destroys them. The device must be Vulkan 1.2 with the features shaderInt64,
+// shaderFloat64 and scalarBlockLayout enabled, and `queueFamily` must support compute.
 struct VulkanDeviceDesc {
     int deviceIndex = -1;
     std::string deviceName;
@@ -30,6 +32,29 @@ struct VulkanDeviceDesc {
     VkDevice device = VK_NULL_HANDLE;
     std::uint32_t queueFamily = 0;
     VkQueue queue = VK_NULL_HANDLE;
+};
+
+}  // namespace bvx
+
+namespace bvx {
+
+// One result buffer of the Vulkan backend: bind [offset, offset + size) of `buffer` as a storage
+// buffer; its elements are as in brickvox_layout.h / Brickmap.
+struct VulkanBufferRange {
+    VkBuffer buffer = VK_NULL_HANDLE;
+    VkDeviceSize offset = 0;
+    VkDeviceSize size = 0;
+};
+
+// The brickmap on the device, valid until the next successful build() (which writes the other of
+// two buffer sets, so this one may still be read while the next frame builds) or the builder's
+// destruction. build() waits for its GPU work: when it returns, the buffers are complete and no
+// brickvox work is pending. The buffers are owned by brickvox's queue family (VK_SHARING_MODE_EXCLUSIVE);
+// an engine reading them from another family does a queue family ownership transfer.
+struct VulkanBrickmapBuffers {
+    GridDesc grid{};
+    std::uint32_t bricks = 0, cellEntries = 0, subCellEntries = 0, triangles = 0;
+    VulkanBufferRange cellBrick, cellTriBegin, cellTris, brickCell, brickMask, brickTriBegin, brickTris, triangleRecords;
 };
 
 }  // namespace bvx

@@ -68,10 +68,13 @@ const char* toString(Backend b) { return b == Backend::Cpu ? "cpu" : "vulkan"; }
 namespace cpu {
 std::unique_ptr<Builder> createCpuBuilder(const BuilderDesc& d);
 }
+namespace vk {
+Result<std::unique_ptr<Builder>> createVulkanBuilder(const BuilderDesc& d);
+}
 
 Result<std::unique_ptr<Builder>> Builder::create(const BuilderDesc& desc) {
     if (desc.backend == Backend::Cpu) return cpu::createCpuBuilder(desc);
-    return Status(ErrorCode::Unsupported, "the Vulkan backend is not built yet; use Backend::Cpu");
+    return vk::createVulkanBuilder(desc);
 }
 
 }  // namespace bvx

@@ -14,7 +14,8 @@ public:
 
     Status build(std::span<const MeshView> meshes, const GridSpec& spec) override {
         using clock = std::chrono::steady_clock;
-        auto t0 = clock::now();
+        const auto start = clock::now();
+        auto t0 = start;
         BuildStats st;
         auto lap = [&](const char* stage) {
             auto t1 = clock::now();
@@ -49,6 +50,7 @@ public:
         st.subCellEntries = map.brickTris.size();
         st.bytes = map.byteSize();
         for (const auto& s : st.stages) st.totalMs += s.ms;
+        st.hostMs = std::chrono::duration<double, std::milli>(clock::now() - start).count();
         mResult = std::move(map);
         mStats = std::move(st);
         return Status::ok();

@@ -1,0 +1,45 @@
+// Walking the caller's meshes triangle by triangle: shared by the CPU `setup` stage and the
+// Vulkan backend's upload, so both accept, reject and number triangles identically.
+#pragma once
+#include <cmath>
+#include <span>
+#include <string>
+
+#include "brickvox/mesh.h"
+#include "brickvox/status.h"
+#include "core/mesh_read.h"
+
+namespace bvx::detail {
+
+Status checkMeshViews(std::span<const MeshView> meshes, std::uint64_t& totalTriangles);
+
+// Calls fn(p[3], mesh, triangleIndex) for every triangle whose coordinates are all finite, in
+// mesh order; counts the others in `rejected`. Fails, naming mesh, triangle and index, on an
+// index >= vertexCount. Precondition: checkMeshViews() passed.
+template <typename Fn>
+Status forEachFiniteTriangle(std::span<const MeshView> meshes, std::uint64_t& rejected, Fn&& fn) {
+    for (std::size_t k = 0; k < meshes.size(); ++k) {
+        const MeshView& m = meshes[k];
+        for (std::size_t t = 0; t < m.triangleCount; ++t) {
+            glm::vec3 p[3];
+            bool finite = true;
+            for (int c = 0; c < 3; ++c) {
+                const std::uint32_t idx = readIndex(m, t, c);
+                if (idx >= m.vertexCount)
+                    return Status(ErrorCode::InvalidArgument, "mesh " + std::to_string(k) + " triangle " + std::to_string(t) +
+                                                                  ": index " + std::to_string(idx) + " out of range (vertexCount " +
+                                                                  std::to_string(m.vertexCount) + ")");
+                p[c] = readPosition(m, idx);
+                finite = finite && std::isfinite(p[c].x) && std::isfinite(p[c].y) && std::isfinite(p[c].z);
+            }
+            if (!finite) {
+                ++rejected;
+                continue;
+            }
+            fn(p, m, t);
+        }
+    }
+    return Status::ok();
+}
+
+}  // namespace bvx::detail

@@ -1,0 +1,34 @@
+# Compiles the compute shaders to SPIR-V headers (const uint32_t NAME_spv[]) embedded in the library.
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+set(BRICKVOX_SPV_DIR ${CMAKE_CURRENT_BINARY_DIR}/spv PARENT_SCOPE)
+set(spv_dir ${CMAKE_CURRENT_BINARY_DIR}/spv)
+file(MAKE_DIRECTORY ${spv_dir})
+set(BRICKVOX_SPV_HEADERS "")
+
+# brickvox_shader(NAME SOURCE [DEFINES...]) -> ${spv_dir}/NAME_spv.h
+function(brickvox_shader name source)
+  set(out ${spv_dir}/${name}_spv.h)
+  set(defs "")
+  foreach(d ${ARGN})
+    list(APPEND defs -D${d})
+  endforeach()
+  add_custom_command(OUTPUT ${out}
+    COMMAND ${GLSLANG_VALIDATOR} --target-env vulkan1.2 -V ${defs} -I${CMAKE_CURRENT_SOURCE_DIR}
+            --depfile ${out}.d --vn ${name}_spv -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${source} > /dev/null
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${source}
+    DEPFILE ${out}.d
+    COMMENT "glslang ${name}"
+    VERBATIM)
+  set(BRICKVOX_SPV_HEADERS ${BRICKVOX_SPV_HEADERS} ${out} PARENT_SCOPE)
+endfunction()
+
+brickvox_shader(setup setup.comp)
+brickvox_shader(coarse_count coarse.comp BVX_FILL=0)
+brickvox_shader(coarse_fill coarse.comp BVX_FILL=1)
+brickvox_shader(bricks bricks.comp)
+brickvox_shader(fine_count fine.comp BVX_FILL=0)
+brickvox_shader(fine_fill fine.comp BVX_FILL=1)
+brickvox_shader(sort sort.comp)
+brickvox_shader(scan scan.comp)
+add_custom_target(brickvox_shaders DEPENDS ${BRICKVOX_SPV_HEADERS})
+set(BRICKVOX_SPV_HEADERS ${BRICKVOX_SPV_HEADERS} PARENT_SCOPE)

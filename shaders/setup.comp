@@ -1,0 +1,34 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Stage `setup`: triangle records and lattice snap, one thread per triangle.
+// The workgroup size comes first: frame.glsl reads gl_WorkGroupSize.
+layout(local_size_x = 64) in;
+#include "frame.glsl"
+#include "raster.glsl"
+#include "snap.glsl"
+
+void main() {
+    uint t = linearThread();
+    if (t >= pc.triCount) return;
+    InTri it = inTris[t];
+    TriRecord r;
+    r.v0 = it.p0;
+    r.e1 = it.p1 - it.p0;
+    r.e2 = it.p2 - it.p0;
+    r.meshId = it.meshId;
+    r.primId = it.primId;
+    r.instanceId = it.instanceId;
+    triangles[t] = r;
+    vec3 p[3] = vec3[3](it.p0, it.p1, it.p2);
+    SnappedTri pieces[MAX_PIECES];
+    int count;
+    uint flag = snapTriangle(snapParams(pc.origin, pc.cellSize, pc.dims, pc.scale), p, pieces, count);
+    SnapRec s;
+    for (int k = 0; k < 3; ++k)
+        for (int i = 0; i < 3; ++i) s.v[3 * k + i] = flag == SNAP_INSIDE ? int(pieces[0].v[k][i]) : 0;
+    s.flag = flag;
+    s.pad0 = 0u;
+    s.pad1 = 0u;
+    snapped[t] = s;
+    if (flag == SNAP_CLIPPED) atomicAdd(counters[CNT_CLIPPED], 1u);
+}
