@@ -55,6 +55,30 @@ struct TriRecord {
     uint instanceId;
 };
 
+// A ray for the tracer: hits are accepted for t in [tmin, tmax].
+struct Ray {
+    vec3 origin;
+    float tmin;
+    vec3 dir;
+    float tmax;
+};
+
+// Hit flags.
+BVX_CONST uint BVX_HIT = 1u;      // a triangle was hit; t, tri, u, v, normal are valid
+BVX_CONST uint BVX_CAPPED = 2u;   // traversal stopped at the step cap: neither hit nor miss
+BVX_CONST uint BVX_INVALID = 4u;  // zero or non-finite direction / origin: reported as a miss
+
+// Result of one ray. tri indexes Brickmap::triangles (mesh / primitive / instance ids there);
+// (u, v) are barycentrics of v1 and v2; normal = normalize(e1 x e2), not flipped to face the ray.
+struct Hit {
+    float t;
+    uint tri;
+    float u;
+    float v;
+    vec3 normal;
+    uint flags;
+};
+
 #ifdef __cplusplus
 #define BVX_INL inline
 #else
@@ -72,6 +96,8 @@ BVX_INL uvec3 bvxSubCoord(uint i) { return uvec3(i & 3u, (i >> 2u) & 3u, (i >> 4
 static_assert(sizeof(GridDesc) == 32 && offsetof(GridDesc, cellSize) == 12 && offsetof(GridDesc, dims) == 16);
 static_assert(sizeof(TriRecord) == 48 && offsetof(TriRecord, e1) == 16 && offsetof(TriRecord, e2) == 32);
 static_assert(offsetof(TriRecord, meshId) == 12 && offsetof(TriRecord, primId) == 28 && offsetof(TriRecord, instanceId) == 44);
+static_assert(sizeof(Ray) == 32 && offsetof(Ray, dir) == 16 && offsetof(Ray, tmax) == 28);
+static_assert(sizeof(Hit) == 32 && offsetof(Hit, normal) == 16 && offsetof(Hit, flags) == 28);
 static_assert(BVX_LATTICE == (1 << BVX_LATTICE_BITS) && BVX_BRICK_CELLS == BVX_BRICK_DIM * BVX_BRICK_DIM * BVX_BRICK_DIM);
 }  // namespace bvx::layout
 #undef BVX_CONST
