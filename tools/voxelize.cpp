@@ -28,7 +28,9 @@ const char* kHelp =
     "                     rounded up to a multiple of 4)\n"
     "  --grid X,Y,Z,S,NX,NY,NZ\n"
     "                     explicit grid instead: origin X,Y,Z, coarse cell size S, NX*NY*NZ cells\n"
-    "  --backend cpu      build backend (cpu; vulkan is not built yet)\n"
+    "  --backend B        cpu (reference, multi-threaded) or vulkan (compute shaders; default cpu)\n"
+    "  --device N|NAME    Vulkan device by index or name substring (also: env BRICKVOX_DEVICE)\n"
+    "  --vk-validation    enable the Vulkan validation layer; exit status 1 on any message\n"
     "  --threads N        CPU worker threads (default: all cores)\n"
     "  --out FILE.vdb     write the occupancy as an OpenVDB BoolGrid 'occupancy'\n"
     "  --cells            with --out, also write the coarse cells as a BoolGrid 'cells'\n"
@@ -62,8 +64,8 @@ int fail(const std::string& msg) {
 
 int runVoxelize(int argc, char** argv) {
     Args args;
-    if (std::string e = args.parse(argc, argv, 2, {"resolution", "grid", "backend", "threads", "out"},
-                                   {"validate", "json", "help", "cells"});
+    if (std::string e = args.parse(argc, argv, 2, {"resolution", "grid", "backend", "threads", "out", "device"},
+                                   {"validate", "json", "help", "cells", "vk-validation"});
         !e.empty())
         return fail(e + " (see --help)");
     if (args.has("help")) {
@@ -77,7 +79,7 @@ int runVoxelize(int argc, char** argv) {
     if (!res || !threads) return fail(err);
     if (*res > 1000000) return fail("resolution " + std::to_string(*res) + " is out of range: it must be 4..2048");
     const std::string backend = args.get("backend", "cpu");
-    if (backend != "cpu") return fail("backend '" + backend + "' is not available (this build has: cpu)");
+    if (backend != "cpu" && backend != "vulkan") return fail("unknown backend '" + backend + "' (cpu or vulkan)");
 #ifndef BRICKVOX_WITH_OPENVDB
     if (args.has("out") || args.has("validate")) return fail("--out and --validate need a build with OpenVDB");
 #endif
@@ -101,7 +103,23 @@ int runVoxelize(int argc, char** argv) {
     const double loadMs = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
     for (const auto& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
 
-    auto builder = bvx::Builder::create({bvx::Backend::Cpu, unsigned(*threads)});
+    bvx::BuilderDesc desc;
+    desc.backend = backend == "vulkan" ? bvx::Backend::Vulkan : bvx::Backend::Cpu;
+    desc.threads = unsigned(*threads);
+    if (args.has("device")) {
+        const std::string d = args.get("device");
+        if (!d.empty() && d.find_first_not_of("0123456789") == std::string::npos) desc.vulkan.deviceIndex = std::stoi(d);
+        else desc.vulkan.deviceName = d;
+    }
+    std::uint64_t vkMessages = 0;
+    if (args.has("vk-validation")) {
+        desc.vulkan.validation = true;
+        desc.vulkan.onMessage = [&](bvx::VulkanMessageSeverity, const char* m) {
+            ++vkMessages;
+            std::fprintf(stderr, "vulkan: %s\n", m);
+        };
+    }
+    auto builder = bvx::Builder::create(desc);
     if (!builder) return fail(builder.status().message());
     const auto views = scene.views();
     if (bvx::Status s = (*builder)->build(views, spec); !s) return fail("build failed: " + s.message());
@@ -135,7 +153,8 @@ int runVoxelize(int argc, char** argv) {
         Json j;
         j.beginObject();
         j.value("input", scene.source);
-        j.value("backend", "cpu");
+        j.value("backend", backend);
+        j.value("device", (*builder)->deviceName());
         j.value("meshes", (unsigned long long)scene.meshes.size());
         j.value("triangles", (unsigned long long)st.acceptedTriangles);
         j.value("input_triangles", (unsigned long long)st.inputTriangles);
@@ -158,6 +177,11 @@ int runVoxelize(int argc, char** argv) {
         for (const auto& s : st.stages) j.value(s.stage.c_str(), s.ms);
         j.endObject();
         j.value("build_ms", st.totalMs);
+        j.value("host_ms", st.hostMs);
+        j.value("stage_clock", backend == "vulkan" ? "gpu timestamps" : "cpu wall");
+        j.value("capacity_rebuilds", st.capacityRebuilds);
+        if (!st.capacityNote.empty()) j.value("capacity_note", st.capacityNote);
+        if (args.has("vk-validation")) j.value("validation_messages", (unsigned long long)vkMessages);
         j.value("load_ms", loadMs);
         j.beginArray("warnings");
         for (const auto& w : scene.warnings) j.value(nullptr, w);
@@ -177,6 +201,7 @@ int runVoxelize(int argc, char** argv) {
         std::printf("%s\n", j.str().c_str());
     } else {
         std::printf("scene      %s (%zu meshes)\n", scene.source.c_str(), scene.meshes.size());
+        std::printf("backend    %s on %s\n", backend.c_str(), (*builder)->deviceName().c_str());
         std::printf("triangles  %llu accepted, %llu rejected (non-finite), %llu outside, %llu clipped\n",
                     (unsigned long long)st.acceptedTriangles, (unsigned long long)st.rejectedTriangles,
                     (unsigned long long)st.outsideTriangles, (unsigned long long)st.clippedTriangles);
@@ -186,7 +211,9 @@ int runVoxelize(int argc, char** argv) {
                     (unsigned long long)st.occupiedSubCells);
         std::printf("lists      %llu cell entries, %llu sub-cell entries, %.2f MiB\n", (unsigned long long)st.cellEntries,
                     (unsigned long long)st.subCellEntries, double(st.bytes) / (1 << 20));
-        std::printf("time       load %.2f ms, build %.2f ms (", loadMs, st.totalMs);
+        if (st.capacityRebuilds) std::printf("capacity   rebuilt %u time(s): %s\n", st.capacityRebuilds, st.capacityNote.c_str());
+        std::printf("time       load %.2f ms, build %.2f ms host, stages (%s) %.2f ms (", loadMs, st.hostMs,
+                    backend == "vulkan" ? "GPU" : "CPU", st.totalMs);
         for (size_t i = 0; i < st.stages.size(); ++i)
             std::printf("%s%s %.2f", i ? ", " : "", st.stages[i].stage.c_str(), st.stages[i].ms);
         std::printf(")\n");
@@ -197,7 +224,7 @@ int runVoxelize(int argc, char** argv) {
                         (unsigned long long)vc.missed, (unsigned long long)vc.spurious, (unsigned long long)vc.checked, validateMs);
 #endif
     }
-    return valid ? 0 : 1;
+    return valid && vkMessages == 0 ? 0 : 1;
 }
 
 }  // namespace bvxtool
