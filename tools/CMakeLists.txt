@@ -1,4 +1,4 @@
-add_executable(brickvox_cli brickvox.cpp voxelize.cpp)
+add_executable(brickvox_cli brickvox.cpp voxelize.cpp bench.cpp)
 set_target_properties(brickvox_cli PROPERTIES OUTPUT_NAME brickvox)
 target_compile_options(brickvox_cli PRIVATE -Wall -Wextra)
 target_link_libraries(brickvox_cli PRIVATE brickvox::brickvox)

@@ -1,0 +1,202 @@
+// brickvox bench: build time per stage, CPU vs Vulkan, on the shared models and a crowd scene.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <brickvox/builder.h>
+#include <brickvox/io.h>
+
+#include "args.h"
+#include "commands.h"
+#include "json.h"
+
+namespace bvxtool {
+
+namespace {
+const char* kHelp =
+    "usage: brickvox bench [SCENE...] [options]\n"
+    "\n"
+    "Times brickmap builds per stage on each backend, side by side in one run, and prints medians\n"
+    "and the Vulkan/CPU ratio. Without SCENE: every model under --assets, the built-in scene, and a\n"
+    "crowd of --instances CesiumMan copies (about 4.7k triangles each). A tool, not a test.\n"
+    "\n"
+    "options:\n"
+    "  --assets DIR       models folder (default ../shared/assets)\n"
+    "  --backends LIST    comma-separated: cpu,vulkan (default both)\n"
+    "  --resolution N     sub-cells along the longest axis (default 256)\n"
+    "  --instances N      CesiumMan copies in the crowd scene (default 20)\n"
+    "  --repeat N         builds per scene and backend, after one warm-up (default 5)\n"
+    "  --device N|NAME    Vulkan device\n"
+    "  --json             one JSON object\n"
+    "  --help             this text\n";
+
+// `n` copies of the scene's meshes on a square grid in x/z, spaced by its extent.
+bvx::Scene crowd(const bvx::Scene& one, unsigned n) {
+    bvx::Scene s;
+    s.source = one.source + " x" + std::to_string(n);
+    const auto views = one.views();
+    const bvx::Bounds b = bvx::computeBounds(views);
+    const glm::vec3 ext = b.hi - b.lo;
+    const unsigned side = unsigned(std::ceil(std::sqrt(double(n))));
+    for (unsigned i = 0; i < n; ++i)
+        for (const auto& m : one.meshes) {
+            bvx::Mesh c = m;
+            const glm::vec3 off(float(i % side) * ext.x * 1.2f, 0.0f, float(i / side) * ext.z * 1.2f);
+            for (auto& p : c.positions) p += off;
+            s.meshes.push_back(std::move(c));
+        }
+    return s;
+}
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+struct Timing {
+    std::map<std::string, double> stages;
+    double host = 0, gpuTotal = 0;
+    std::string device;
+    std::string error;
+};
+
+Timing timeBuild(bvx::Builder& b, const bvx::Scene& s, unsigned res, unsigned repeat) {
+    Timing t;
+    t.device = b.deviceName();
+    const auto views = s.views();
+    std::map<std::string, std::vector<double>> stages;
+    std::vector<double> host, total;
+    for (unsigned r = 0; r <= repeat; ++r) {
+        bvx::Status st = b.build(views, bvx::GridSpec::fit(res));
+        if (!st) {
+            t.error = st.message();
+            return t;
+        }
+        if (r == 0) continue;  // warm-up: pipeline caches, first-touch allocations
+        for (const auto& x : b.stats().stages) stages[x.stage].push_back(x.ms);
+        host.push_back(b.stats().hostMs);
+        total.push_back(b.stats().totalMs);
+    }
+    for (auto& [k, v] : stages) t.stages[k] = median(v);
+    t.host = median(host);
+    t.gpuTotal = median(total);
+    return t;
+}
+}  // namespace
+
+int runBench(int argc, char** argv) {
+    Args args;
+    if (std::string e = args.parse(argc, argv, 2, {"assets", "backends", "resolution", "instances", "repeat", "device"}, {"json", "help"});
+        !e.empty()) {
+        std::fprintf(stderr, "brickvox bench: %s (see --help)\n", e.c_str());
+        return 2;
+    }
+    if (args.has("help")) {
+        std::fputs(kHelp, stdout);
+        return 0;
+    }
+    std::string err;
+    auto res = args.getUnsigned("resolution", 256, err), inst = args.getUnsigned("instances", 20, err),
+         repeat = args.getUnsigned("repeat", 5, err);
+    if (!res || !inst || !repeat) {
+        std::fprintf(stderr, "brickvox bench: %s\n", err.c_str());
+        return 2;
+    }
+    const std::string list = args.get("backends", "cpu,vulkan");
+    std::vector<bvx::Backend> backends;
+    if (list.find("cpu") != std::string::npos) backends.push_back(bvx::Backend::Cpu);
+    if (list.find("vulkan") != std::string::npos) backends.push_back(bvx::Backend::Vulkan);
+
+    std::vector<bvx::Scene> scenes;
+    auto load = [&](const std::string& p) {
+        auto s = bvx::loadScene(p);
+        if (!s) {
+            std::fprintf(stderr, "brickvox bench: %s\n", s.status().message().c_str());
+            return false;
+        }
+        scenes.push_back(std::move(*s));
+        return true;
+    };
+    if (!args.positional().empty()) {
+        for (const auto& p : args.positional())
+            if (!load(p)) return 2;
+    } else {
+        const std::filesystem::path dir = args.get("assets", "../shared/assets");
+        std::vector<std::string> files;
+        std::error_code ec;
+        for (auto it = std::filesystem::recursive_directory_iterator(dir, ec); !ec && it != std::filesystem::recursive_directory_iterator(); ++it) {
+            const auto ext = it->path().extension().string();
+            if (ext == ".glb" || ext == ".gltf" || ext == ".obj") files.push_back(it->path().string());
+        }
+        if (files.empty()) std::fprintf(stderr, "brickvox bench: no models under %s (use --assets)\n", dir.string().c_str());
+        std::sort(files.begin(), files.end());
+        for (const auto& f : files)
+            if (!load(f)) return 2;
+        scenes.push_back(bvx::builtinScene());
+        for (const auto& s : scenes)
+            if (s.source.find("CesiumMan") != std::string::npos && *inst > 0) {
+                scenes.push_back(crowd(s, unsigned(*inst)));
+                break;
+            }
+    }
+
+    std::vector<std::unique_ptr<bvx::Builder>> builders;
+    for (auto be : backends) {
+        bvx::BuilderDesc d;
+        d.backend = be;
+        if (args.has("device")) d.vulkan.deviceName = args.get("device");
+        auto b = bvx::Builder::create(d);
+        if (!b) {
+            std::fprintf(stderr, "brickvox bench: %s backend unavailable: %s\n", bvx::toString(be), b.status().message().c_str());
+            return 2;
+        }
+        builders.push_back(std::move(*b));
+    }
+    const bool json = args.has("json");
+    Json j;
+    j.beginObject().value("resolution", unsigned(*res)).value("repeat", unsigned(*repeat)).beginArray("scenes");
+    if (!json) {
+        std::printf("medians of %llu builds after one warm-up, resolution %llu; stage times: CPU wall clock / GPU timestamps\n",
+                    (unsigned long long)*repeat, (unsigned long long)*res);
+        for (auto& b : builders) std::printf("  %s: %s\n", bvx::toString(b->backend()), b->deviceName().c_str());
+        std::printf("\n%-44s %8s  %-7s %9s %9s %9s %9s %9s %9s\n", "scene", "tris", "backend", "setup", "coarse", "bricks", "fine", "stages", "host");
+    }
+    for (const auto& s : scenes) {
+        j.beginObject().value("scene", s.source).value("triangles", (unsigned long long)s.triangleCount()).beginArray("backends");
+        std::vector<double> hosts;
+        for (auto& b : builders) {
+            Timing t = timeBuild(*b, s, unsigned(*res), unsigned(*repeat));
+            j.beginObject().value("backend", bvx::toString(b->backend())).value("device", t.device);
+            if (!t.error.empty()) j.value("error", t.error);
+            j.beginObject("stages_ms");
+            for (auto& [k, v] : t.stages) j.value(k.c_str(), v);
+            j.endObject().value("stages_total_ms", t.gpuTotal).value("host_ms", t.host).endObject();
+            hosts.push_back(t.host);
+            if (!json) {
+                std::string name = std::filesystem::path(s.source).filename().string();
+                if (!t.error.empty()) {
+                    std::printf("%-44s %8zu  %-7s error: %s\n", name.c_str(), s.triangleCount(), bvx::toString(b->backend()), t.error.c_str());
+                    continue;
+                }
+                std::printf("%-44s %8zu  %-7s %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f\n", name.c_str(), s.triangleCount(),
+                            bvx::toString(b->backend()), t.stages["setup"], t.stages["coarse"], t.stages["bricks"], t.stages["fine"],
+                            t.gpuTotal, t.host);
+            }
+        }
+        if (hosts.size() == 2 && hosts[0] > 0) {
+            j.value("vulkan_over_cpu_host", hosts[1] / hosts[0]);
+            if (!json) std::printf("%-44s %8s  %-7s %59s %.2fx\n", "", "", "ratio", "vulkan/cpu host time", hosts[1] / hosts[0]);
+        }
+        j.endArray().endObject();
+    }
+    j.endArray().endObject();
+    if (json) std::printf("%s\n", j.str().c_str());
+    return 0;
+}
+
+}  // namespace bvxtool
