@@ -39,7 +39,10 @@ set(BRICKVOX_EXPORTED brickvox)
 
 if(BRICKVOX_WITH_OPENVDB)
   list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+  # FindOpenVDB sets BUILD_SHARED_LIBS ON as a side effect: keep the caller's choice.
+  set(brickvox_shared_saved ${BUILD_SHARED_LIBS})
   find_package(OpenVDB REQUIRED COMPONENTS openvdb)
+  set(BUILD_SHARED_LIBS ${brickvox_shared_saved})
   # brickvox::vdb — OpenVDB export and validation, kept apart so the core does not need OpenVDB.
   add_library(brickvox_vdb src/vdb/vdb.cpp)
   add_library(brickvox::vdb ALIAS brickvox_vdb)
