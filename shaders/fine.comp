@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // Stage `fine`: each (cell, triangle) entry rasterized into the cell's 4x4x4 sub-cells.
 // BVX_FILL=0: entryMask, brickMask (atomic OR) and per-sub-cell counts; BVX_FILL=1: fills
-// brickTris through subCursor from the stored entry masks.
+// brickTris from the stored entry masks, counting subCount back down to zero for the slots.
 // The workgroup size comes first: frame.glsl reads gl_WorkGroupSize.
 layout(local_size_x = 64) in;
 #include "frame.glsl"
@@ -43,7 +43,8 @@ void main() {
         bool set = s < 32u ? ((mask.x >> s) & 1u) != 0u : ((mask.y >> (s - 32u)) & 1u) != 0u;
         if (!set) continue;
 #if BVX_FILL
-        uint slot = atomicAdd(subCursor[b * 64u + s], 1u);
+        uint left = atomicAdd(subCount[b * 64u + s], 0xFFFFFFFFu);  // returns the count before -1
+        uint slot = brickTriBegin[b * 64u + s] + left - 1u;
         if (slot < pc.subCap) brickTris[slot] = cellTris[e];
 #else
         atomicAdd(subCount[b * 64u + s], 1u);

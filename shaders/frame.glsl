@@ -49,8 +49,7 @@ layout(scalar, binding = 13) buffer BrickMask { uvec2 brickMask[]; };
 layout(scalar, binding = 14) buffer EntryMask { uvec2 entryMask[]; };
 layout(scalar, binding = 15) buffer SubCount { uint subCount[]; };
 layout(scalar, binding = 16) buffer BrickTriBegin { uint brickTriBegin[]; };
-layout(scalar, binding = 17) buffer SubCursor { uint subCursor[]; };
-layout(scalar, binding = 18) buffer BrickTris { uint brickTris[]; };
+layout(scalar, binding = 17) buffer BrickTris { uint brickTris[]; };
 
 layout(push_constant, scalar) uniform Frame {
     vec3 origin;

@@ -3,15 +3,29 @@
 // mode 0 `reduce`: partials[g] = sum of chunk g (1024 elements per workgroup).
 // mode 1 `partials`: one workgroup scans partials in place (any count) and writes the total to out[n].
 // mode 2 `apply`: out[i] = partials[g] + exclusive scan of chunk g.
+// n is an upper bound (it sizes the dispatch); with countSlot != ~0 the scan covers only
+// min(n, counters[countSlot] * countScale) elements, a count produced earlier on the GPU, so a
+// frame costs what it holds, not what the buffers can hold. totalSlot != ~0 also stores the total
+// in counters[totalSlot] for the host.
 #extension GL_EXT_scalar_block_layout : require
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 layout(local_size_x = 256) in;
 layout(scalar, binding = 0) readonly buffer In { uint inData[]; };
 layout(scalar, binding = 1) buffer Out { uint outData[]; };
 layout(scalar, binding = 2) buffer Partials { uint partials[]; };
+layout(scalar, binding = 3) buffer Counters { uint counters[]; };
 layout(push_constant) uniform Params {
     uint n;
     uint mode;
+    uint countSlot;
+    uint countScale;
+    uint totalSlot;
 } pc;
+
+uint elementCount() {
+    if (pc.countSlot == 0xFFFFFFFFu) return pc.n;
+    return uint(min(uint64_t(pc.n), uint64_t(counters[pc.countSlot]) * uint64_t(pc.countScale)));
+}
 
 const uint PER_THREAD = 4u;
 const uint CHUNK = 256u * PER_THREAD;
@@ -38,8 +52,9 @@ uint workgroupScan(uint v, out uint total) {
 void main() {
     uint g = gl_WorkGroupID.x + gl_WorkGroupID.y * gl_NumWorkGroups.x;
     uint lid = gl_LocalInvocationID.x;
+    const uint n = elementCount();
     if (pc.mode == 1u) {
-        uint groups = (pc.n + CHUNK - 1u) / CHUNK;
+        uint groups = (n + CHUNK - 1u) / CHUNK;
         uint carry = 0u;
         for (uint base = 0u; base < groups; base += 256u) {
             uint i = base + lid;
@@ -49,15 +64,18 @@ void main() {
             if (i < groups) partials[i] = carry + ex;
             carry += total;
         }
-        if (lid == 0u) outData[pc.n] = carry;
+        if (lid == 0u) {
+            outData[n] = carry;
+            if (pc.totalSlot != 0xFFFFFFFFu) counters[pc.totalSlot] = carry;
+        }
         return;
     }
     uint first = g * CHUNK + lid * PER_THREAD;
-    if (g * CHUNK >= pc.n) return;  // whole workgroup: uniform exit
+    if (g * CHUNK >= n) return;  // whole workgroup: uniform exit
     uint v[PER_THREAD];
     uint local = 0u;
     for (uint k = 0u; k < PER_THREAD; ++k) {
-        v[k] = first + k < pc.n ? inData[first + k] : 0u;
+        v[k] = first + k < n ? inData[first + k] : 0u;
         local += v[k];
     }
     uint total;
@@ -68,7 +86,7 @@ void main() {
     }
     uint run = partials[g] + ex;
     for (uint k = 0u; k < PER_THREAD; ++k) {
-        if (first + k < pc.n) outData[first + k] = run;
+        if (first + k < n) outData[first + k] = run;
         run += v[k];
     }
 }

@@ -60,7 +60,7 @@ public:
         if (!sub) return sub.status();
         mSubmitter = std::move(*sub);
         if (Status s = mPipelines.create(*mCtx); !s) return s;
-        VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * (kFrameBindings + 9)};
+        VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * (kFrameBindings + 12)};
         VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
         pi.maxSets = 8;
         pi.poolSizeCount = 1;
@@ -182,12 +182,14 @@ private:
         if (mQueries) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, mQueries, i);
     }
 
-    void scan(VkCommandBuffer cmd, VkDescriptorSet set, std::uint64_t n) {
+    // Exclusive scan of up to n elements (fewer with countSlot: see shaders/scan.comp).
+    void scan(VkCommandBuffer cmd, VkDescriptorSet set, std::uint64_t n, std::uint32_t totalSlot,
+              std::uint32_t countSlot = kNoSlot, std::uint32_t countScale = 1) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipelines.scan.pipeline);
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipelines.scan.layout, 0, 1, &set, 0, nullptr);
         const std::uint64_t groups = groupsFor(n, 1024);
         for (std::uint32_t mode = 0; mode < 3; ++mode) {
-            ScanPush p{std::uint32_t(n), mode};
+            ScanPush p{std::uint32_t(n), mode, countSlot, countScale, totalSlot};
             vkCmdPushConstants(cmd, mPipelines.scan.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof p, &p);
             if (mode == 1) vkCmdDispatch(cmd, 1, 1, 1);
             else dispatchLinear(cmd, groups);
@@ -239,7 +241,7 @@ private:
         // coarse: count -> scan -> fill -> sort
         run(mPipelines.coarseCount, 0, triGroups);
         run(mPipelines.coarseCount, 1, 0, kCntBigGroups * 4);
-        scan(cmd, f.scanSets[0], cap.cells);
+        scan(cmd, f.scanSets[0], cap.cells, kCntCellEntries);
         VkBufferCopy cc{0, 0, cap.cells * 4};
         vkCmdCopyBuffer(cmd, B[kCellTriBegin].buffer, B[kCellCursor].buffer, 1, &cc);
         computeBarrier(cmd);
@@ -249,31 +251,22 @@ private:
         stamp(cmd, 2);
         // bricks: occupied flags -> scan -> ids
         run(mPipelines.bricks, 0, cellGroups);
-        scan(cmd, f.scanSets[1], cap.cells);
+        scan(cmd, f.scanSets[1], cap.cells, kCntBricks);
         run(mPipelines.bricks, 1, cellGroups);
         run(mPipelines.bricks, 2, 1);
         stamp(cmd, 3);
         // fine: count -> scan -> fill -> sort
         const std::uint64_t subs = cap.brickCap * kBrickCells;
         run(mPipelines.fineCount, 0, 0, kCntFineGroups * 4);
-        scan(cmd, f.scanSets[2], subs);
-        VkBufferCopy sc{0, 0, subs * 4};
-        vkCmdCopyBuffer(cmd, B[kBrickTriBegin].buffer, B[kSubCursor].buffer, 1, &sc);
-        computeBarrier(cmd);
+        scan(cmd, f.scanSets[2], subs, kCntSubEntries, kCntBricks, kBrickCells);
         run(mPipelines.fineFill, 0, 0, kCntFineGroups * 4);
         run(mPipelines.sort, 1, 0, kCntSortGroups * 4);
         stamp(cmd, 4);
-        // Totals for the host.
-        VkBufferCopy t0{cap.cells * 4, kCntCellEntries * 4, 4};
-        vkCmdCopyBuffer(cmd, B[kCellTriBegin].buffer, B[kCounters].buffer, 1, &t0);
-        VkBufferCopy t1{cap.cells * 4, kCntBricks * 4, 4};
-        vkCmdCopyBuffer(cmd, B[kBrickScan].buffer, B[kCounters].buffer, 1, &t1);
-        VkBufferCopy t2{subs * 4, kCntSubEntries * 4, 4};
-        vkCmdCopyBuffer(cmd, B[kBrickTriBegin].buffer, B[kCounters].buffer, 1, &t2);
+        // The totals are in the counters buffer (scans wrote them): make them visible to the host.
         VkMemoryBarrier hb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-        hb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+        hb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
         hb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &hb, 0, nullptr, 0, nullptr);
+        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &hb, 0, nullptr, 0, nullptr);
         return mSubmitter->submitAndWait();
     }
 

@@ -8,7 +8,7 @@ namespace {
 const char* kBindingNames[kFrameBindings] = {"inTris", "snapped", "triangles", "counters", "bigList", "cellCount",
                                              "cellTriBegin", "cellCursor", "cellTris", "entryCell", "brickScan",
                                              "cellBrick", "brickCell", "brickMask", "entryMask", "subCount",
-                                             "brickTriBegin", "subCursor", "brickTris"};
+                                             "brickTriBegin", "brickTris"};
 constexpr VkDeviceSize kScanChunk = 1024;
 }  // namespace
 
@@ -24,7 +24,7 @@ VkDeviceSize bindingBytes(FrameBinding b, const FrameSizes& s) {
         case kEntryMask: return s.cellCap * 8;
         case kBrickCell: return s.brickCap * u;
         case kBrickMask: return s.brickCap * 8;
-        case kSubCount: case kSubCursor: return subs * u;
+        case kSubCount: return subs * u;
         case kBrickTriBegin: return (subs + 1) * u;
         case kBrickTris: return s.subCap * u;
         default: return 0;
@@ -73,7 +73,7 @@ Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescrip
         for (int i = 0; i < 3; ++i) scanSets[i] = sets[i + 1];
     }
     std::vector<VkDescriptorBufferInfo> infos;
-    infos.reserve(kFrameBindings + 9);
+    infos.reserve(kFrameBindings + 12);
     std::vector<VkWriteDescriptorSet> writes;
     auto write = [&](VkDescriptorSet set, std::uint32_t binding, const Buffer& buf) {
         infos.push_back({buf.buffer, 0, VK_WHOLE_SIZE});
@@ -91,6 +91,7 @@ Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescrip
         write(scanSets[i], 0, buffers[scanIo[i][0]]);
         write(scanSets[i], 1, buffers[scanIo[i][1]]);
         write(scanSets[i], 2, partials);
+        write(scanSets[i], 3, buffers[kCounters]);
     }
     vkUpdateDescriptorSets(ctx.device(), std::uint32_t(writes.size()), writes.data(), 0, nullptr);
     setsDirty = false;

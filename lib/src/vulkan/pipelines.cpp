@@ -28,7 +28,7 @@ Status Pipelines::create(const Context& ctx) {
         {&fineCount, fine_count_spv, kFrameBindings, sizeof(FramePush), "fine_count"},
         {&fineFill, fine_fill_spv, kFrameBindings, sizeof(FramePush), "fine_fill"},
         {&sort, sort_spv, kFrameBindings, sizeof(FramePush), "sort"},
-        {&scan, scan_spv, 3, sizeof(ScanPush), "scan"},
+        {&scan, scan_spv, 4, sizeof(ScanPush), "scan"},
     };
     for (const Item& it : items) {
         auto p = createPipeline(ctx, it.code, it.bindings, it.push, it.name);

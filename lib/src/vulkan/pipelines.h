@@ -11,7 +11,7 @@ namespace bvx::vk {
 enum FrameBinding : std::uint32_t {
     kInTris, kSnapped, kTriangles, kCounters, kBigList, kCellCount, kCellTriBegin, kCellCursor, kCellTris,
     kEntryCell, kBrickScan, kCellBrick, kBrickCell, kBrickMask, kEntryMask, kSubCount, kBrickTriBegin,
-    kSubCursor, kBrickTris, kFrameBindings
+    kBrickTris, kFrameBindings
 };
 
 // counters[] slots (shaders/frame.glsl CNT_*).
@@ -28,8 +28,9 @@ struct FramePush {
 static_assert(sizeof(FramePush) == 56);
 
 struct ScanPush {
-    std::uint32_t n, mode;
+    std::uint32_t n, mode, countSlot, countScale, totalSlot;
 };
+inline constexpr std::uint32_t kNoSlot = 0xFFFFFFFFu;
 
 struct Pipelines {
     Pipeline setup, coarseCount, coarseFill, bricks, fineCount, fineFill, sort, scan;
