@@ -6,6 +6,7 @@ add_library(brickvox
   src/core/snap.cpp
   src/cpu/setup.cpp
   src/cpu/coarse.cpp
+  src/cpu/bricks.cpp
   src/cpu/fine.cpp
   src/cpu/builder_cpu.cpp
   src/io/gltf.cpp
