@@ -32,3 +32,27 @@ add_custom_command(OUTPUT ${test_spv}
 brickvox_test(test_vulkan_context ${test_spv})
 target_include_directories(test_vulkan_context PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/spv)
 brickvox_test(test_vulkan_build)
+
+# The command-line tool: JSON keys, exit codes, errors that name the file.
+if(BRICKVOX_BUILD_TOOLS)
+  set(bvx $<TARGET_FILE:brickvox_cli>)
+  add_test(NAME Cli.VoxelizeBuiltinJson COMMAND ${bvx} voxelize --resolution 64 --validate --json)
+  set_tests_properties(Cli.VoxelizeBuiltinJson PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"input\": \"builtin:default\".*\"triangles\": 37484.*\"rejected\": 0.*\"outside\": 0.*\"grid\": {\"origin\": \\[.*\"cell_size\".*\"dims\": \\[.*\"occupied_cells\".*\"bricks\".*\"occupied_subcells\".*\"cell_entries\".*\"subcell_entries\".*\"bytes\".*\"stages_ms\": {\"setup\".*\"validation\": {\"missed\": 0, \"spurious\": 0, \"checked\": [1-9]")
+  add_test(NAME Cli.VoxelizeVulkanCesiumMan COMMAND ${bvx} voxelize ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb
+           --backend vulkan --vk-validation --resolution 256 --validate --json)
+  set_tests_properties(Cli.VoxelizeVulkanCesiumMan PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"backend\": \"vulkan\".*\"triangles\": 4672.*\"validation_messages\": 0.*\"validation\": {\"missed\": 0, \"spurious\": 0")
+  add_test(NAME Cli.MissingFileNamesIt COMMAND ${bvx} voxelize /nonexistent/model.glb)
+  set_tests_properties(Cli.MissingFileNamesIt PROPERTIES WILL_FAIL ON)
+  add_test(NAME Cli.MissingFileMessage COMMAND ${bvx} voxelize /nonexistent/model.glb)
+  set_tests_properties(Cli.MissingFileMessage PROPERTIES PASS_REGULAR_EXPRESSION "/nonexistent/model.glb")
+  add_test(NAME Cli.BadResolution COMMAND ${bvx} voxelize --resolution 0)
+  set_tests_properties(Cli.BadResolution PROPERTIES PASS_REGULAR_EXPRESSION "resolution 0 is out of range")
+  add_test(NAME Cli.Help COMMAND ${bvx} voxelize --help)
+  set_tests_properties(Cli.Help PROPERTIES PASS_REGULAR_EXPRESSION "usage: brickvox voxelize")
+  add_test(NAME Cli.BenchHelp COMMAND ${bvx} bench --help)
+  set_tests_properties(Cli.BenchHelp PROPERTIES PASS_REGULAR_EXPRESSION "usage: brickvox bench")
+  add_test(NAME Cli.UnknownOption COMMAND ${bvx} voxelize --frobnicate)
+  set_tests_properties(Cli.UnknownOption PROPERTIES PASS_REGULAR_EXPRESSION "unknown option --frobnicate")
+endif()
