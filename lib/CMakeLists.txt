@@ -16,6 +16,8 @@ add_library(brickvox
   src/vulkan/builder_vulkan.cpp
   src/vulkan/frame.cpp
   src/vulkan/pipelines.cpp
+  src/trace/trace_cpu.cpp
+  src/trace/camera.cpp
 )
 include(src/vulkan/vulkan.cmake)
 add_dependencies(brickvox brickvox_shaders)
@@ -28,6 +30,8 @@ set(BRICKVOX_WARNINGS -Wall -Wextra)
 target_compile_options(brickvox PRIVATE ${BRICKVOX_WARNINGS})
 # The lattice snap must round identically on CPU and GPU: no FMA contraction.
 set_source_files_properties(src/core/snap.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+# The tracer takes the same float decisions as shaders/trace.comp (precise): no contraction either.
+set_source_files_properties(src/trace/trace_cpu.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 target_include_directories(brickvox
   PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

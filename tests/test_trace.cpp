@@ -1,0 +1,308 @@
+// Stage `trace` (CPU): the 3D-DDA tracer's closest and any hits equal a brute-force Möller–Trumbore
+// loop over all triangles, on every model, two grids (fitted; explicit non-cubic on an exact binary
+// lattice) and random rays: outside and inside the grid, axis-parallel, parallel to faces, along
+// lattice lines through cell edges and corners, starting on cell faces, with tmin/tmax windows.
+// Bad input (zero/NaN/Inf rays, empty maps, rays that never enter), the step cap, determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+
+#include "assets.h"
+#include "brickvox/builder.h"
+#include "brickvox/io.h"
+#include "brickvox/trace.h"
+#include "trace_rays.h"
+
+using namespace bvx;
+using bvxtest::compareHits;
+using bvxtest::testRays;
+
+namespace {
+
+Brickmap buildCpu(std::span<const MeshView> views, const GridSpec& spec) {
+    auto b = Builder::create({});
+    EXPECT_TRUE(b.isOk());
+    Status s = (*b)->build(views, spec);
+    EXPECT_TRUE(s.isOk()) << s.message();
+    return (*b)->result();
+}
+
+// Traces `rays` (closest and any) and compares with the oracle; returns the number of rays compared.
+std::size_t expectAgree(const Brickmap& map, const std::vector<Ray>& rays, const std::string& what) {
+    std::vector<Hit> bf(rays.size()), hit(rays.size()), any(rays.size());
+    traceRaysBruteForce(map, rays, bf, {});
+    TraceStats st;
+    traceRays(map, rays, hit, {}, &st);
+    TraceOptions anyOpt;
+    anyOpt.anyHit = true;
+    traceRays(map, rays, any, anyOpt);
+    const auto closest = compareHits(map.grid, rays, hit, bf, false);
+    const auto anyHit = compareHits(map.grid, rays, any, bf, true);
+    EXPECT_EQ(closest.mismatches, 0u) << what << " closest: " << closest.first;
+    EXPECT_EQ(anyHit.mismatches, 0u) << what << " any: " << anyHit.first;
+    EXPECT_EQ(st.rays, rays.size());
+    EXPECT_EQ(st.capped, 0u);
+    EXPECT_EQ(st.invalid, 0u);
+    EXPECT_GT(closest.hits, rays.size() / 20) << what << ": too few hits to mean anything";
+    return rays.size();
+}
+
+
+class TraceAssets : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(TraceAssets, EqualsBruteForce) {
+    const std::string path = bvxtest::asset(GetParam());
+    BVX_REQUIRE_ASSET(path);
+    auto scene = loadScene(path);
+    ASSERT_TRUE(scene.isOk()) << scene.status().message();
+    const auto views = scene->views();
+    const Bounds b = computeBounds(views);
+
+    const Brickmap fitted = buildCpu(views, GridSpec::fit(64));
+    expectAgree(fitted, testRays(fitted.grid, b, 3300, 1), std::string(GetParam()) + " @64");
+
+    const GridDesc g = bvxtest::binaryGrid(b);
+    const Brickmap exact = buildCpu(views, GridSpec::fixed(g));
+    ASSERT_GT(exact.brickCount(), 0u);
+    expectAgree(exact, testRays(exact.grid, b, 3300, 2), std::string(GetParam()) + " binary grid");
+}
+
+INSTANTIATE_TEST_SUITE_P(Assets, TraceAssets, ::testing::ValuesIn(kAllModels), [](const auto& info) {
+    std::string n = info.param;
+    for (char& c : n)
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+    return n;
+});
+
+Scene loadOrBuiltin(const char* rel) {
+    auto s = loadScene(bvxtest::asset(rel));
+    return s ? std::move(s.value()) : builtinScene();
+}
+
+TEST(Trace, CameraRaysEqualBruteForce) {
+    const Scene scene = loadOrBuiltin("gltf/CesiumMan/CesiumMan.glb");
+    const auto views = scene.views();
+    const Brickmap map = buildCpu(views, GridSpec::fit(128));
+    const auto rays = generatePrimaryRays(defaultCamera(computeBounds(views)), 96, 96);
+    expectAgree(map, rays, "camera");
+}
+
+TEST(Trace, BuiltinSceneFineGrid) {
+    const Scene scene = builtinScene();
+    const auto views = scene.views();
+    const Brickmap map = buildCpu(views, GridSpec::fit(256));
+    expectAgree(map, testRays(map.grid, computeBounds(views), 4000, 3), "builtin @256");
+}
+
+TEST(Trace, InvalidRays) {
+    const Scene scene = loadOrBuiltin("gltf/Box/Box.glb");
+    const auto views = scene.views();
+    const Brickmap map = buildCpu(views, GridSpec::fit(32));
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = INFINITY;
+    std::vector<Ray> rays = {
+        {{0, 0, 5}, 0, {0, 0, 0}, inf},            // zero direction
+        {{0, 0, 5}, 0, {nan, 0, -1}, inf},         // NaN direction
+        {{nan, 0, 5}, 0, {0, 0, -1}, inf},         // NaN origin
+        {{0, inf, 5}, 0, {0, 0, -1}, inf},         // infinite origin
+        {{0, 0, 5}, 0, {0, 0, -inf}, inf},         // infinite direction
+        {{0, 0, 5}, nan, {0, 0, -1}, inf},         // NaN tmin
+        {{0, 0, 5}, 0, {0, 0, -1}, nan},           // NaN tmax
+        {{0, 0, 5}, 0, {1e-45f, 0, 0}, inf},       // 1/d overflows: as zero
+        {{0, 0, 5}, 0, {0, 0, -1}, inf},           // a good ray: hits the box
+    };
+    std::vector<Hit> hits(rays.size()), bf(rays.size());
+    TraceStats st;
+    traceRays(map, rays, hits, {}, &st);
+    traceRaysBruteForce(map, rays, bf, {});
+    for (std::size_t i = 0; i + 1 < rays.size(); ++i) {
+        EXPECT_EQ(hits[i].flags, kInvalid) << "ray " << i;
+        EXPECT_EQ(bf[i].flags, kInvalid) << "ray " << i;
+        EXPECT_EQ(hits[i].tri, kNoTriangle);
+    }
+    EXPECT_EQ(hits.back().flags, kHit);
+    EXPECT_NEAR(hits.back().t, 4.5f, 1e-5f);
+    EXPECT_EQ(st.invalid, rays.size() - 1);
+    EXPECT_EQ(st.hits, 1u);
+    EXPECT_EQ(st.rays, rays.size());
+}
+
+TEST(Trace, EmptyMapsAndRaysThatNeverEnter) {
+    // Empty frame on an explicit grid, and a default (never built) brickmap.
+    const Brickmap empty = buildCpu({}, GridSpec::fixed(GridDesc{{0, 0, 0}, 1.0f, {3, 4, 5}, 0}));
+    const Brickmap none;
+    std::vector<Ray> rays = bvxtest::testRays(empty.grid, Bounds{{0, 0, 0}, {3, 4, 5}}, 500, 7);
+    std::vector<Hit> hits(rays.size());
+    for (const Brickmap* m : {&empty, &none}) {
+        TraceStats st;
+        traceRays(*m, rays, hits, {}, &st);
+        EXPECT_EQ(st.hits, 0u);
+        EXPECT_EQ(st.capped, 0u);
+        for (const Hit& h : hits) EXPECT_EQ(h.flags, 0u);
+    }
+
+    const Scene scene = loadOrBuiltin("gltf/Box/Box.glb");
+    const auto views = scene.views();
+    const Brickmap map = buildCpu(views, GridSpec::fit(32));
+    const glm::vec3 lo = map.grid.origin, hi = lo + map.grid.cellSize * glm::vec3(map.grid.dims);
+    const float inf = INFINITY;
+    std::vector<Ray> away = {
+        {hi + 1.0f, 0, {1, 1, 1}, inf},                                     // pointing away
+        {{hi.x + 0.5f, 0, 0}, 0, {0, 1, 0}, inf},                           // parallel, beside the box
+        {{0, 0, hi.z + 0.01f}, 0, {1, 0, 0}, inf},                          // parallel, just above a face
+        {{lo.x - 1, 0, 0}, 0, {1, 0, 0}, 0.5f},                             // stops short (tmax)
+        {{lo.x - 1, 0, 0}, 5.0f, {1, 0, 0}, 4.0f},                          // tmin > tmax
+        {{lo.x - 1, hi.y + 1, 0}, 0, {1, 0.001f, 0}, inf},                  // passes over the box
+    };
+    std::vector<Hit> ah(away.size());
+    std::vector<RayCost> cost(away.size());
+    traceRays(map, away, ah, {}, nullptr, cost);
+    for (std::size_t i = 0; i < away.size(); ++i) {
+        EXPECT_EQ(ah[i].flags, 0u) << "ray " << i;
+        EXPECT_EQ(cost[i].cells, 0u) << "ray " << i << " entered the grid";
+    }
+}
+
+TEST(Trace, OriginsInsideBricksAndOnFaces) {
+    const Scene scene = loadOrBuiltin("opensubdiv/catmark_torus.obj");
+    const auto views = scene.views();
+    const Bounds b = computeBounds(views);
+    const Brickmap map = buildCpu(views, GridSpec::fixed(bvxtest::binaryGrid(b)));
+    const GridDesc& g = map.grid;
+    const float h = subCellSize(g);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    std::vector<Ray> rays;
+    // From the centre of every occupied sub-cell, and from each of its faces, in random directions.
+    for (std::uint32_t z = 0; z < 4 * g.dims.z; ++z)
+        for (std::uint32_t y = 0; y < 4 * g.dims.y; ++y)
+            for (std::uint32_t x = 0; x < 4 * g.dims.x; ++x) {
+                if (!map.subCellOccupied(x, y, z)) continue;
+                const glm::vec3 c = g.origin + h * (glm::vec3(x, y, z) + 0.5f);
+                for (int f = 0; f < 4; ++f) {
+                    glm::vec3 o = c;
+                    if (f > 0) o[f - 1] -= 0.5f * h;  // exactly on the sub-cell face (binary lattice)
+                    rays.push_back({o, 0, {u(rng), u(rng), u(rng)}, INFINITY});
+                }
+            }
+    ASSERT_GT(rays.size(), 500u);
+    expectAgree(map, rays, "inside bricks");
+}
+
+TEST(Trace, StepCapIsCountedNotAMiss) {
+    const Scene scene = loadOrBuiltin("gltf/Suzanne/Suzanne.gltf");
+    const auto views = scene.views();
+    const Brickmap map = buildCpu(views, GridSpec::fit(64));
+    const auto rays = testRays(map.grid, computeBounds(views), 2000, 5);
+    std::vector<Hit> full(rays.size()), capped(rays.size());
+    TraceStats fs, cs;
+    traceRays(map, rays, full, {}, &fs);
+    TraceOptions one;
+    one.maxSteps = 1;
+    traceRays(map, rays, capped, one, &cs);
+    std::uint64_t n = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        n += capped[i].flags == kCapped;
+        EXPECT_NE(capped[i].flags, kHit) << "one step cannot reach a triangle";
+        if (full[i].flags == kHit) {
+            EXPECT_EQ(capped[i].flags, kCapped) << "a hit became a silent miss";
+        }
+    }
+    EXPECT_GT(n, rays.size() / 4);
+    EXPECT_EQ(cs.capped, n);
+    EXPECT_LE(cs.cellsVisited + cs.subCellsVisited, rays.size());
+    // A cap above every ray's cost changes nothing.
+    TraceOptions big;
+    big.maxSteps = 100000;
+    std::vector<Hit> again(rays.size());
+    TraceStats bs;
+    traceRays(map, rays, again, big, &bs);
+    EXPECT_EQ(0, std::memcmp(again.data(), full.data(), full.size() * sizeof(Hit)));
+    EXPECT_EQ(bs.capped, 0u);
+    // A moderate cap: capped rays are exactly those whose uncapped walk is longer.
+    TraceOptions mid;
+    mid.maxSteps = 20;
+    std::vector<Hit> mh(rays.size());
+    std::vector<RayCost> fc(rays.size());
+    traceRays(map, rays, full, {}, nullptr, fc);
+    traceRays(map, rays, mh, mid);
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        const std::uint32_t cost = fc[i].cells + fc[i].subCells;
+        if (cost <= 20) {
+            EXPECT_EQ(0, std::memcmp(&mh[i], &full[i], sizeof(Hit))) << i;
+        } else {
+            EXPECT_EQ(mh[i].flags, kCapped) << i;
+        }
+    }
+}
+
+TEST(Trace, DeterministicAcrossThreadCounts) {
+    const Scene scene = builtinScene();
+    const auto views = scene.views();
+    const Brickmap map = buildCpu(views, GridSpec::fit(128));
+    const auto rays = testRays(map.grid, computeBounds(views), 5000, 9);
+    std::vector<Hit> a(rays.size()), b(rays.size());
+    TraceStats sa, sb;
+    TraceOptions o1, o4;
+    o1.threads = 1;
+    o4.threads = 4;
+    traceRays(map, rays, a, o1, &sa);
+    traceRays(map, rays, b, o4, &sb);
+    EXPECT_EQ(0, std::memcmp(a.data(), b.data(), a.size() * sizeof(Hit)));
+    EXPECT_EQ(sa.cellsVisited, sb.cellsVisited);
+    EXPECT_EQ(sa.subCellsVisited, sb.subCellsVisited);
+    EXPECT_EQ(sa.triangleTests, sb.triangleTests);
+    EXPECT_EQ(sa.hits, sb.hits);
+}
+
+TEST(Trace, ClippedGridFindsWhatIsInside) {
+    // A grid that cuts the model: hits inside the grid box are found, the others are not.
+    const Scene scene = loadOrBuiltin("gltf/Suzanne/Suzanne.gltf");
+    const auto views = scene.views();
+    const Bounds b = computeBounds(views);
+    const glm::vec3 ext = b.hi - b.lo;
+    const float cell = std::max({ext.x, ext.y, ext.z}) / 10.0f;
+    const GridDesc g{b.lo - 0.05f * ext, cell, {7, 11, 12}, 0};
+    const Brickmap map = buildCpu(views, GridSpec::fixed(g));
+    auto rays = testRays(g, b, 4000, 13);
+    // Restrict the oracle to the grid box: clip each ray's [tmin, tmax] to it (slab test, double).
+    const glm::dvec3 lo(g.origin), hi = lo + double(g.cellSize) * glm::dvec3(g.dims);
+    std::vector<Ray> clipped;
+    std::vector<Ray> kept;
+    for (const Ray& r : rays) {
+        double t0 = r.tmin, t1 = r.tmax;
+        for (int a = 0; a < 3; ++a) {
+            if (r.dir[a] == 0.0f) {
+                if (r.origin[a] < lo[a] || r.origin[a] > hi[a]) t0 = 1, t1 = 0;
+                continue;
+            }
+            double ta = (lo[a] - r.origin[a]) / r.dir[a], tb = (hi[a] - r.origin[a]) / r.dir[a];
+            t0 = std::max(t0, std::min(ta, tb));
+            t1 = std::min(t1, std::max(ta, tb));
+        }
+        if (!(t0 < t1)) continue;
+        const double eps = 4.0 * traceEpsilon(g, r);
+        // Rays whose clipped hit lies within eps of the box are ambiguous: both answers are right.
+        Ray in = r, wide = r, narrow = r;
+        in.tmin = float(t0), in.tmax = float(t1);
+        wide.tmin = float(t0 - eps), wide.tmax = float(t1 + eps);
+        narrow.tmin = float(t0 + eps), narrow.tmax = float(t1 - eps);
+        std::vector<Hit> hw(1), hn(1);
+        traceRaysBruteForce(map, std::span(&wide, 1), hw, {});
+        traceRaysBruteForce(map, std::span(&narrow, 1), hn, {});
+        if ((hw[0].flags & kHit) != (hn[0].flags & kHit) || (hw[0].flags & hn[0].flags & kHit && hw[0].tri != hn[0].tri)) continue;
+        clipped.push_back(in);
+        kept.push_back(r);
+    }
+    ASSERT_GT(kept.size(), 2000u);
+    std::vector<Hit> hit(kept.size()), bf(kept.size());
+    traceRays(map, kept, hit, {});
+    traceRaysBruteForce(map, clipped, bf, {});
+    const auto c = compareHits(g, kept, hit, bf, false);
+    EXPECT_EQ(c.mismatches, 0u) << c.first;
+    EXPECT_GT(c.hits, 200u);
+}
+
+}  // namespace
