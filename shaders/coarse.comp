@@ -68,7 +68,7 @@ void main() {
                 for (int64_t cv = r[k].lo[r[k].v]; cv <= r[k].hi[r[k].v]; ++cv) rasterColumn(r[k], cu, cv);
         }
 #if !BVX_FILL
-        if (gEmitted == 0u) atomicAdd(counters[CNT_OUTSIDE], 1u);
+        if (gEmitted == 0u && snapped[t].flag != SNAP_REJECTED) atomicAdd(counters[CNT_OUTSIDE], 1u);
 #endif
         return;
     }

@@ -31,6 +31,7 @@ const uint CNT_SUB_ENTRIES = 7u;
 const uint CNT_SUBCELLS = 8u;  // occupied sub-cells (bits newly set in brickMask)
 const uint CNT_FINE_GROUPS = 9u;   // indirect args (x, y, z): one thread per (cell, triangle) entry
 const uint CNT_SORT_GROUPS = 12u;  // indirect args (x, y, z): one thread per brick sub-cell
+const uint CNT_REJECTED = 15u;     // triangles with a non-finite coordinate
 
 layout(scalar, binding = 0) readonly buffer InTris { InTri inTris[]; };
 layout(scalar, binding = 1) buffer Snapped { SnapRec snapped[]; };

@@ -9,7 +9,7 @@ int loadPieces(uint t, out SnappedTri pieces[MAX_PIECES]) {
         for (int k = 0; k < 3; ++k) pieces[0].v[k] = i64vec3(s.v[3 * k], s.v[3 * k + 1], s.v[3 * k + 2]);
         return 1;
     }
-    if (s.flag == SNAP_OUTSIDE) return 0;
+    if (s.flag == SNAP_OUTSIDE || s.flag == SNAP_REJECTED) return 0;
     InTri it = inTris[t];
     vec3 p[3] = vec3[3](it.p0, it.p1, it.p2);
     int count;

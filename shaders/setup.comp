@@ -11,6 +11,27 @@ void main() {
     uint t = linearThread();
     if (t >= pc.triCount) return;
     InTri it = inTris[t];
+    bool finite = true;
+    for (int i = 0; i < 3; ++i)
+        finite = finite && !isnan(it.p0[i]) && !isinf(it.p0[i]) && !isnan(it.p1[i]) && !isinf(it.p1[i]) &&
+                 !isnan(it.p2[i]) && !isinf(it.p2[i]);
+    if (!finite) {  // rejected: canonical NaN record, listed nowhere (detail::rejectedRecord)
+        const float nan = uintBitsToFloat(0x7fc00000u);
+        TriRecord r;
+        r.v0 = r.e1 = r.e2 = vec3(nan);
+        r.meshId = it.meshId;
+        r.primId = it.primId;
+        r.instanceId = it.instanceId;
+        triangles[t] = r;
+        SnapRec s;
+        for (int k = 0; k < 9; ++k) s.v[k] = 0;
+        s.flag = SNAP_REJECTED;
+        s.pad0 = 0u;
+        s.pad1 = 0u;
+        snapped[t] = s;
+        atomicAdd(counters[CNT_REJECTED], 1u);
+        return;
+    }
     TriRecord r;
     r.v0 = it.p0;
     r.e1 = it.p1 - it.p0;

@@ -17,7 +17,8 @@ struct Brickmap {
     std::vector<std::uint64_t> brickMask;     // per brick: bit bvxSubIndex(s) set if occupied
     std::vector<std::uint32_t> brickTriBegin; // CSR offsets over brick sub-cells, bricks*64 + 1
     std::vector<std::uint32_t> brickTris;     // triangle indices per sub-cell
-    std::vector<TriRecord> triangles;         // accepted triangles of this frame
+    std::vector<TriRecord> triangles;         // every input triangle, in input order; a rejected
+                                              // (non-finite) one has NaN coordinates and no cell
 
     std::size_t brickCount() const { return brickCell.size(); }
     std::uint64_t occupiedSubCells() const;

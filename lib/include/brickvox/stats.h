@@ -13,7 +13,7 @@ struct StageTime {
 
 struct BuildStats {
     std::uint64_t inputTriangles = 0;
-    std::uint64_t acceptedTriangles = 0;  // stored in Brickmap::triangles
+    std::uint64_t acceptedTriangles = 0;  // inputTriangles - rejectedTriangles
     std::uint64_t rejectedTriangles = 0;  // NaN/Inf coordinates
     std::uint64_t outsideTriangles = 0;   // accepted, but touching no cell of the grid
     std::uint64_t clippedTriangles = 0;   // extended past the grid and were clipped

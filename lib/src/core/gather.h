@@ -7,17 +7,22 @@
 
 #include "brickvox/mesh.h"
 #include "brickvox/status.h"
+#include "brickvox/layout.h"
 #include "core/mesh_read.h"
 
 namespace bvx::detail {
 
 Status checkMeshViews(std::span<const MeshView> meshes, std::uint64_t& totalTriangles);
 
-// Calls fn(p[3], mesh, triangleIndex) for every triangle whose coordinates are all finite, in
-// mesh order; counts the others in `rejected`. Fails, naming mesh, triangle and index, on an
-// index >= vertexCount. Precondition: checkMeshViews() passed.
+// The record of a rejected triangle: all coordinates a canonical quiet NaN (same bits on CPU and GPU).
+TriRecord rejectedRecord(const MeshView& m, std::size_t t);
+
+// Calls fn(p[3], mesh, triangleIndex, finite) for every triangle in mesh order; `finite` is false
+// when a coordinate is NaN or infinite (such triangles are rejected: kept in the triangle records
+// so that ids stay the input order, listed in no cell). Fails, naming mesh, triangle and index, on
+// an index >= vertexCount. Precondition: checkMeshViews() passed.
 template <typename Fn>
-Status forEachFiniteTriangle(std::span<const MeshView> meshes, std::uint64_t& rejected, Fn&& fn) {
+Status forEachTriangle(std::span<const MeshView> meshes, Fn&& fn) {
     for (std::size_t k = 0; k < meshes.size(); ++k) {
         const MeshView& m = meshes[k];
         for (std::size_t t = 0; t < m.triangleCount; ++t) {
@@ -32,11 +37,7 @@ Status forEachFiniteTriangle(std::span<const MeshView> meshes, std::uint64_t& re
                 p[c] = readPosition(m, idx);
                 finite = finite && std::isfinite(p[c].x) && std::isfinite(p[c].y) && std::isfinite(p[c].z);
             }
-            if (!finite) {
-                ++rejected;
-                continue;
-            }
-            fn(p, m, t);
+            fn(p, m, t, finite);
         }
     }
     return Status::ok();

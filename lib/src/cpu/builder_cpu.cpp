@@ -39,7 +39,7 @@ public:
         map.triangles = std::move(tris.records);
 
         st.inputTriangles = tris.input;
-        st.acceptedTriangles = map.triangles.size();
+        st.acceptedTriangles = tris.input - tris.rejected;
         st.rejectedTriangles = tris.rejected;
         st.clippedTriangles = tris.clipped;
         st.outsideTriangles = *outside;

@@ -36,7 +36,7 @@ Result<std::uint64_t> stageCoarse(const FrameTriangles& tris, const GridDesc& gr
                 std::sort(local.begin(), local.end());
                 local.erase(std::unique(local.begin(), local.end()), local.end());
             }
-            if (local.empty()) ++outside[b];
+            if (local.empty() && !tris.rejectedFlag[t]) ++outside[b];
             for (std::uint32_t c : local) pairs[b].push_back({c, std::uint32_t(t)});
         }
     });

@@ -1,3 +1,4 @@
+#include <limits>
 #include <string>
 
 #include "core/gather.h"
@@ -27,6 +28,16 @@ Status checkMeshViews(std::span<const MeshView> meshes, std::uint64_t& total) {
     return Status::ok();
 }
 
+TriRecord rejectedRecord(const MeshView& m, std::size_t t) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    TriRecord r;
+    r.v0 = r.e1 = r.e2 = glm::vec3(nan);
+    r.meshId = m.meshId;
+    r.primId = std::uint32_t(t);
+    r.instanceId = m.instanceId;
+    return r;
+}
+
 }  // namespace bvx::detail
 
 namespace bvx::cpu {
@@ -38,7 +49,15 @@ Status stageSetup(std::span<const MeshView> meshes, const GridDesc& grid, FrameT
     out.pieces.reserve(out.input);
     out.pieceBegin.reserve(out.input + 1);
     const detail::SnapParams sp = detail::snapParams(grid);
-    return detail::forEachFiniteTriangle(meshes, out.rejected, [&](const glm::vec3 p[3], const MeshView& m, std::size_t t) {
+    return detail::forEachTriangle(meshes, [&](const glm::vec3 p[3], const MeshView& m, std::size_t t, bool finite) {
+        if (!finite) {
+            ++out.rejected;
+            out.records.push_back(detail::rejectedRecord(m, t));
+            out.rejectedFlag.push_back(1);
+            out.pieceBegin.push_back(std::uint32_t(out.pieces.size()));
+            return;
+        }
+        out.rejectedFlag.push_back(0);
         TriRecord r;
         r.v0 = p[0];
         r.e1 = p[1] - p[0];

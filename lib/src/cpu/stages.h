@@ -12,12 +12,14 @@
 
 namespace bvx::cpu {
 
-// The frame's accepted triangles with their lattice pieces (CSR: pieces of triangle t are
-// pieces[pieceBegin[t] .. pieceBegin[t+1])). A triangle with no piece misses the grid.
+// The frame's triangles (all of them, in input order) with their lattice pieces (CSR: pieces of
+// triangle t are pieces[pieceBegin[t] .. pieceBegin[t+1])). A triangle with no piece misses the
+// grid or is rejected (rejectedFlag[t]: a non-finite coordinate).
 struct FrameTriangles {
     std::vector<TriRecord> records;
     std::vector<detail::SnappedTri> pieces;
     std::vector<std::uint32_t> pieceBegin{0};
+    std::vector<std::uint8_t> rejectedFlag;
     std::uint64_t input = 0;
     std::uint64_t rejected = 0;  // a NaN/Inf coordinate
     std::uint64_t clipped = 0;
@@ -28,7 +30,7 @@ struct FrameTriangles {
 Status stageSetup(std::span<const MeshView> meshes, const GridDesc& grid, FrameTriangles& out);
 
 // coarse: rasterizes every triangle into coarse cells: count -> exclusive scan -> fill, giving
-// cellTriBegin / cellTris sorted by triangle. Returns the number of triangles in no cell.
+// cellTriBegin / cellTris sorted by triangle. Returns the number of accepted triangles in no cell.
 Result<std::uint64_t> stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned threads, Brickmap& out);
 
 // bricks: one brick per occupied cell, numbered in cell order: cellBrick, brickCell.

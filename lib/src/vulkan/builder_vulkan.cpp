@@ -99,10 +99,10 @@ public:
         if (sizes.brickCap == 0) sizes.brickCap = mDesc.initialBricks ? mDesc.initialBricks : std::max<std::uint64_t>(64, std::min<std::uint64_t>(sizes.cells, 2 * total + 64));
         if (sizes.subCap == 0) sizes.subCap = mDesc.initialSubCellEntries ? mDesc.initialSubCellEntries : 4 * sizes.cellCap;
         if (Status s = f.ensure(*mCtx, mPipelines, mPool, sizes); !s) return s;
-        std::uint64_t rejected = 0;
         auto* in = static_cast<std::uint8_t*>(f.buffers[kInTris].mapped);
         std::uint32_t n = 0;
-        Status gs = detail::forEachFiniteTriangle(meshes, rejected, [&](const glm::vec3 p[3], const MeshView& m, std::size_t t) {
+        // Non-finite triangles are copied too: the setup shader rejects them, as the device path needs.
+        Status gs = detail::forEachTriangle(meshes, [&](const glm::vec3 p[3], const MeshView& m, std::size_t t, bool) {
             TriRecord r;  // same 48-byte shape as InTri: p0, meshId, p1, primId, p2, instanceId
             r.v0 = p[0];
             r.e1 = p[1];
@@ -113,8 +113,6 @@ public:
             std::memcpy(in + std::size_t(n++) * sizeof r, &r, sizeof r);
         });
         if (!gs) return gs;
-        st.rejectedTriangles = rejected;
-        st.acceptedTriangles = n;
 
         for (int attempt = 0;; ++attempt) {
             if (Status s = runFrame(f, *grid, n); !s) return s;
@@ -145,6 +143,8 @@ public:
                 st.clippedTriangles = c[kCntClipped];
                 st.outsideTriangles = c[kCntOutside];
                 st.occupiedSubCells = c[kCntSubCells];
+                st.rejectedTriangles = c[kCntRejected];
+                st.acceptedTriangles = n - c[kCntRejected];
                 break;
             }
             st.capacityRebuilds++;
@@ -174,6 +174,7 @@ public:
     Backend backend() const override { return Backend::Vulkan; }
     const VulkanBrickmapBuffers* vulkanBuffers() const override { return mCurrent >= 0 ? &mBuffers : nullptr; }
     std::string deviceName() const override { return mCtx ? mCtx->deviceName() : "none"; }
+    const std::shared_ptr<Context>& context() const { return mCtx; }  // for builderContext()
 
 private:
     static constexpr std::uint32_t kStamps = 5;
@@ -376,6 +377,11 @@ Result<std::unique_ptr<Builder>> createVulkanBuilder(const BuilderDesc& d) {
     auto b = std::make_unique<VulkanBuilder>();
     if (Status s = b->init(d); !s) return s;
     return std::unique_ptr<Builder>(std::move(b));
+}
+
+std::shared_ptr<Context> builderContext(const Builder& b) {
+    // VulkanBuilder is the only Backend::Vulkan implementation of Builder.
+    return b.backend() == Backend::Vulkan ? static_cast<const VulkanBuilder&>(b).context() : nullptr;
 }
 
 }  // namespace bvx::vk

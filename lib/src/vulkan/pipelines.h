@@ -15,7 +15,7 @@ enum FrameBinding : std::uint32_t {
 };
 
 // counters[] slots (shaders/frame.glsl CNT_*).
-enum Counter : std::uint32_t { kCntBigGroups = 0, kCntClipped = 3, kCntOutside = 4, kCntCellEntries = 5, kCntBricks = 6, kCntSubEntries = 7, kCntSubCells = 8, kCntFineGroups = 9, kCntSortGroups = 12, kCounterSlots = 16 };
+enum Counter : std::uint32_t { kCntBigGroups = 0, kCntClipped = 3, kCntOutside = 4, kCntCellEntries = 5, kCntBricks = 6, kCntSubEntries = 7, kCntSubCells = 8, kCntFineGroups = 9, kCntSortGroups = 12, kCntRejected = 15, kCounterSlots = 16 };
 
 // Push constants of the frame shaders (shaders/frame.glsl `Frame`, scalar layout).
 struct FramePush {
