@@ -6,7 +6,7 @@ pkgs=(
   libgtest-dev libbenchmark-dev
   libvulkan-dev mesa-vulkan-drivers vulkan-tools vulkan-validationlayers
   glslang-tools glslang-dev spirv-tools
-  libglm-dev libtinygltf-dev libopenvdb-dev libboost-iostreams-dev libosd-dev
+  libglm-dev libtinygltf-dev libopenvdb-dev libboost-iostreams-dev zlib1g-dev libosd-dev
   libstb-dev libembree-dev libglfw3-dev
 )
 SUDO=""
@@ -22,4 +22,4 @@ fi
 echo "installing: ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+$SUDO apt-get install -y -qq "${missing[@]}"
