@@ -33,6 +33,7 @@ struct Walk {
     float inv[3];  // 1 / d, 0 on an axis the ray does not move along
     int step[3];   // +1, -1 or 0
     float h;       // sub-cell edge
+    float invH;    // 4 / cellSize (the shader gets this value from the host: no division there)
     int fineDims[3];
     float t0, t1;  // the part of [tmin, tmax] inside the grid box
     float eps;
@@ -47,7 +48,7 @@ struct Walk {
     // whose [entryT, exitT] holds t (at most one correction each way).
     int fineAt(int a, float t, int lo, int hi) const {
         const float p = step[a] == 0 ? o[a] : o[a] + t * d[a];
-        float f = std::floor(p / h);
+        float f = std::floor(p * invH);
         int g = f < float(lo) ? lo : f > float(hi) ? hi : int(f);
         if (step[a] == 0) return g;
         if (entryT(a, g) > t && g - step[a] >= lo && g - step[a] <= hi) g -= step[a];
@@ -66,6 +67,7 @@ inline float min3(const float t[3]) { return std::min(t[0], std::min(t[1], t[2])
 // Sets up the walk; false when the ray misses the grid box within [tmin, tmax].
 bool setupWalk(const GridDesc& g, const Ray& r, Walk& w) {
     w.h = g.cellSize * 0.25f;
+    w.invH = 4.0f / g.cellSize;
     w.t0 = r.tmin;
     w.t1 = r.tmax;
     for (int a = 0; a < 3; ++a) {
