@@ -1,0 +1,311 @@
+// brickvox trace: build one brickmap, trace a picture of it, optionally check every primary ray
+// against brute force.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include <brickvox/builder.h>
+#include <brickvox/io.h>
+#include <brickvox/trace.h>
+#include <brickvox/trace_vulkan.h>
+
+#include "args.h"
+#include "commands.h"
+#include "json.h"
+#include "render.h"
+
+namespace bvxtool {
+
+namespace {
+const char* kHelp =
+    "usage: brickvox trace [SCENE] [options]\n"
+    "\n"
+    "Builds the brickmap of SCENE (.gltf, .glb or .obj; the built-in scene when omitted), traces one\n"
+    "primary ray per pixel through it with the 3D-DDA tracer and writes a picture.\n"
+    "\n"
+    "options:\n"
+    "  --resolution N     sub-cells along the longest axis of the fitted grid (4..2048, default 256)\n"
+    "  --size WxH         image size in pixels (default 512x512)\n"
+    "  --camera ex,ey,ez,tx,ty,tz,ux,uy,uz,fov\n"
+    "                     eye, target, up and vertical field of view in degrees (default: frames the scene)\n"
+    "  --mode M           normals | shaded (Lambert, hard shadows by any-hit rays; default)\n"
+    "                     | ao (ambient occlusion, --ao-rays hemisphere rays up to 10% of the scene size)\n"
+    "                     | heat (traversal cost: cells + sub-cells + triangle tests, 99th percentile = white)\n"
+    "  --ao-rays N        rays per pixel for --mode ao (default 16)\n"
+    "  --max-steps N      cap on cells + sub-cells per ray (0 = none, default); capped pixels are magenta\n"
+    "  --backend B        cpu or vulkan: builder and tracer (default cpu)\n"
+    "  --device N|NAME    Vulkan device by index or name substring (also: env BRICKVOX_DEVICE)\n"
+    "  --vk-validation    enable the Vulkan validation layer; exit status 1 on any message\n"
+    "  --threads N        CPU worker threads (default: all cores)\n"
+    "  --out FILE.png     write the picture (written to a temporary name, then renamed)\n"
+    "  --check            trace every primary ray also by brute force over all triangles; exit status 1\n"
+    "                     on any mismatch (other hit/miss, or another triangle farther than 2 eps)\n"
+    "  --time T           animation time (not supported yet: must be 0)\n"
+    "  --json             print one JSON object instead of text\n"
+    "  --help             this text\n"
+    "\n"
+    "exit status: 0 success, 1 check failed or validation messages, 2 bad usage, input or build failure\n";
+
+int fail(const std::string& msg) {
+    std::fprintf(stderr, "brickvox trace: %s\n", msg.c_str());
+    return 2;
+}
+
+bool parseFloats(const std::string& s, float* v, int n) {
+    std::istringstream in(s);
+    char comma;
+    for (int i = 0; i < n; ++i) {
+        if (!(in >> v[i]) || !std::isfinite(v[i])) return false;
+        if (i + 1 < n && !(in >> comma && comma == ',')) return false;
+    }
+    return !(in >> comma);
+}
+
+bool parseSize(const std::string& s, std::uint32_t& w, std::uint32_t& h) {
+    unsigned long a = 0, b = 0;
+    char x = 0, extra = 0;
+    if (std::sscanf(s.c_str(), "%lu%c%lu%c", &a, &x, &b, &extra) != 3 || (x != 'x' && x != 'X')) return false;
+    if (a < 1 || b < 1 || a > 16384 || b > 16384) return false;
+    w = std::uint32_t(a), h = std::uint32_t(b);
+    return true;
+}
+
+// Primary-ray mismatches between the tracer and the brute-force oracle (capped rays excluded).
+std::uint64_t countMismatches(const bvx::GridDesc& g, std::span<const bvx::Ray> rays, std::span<const bvx::Hit> got,
+                              std::span<const bvx::Hit> want, std::string& first) {
+    std::uint64_t bad = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        const bvx::Hit &a = got[i], &b = want[i];
+        if (a.flags & bvx::kCapped) continue;
+        bool ok = a.flags == b.flags;
+        if (ok && (a.flags & bvx::kHit) && a.tri != b.tri) ok = std::fabs(a.t - b.t) <= 2.0f * bvx::traceEpsilon(g, rays[i]);
+        if (ok) continue;
+        if (++bad <= 3) {
+            char buf[256];
+            std::snprintf(buf, sizeof buf, "%sray %zu: tracer flags %u tri %u t %.9g, brute force flags %u tri %u t %.9g",
+                          first.empty() ? "" : "; ", i, a.flags, a.tri, double(a.t), b.flags, b.tri, double(b.t));
+            first += buf;
+        }
+    }
+    return bad;
+}
+
+double since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+int runTrace(int argc, char** argv) {
+    Args args;
+    if (std::string e = args.parse(argc, argv, 2,
+                                   {"resolution", "size", "camera", "mode", "backend", "out", "time", "device", "threads", "max-steps", "ao-rays"},
+                                   {"check", "json", "help", "vk-validation"});
+        !e.empty())
+        return fail(e + " (see --help)");
+    if (args.has("help")) {
+        std::fputs(kHelp, stdout);
+        return 0;
+    }
+    if (args.positional().size() > 1) return fail("expected at most one SCENE, got " + std::to_string(args.positional().size()));
+    if (args.has("time")) {
+        float t = 0;
+        if (!parseFloats(args.get("time"), &t, 1)) return fail("--time expects a number, got '" + args.get("time") + "'");
+        if (t != 0.0f) return fail("animation is not supported yet (--time must be 0)");
+    }
+    std::string err;
+    auto res = args.getUnsigned("resolution", 256, err);
+    auto threads = args.getUnsigned("threads", 0, err);
+    auto maxSteps = args.getUnsigned("max-steps", 0, err);
+    auto aoRays = args.getUnsigned("ao-rays", 16, err);
+    if (!res || !threads || !maxSteps || !aoRays) return fail(err);
+    if (*res < 4 || *res > 2048) return fail("resolution " + std::to_string(*res) + " is out of range: it must be 4..2048");
+    if (*maxSteps > 0xFFFFFFFFull) return fail("--max-steps is too large");
+    if (*aoRays < 1 || *aoRays > 1024) return fail("--ao-rays must be 1..1024");
+    std::uint32_t width = 512, height = 512;
+    if (args.has("size") && !parseSize(args.get("size"), width, height))
+        return fail("--size expects WxH with 1..16384 pixels each, got '" + args.get("size") + "'");
+    Mode mode = Mode::Shaded;
+    if (args.has("mode") && !parseMode(args.get("mode"), mode))
+        return fail("unknown mode '" + args.get("mode") + "' (normals, shaded, ao or heat)");
+    const std::string backend = args.get("backend", "cpu");
+    if (backend != "cpu" && backend != "vulkan") return fail("unknown backend '" + backend + "' (cpu or vulkan)");
+    float cam[10];
+    if (args.has("camera") && !parseFloats(args.get("camera"), cam, 10))
+        return fail("--camera expects ex,ey,ez,tx,ty,tz,ux,uy,uz,fov (10 numbers)");
+
+    const bool json = args.has("json");
+    auto t0 = std::chrono::steady_clock::now();
+    bvx::Scene scene;
+    if (args.positional().empty()) {
+        scene = bvx::builtinScene();
+    } else {
+        auto loaded = bvx::loadScene(args.positional()[0]);
+        if (!loaded) return fail(loaded.status().message());
+        scene = std::move(loaded.value());
+    }
+    const double loadMs = since(t0);
+    for (const auto& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+
+    bvx::BuilderDesc desc;
+    desc.backend = backend == "vulkan" ? bvx::Backend::Vulkan : bvx::Backend::Cpu;
+    desc.threads = unsigned(*threads);
+    if (args.has("device")) {
+        const std::string d = args.get("device");
+        if (!d.empty() && d.find_first_not_of("0123456789") == std::string::npos) desc.vulkan.deviceIndex = std::stoi(d);
+        else desc.vulkan.deviceName = d;
+    }
+    std::uint64_t vkMessages = 0;
+    if (args.has("vk-validation")) {
+        desc.vulkan.validation = true;
+        desc.vulkan.onMessage = [&](bvx::VulkanMessageSeverity, const char* m) {
+            ++vkMessages;
+            std::fprintf(stderr, "vulkan: %s\n", m);
+        };
+    }
+    auto builder = bvx::Builder::create(desc);
+    if (!builder) return fail(builder.status().message());
+    const auto views = scene.views();
+    if (bvx::Status s = (*builder)->build(views, bvx::GridSpec::fit(unsigned(*res))); !s) return fail("build failed: " + s.message());
+    const bvx::BuildStats buildStats = (*builder)->stats();
+
+    std::unique_ptr<bvx::VulkanTracer> vkTracer;
+    const bvx::Brickmap* map = nullptr;  // host copy: the CPU tracer's input, and --check's
+    if (backend == "vulkan") {
+        auto t = bvx::VulkanTracer::create(**builder);
+        if (!t) return fail(t.status().message());
+        vkTracer = std::move(t.value());
+    }
+    if (backend == "cpu" || args.has("check")) map = &(*builder)->result();
+    const unsigned nThreads = unsigned(*threads);
+    TraceFn trace = [&](std::span<const bvx::Ray> r, std::span<bvx::Hit> h, const bvx::TraceOptions& o, bvx::TraceStats* st,
+                        std::span<bvx::RayCost> c) -> bvx::Status {
+        if (vkTracer) return vkTracer->trace(r, h, o, st, c);
+        bvx::TraceOptions oo = o;
+        oo.threads = nThreads;
+        bvx::traceRays(*map, r, h, oo, st, c);
+        return bvx::Status::ok();
+    };
+
+    const bvx::Bounds bounds = bvx::computeBounds(views);
+    bvx::Camera camera = bvx::defaultCamera(bounds, float(width) / float(height));
+    if (args.has("camera")) {
+        camera.eye = {cam[0], cam[1], cam[2]};
+        camera.target = {cam[3], cam[4], cam[5]};
+        camera.up = {cam[6], cam[7], cam[8]};
+        camera.fovYDegrees = cam[9];
+    }
+    const auto rays = bvx::generatePrimaryRays(camera, width, height);
+    std::vector<bvx::Hit> hits(rays.size());
+    std::vector<bvx::RayCost> costs(rays.size());
+    bvx::TraceStats st;
+    bvx::TraceOptions opt;
+    opt.maxSteps = std::uint32_t(*maxSteps);
+    t0 = std::chrono::steady_clock::now();
+    if (bvx::Status s = trace(rays, hits, opt, &st, costs); !s) return fail("trace failed: " + s.message());
+    const double traceMs = since(t0);
+    const double gpuMs = vkTracer ? vkTracer->lastDispatchMs() : 0.0;
+
+    const bvx::GridDesc& g = (*builder)->vulkanBuffers() ? (*builder)->vulkanBuffers()->grid : (*builder)->result().grid;
+    const glm::vec3 ext = g.cellSize * glm::vec3(g.dims);
+    ShadeParams sp;
+    sp.mode = mode;
+    sp.aoRays = unsigned(*aoRays);
+    sp.aoDistance = 0.1f * glm::length(bounds.empty() ? ext : bounds.hi - bounds.lo);
+    sp.offset = 1e-4f * glm::length(ext);
+    sp.options = opt;
+    Image img;
+    img.width = width;
+    img.height = height;
+    ShadeInfo info;
+    if (bvx::Status s = shade(sp, rays, hits, costs, trace, img, info); !s) return fail("shading failed: " + s.message());
+
+    std::uint64_t mismatches = 0;
+    std::string firstMismatch;
+    double checkMs = 0;
+    if (args.has("check")) {
+        if (!json) std::fprintf(stderr, "checking %zu rays by brute force over %zu triangles...\n", rays.size(), map->triangles.size());
+        t0 = std::chrono::steady_clock::now();
+        std::vector<bvx::Hit> bf(rays.size());
+        bvx::TraceOptions bo;
+        bo.threads = nThreads;
+        bvx::traceRaysBruteForce(*map, rays, bf, bo);
+        checkMs = since(t0);
+        mismatches = countMismatches(g, rays, hits, bf, firstMismatch);
+    }
+    if (args.has("out"))
+        if (bvx::Status s = writePng(args.get("out"), img); !s) return fail(s.message());
+
+    const double n = double(std::max<std::uint64_t>(st.rays, 1));
+    const double mrays = traceMs > 0 ? double(st.rays) / (traceMs * 1e3) : 0.0;
+    const std::string device = (*builder)->deviceName();
+    if (json) {
+        Json j;
+        j.beginObject();
+        j.value("input", scene.source);
+        j.value("backend", backend);
+        j.value("device", device);
+        j.value("mode", toString(mode));
+        j.value("width", width);
+        j.value("height", height);
+        j.value("triangles", (unsigned long long)buildStats.acceptedTriangles);
+        j.beginArray("grid_dims").value(nullptr, g.dims.x).value(nullptr, g.dims.y).value(nullptr, g.dims.z).endArray();
+        j.value("rays", (unsigned long long)st.rays);
+        j.value("hits", (unsigned long long)st.hits);
+        j.value("capped", (unsigned long long)st.capped);
+        j.value("invalid", (unsigned long long)st.invalid);
+        j.value("trace_ms", traceMs);
+        j.value("mrays_per_s", mrays);
+        if (vkTracer) {
+            j.value("gpu_ms", gpuMs);
+            j.value("gpu_mrays_per_s", gpuMs > 0 ? double(st.rays) / (gpuMs * 1e3) : 0.0);
+        }
+        j.value("mean_cells_per_ray", double(st.cellsVisited) / n);
+        j.value("mean_subcells_per_ray", double(st.subCellsVisited) / n);
+        j.value("mean_triangle_tests_per_ray", double(st.triangleTests) / n);
+        j.value("max_steps", (unsigned long long)*maxSteps);
+        j.beginObject("secondary");
+        j.value("rays", (unsigned long long)info.secondaryRays);
+        j.value("hits", (unsigned long long)info.secondary.hits);
+        j.value("capped", (unsigned long long)info.secondary.capped);
+        j.value("ms", info.secondaryMs);
+        j.value("mrays_per_s", info.secondaryMs > 0 ? double(info.secondaryRays) / (info.secondaryMs * 1e3) : 0.0);
+        j.endObject();
+        if (mode == Mode::Heat) j.value("heat_scale", info.heatScale);
+        j.value("build_ms", buildStats.hostMs);
+        j.value("load_ms", loadMs);
+        if (args.has("check")) {
+            j.value("mismatches", (unsigned long long)mismatches);
+            j.value("check_ms", checkMs);
+            if (!firstMismatch.empty()) j.value("first_mismatches", firstMismatch);
+        }
+        if (args.has("vk-validation")) j.value("validation_messages", (unsigned long long)vkMessages);
+        if (args.has("out")) j.value("out", args.get("out"));
+        j.endObject();
+        std::printf("%s\n", j.str().c_str());
+    } else {
+        std::printf("scene      %s (%llu triangles), grid %u x %u x %u cells\n", scene.source.c_str(),
+                    (unsigned long long)buildStats.acceptedTriangles, g.dims.x, g.dims.y, g.dims.z);
+        std::printf("backend    %s on %s\n", backend.c_str(), device.c_str());
+        std::printf("primary    %llu rays, %llu hits, %llu capped, %llu invalid in %.2f ms: %.3f Mrays/s", (unsigned long long)st.rays,
+                    (unsigned long long)st.hits, (unsigned long long)st.capped, (unsigned long long)st.invalid, traceMs, mrays);
+        if (vkTracer) std::printf(" (GPU %.2f ms)", gpuMs);
+        std::printf("\ncost/ray   %.2f cells, %.2f sub-cells, %.2f triangle tests\n", double(st.cellsVisited) / n,
+                    double(st.subCellsVisited) / n, double(st.triangleTests) / n);
+        if (info.secondaryRays)
+            std::printf("secondary  %llu %s rays in %.2f ms: %.3f Mrays/s\n", (unsigned long long)info.secondaryRays,
+                        mode == Mode::Shaded ? "shadow" : "ao", info.secondaryMs,
+                        info.secondaryMs > 0 ? double(info.secondaryRays) / (info.secondaryMs * 1e3) : 0.0);
+        if (args.has("check"))
+            std::printf("check      %s: %llu mismatches in %zu rays (%.0f ms)%s%s\n", mismatches ? "FAILED" : "passed",
+                        (unsigned long long)mismatches, rays.size(), checkMs, firstMismatch.empty() ? "" : ": ", firstMismatch.c_str());
+        if (args.has("out")) std::printf("wrote      %s (%s)\n", args.get("out").c_str(), toString(mode));
+    }
+    return mismatches == 0 && vkMessages == 0 ? 0 : 1;
+}
+
+}  // namespace bvxtool
