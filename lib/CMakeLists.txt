@@ -16,6 +16,10 @@ add_library(brickvox
   src/vulkan/builder_vulkan.cpp
   src/vulkan/frame.cpp
   src/vulkan/pipelines.cpp
+  src/scene/dynamic_scene.cpp
+  src/scene/transform.cpp
+  src/scene/scene_cpu.cpp
+  src/scene/scene_vulkan.cpp
   src/trace/trace_cpu.cpp
   src/trace/camera.cpp
 )
@@ -23,13 +27,13 @@ include(src/vulkan/vulkan.cmake)
 add_dependencies(brickvox brickvox_shaders)
 target_include_directories(brickvox PRIVATE ${BRICKVOX_SPV_DIR})
 # Vulkan structs are value-initialized from their sType only ({VK_STRUCTURE_TYPE_...}), on purpose.
-set_source_files_properties(src/vulkan/builder_vulkan.cpp src/vulkan/frame.cpp src/vulkan/pipelines.cpp src/vulkan/context.cpp
+set_source_files_properties(src/vulkan/builder_vulkan.cpp src/vulkan/frame.cpp src/vulkan/pipelines.cpp src/vulkan/context.cpp src/scene/scene_vulkan.cpp
   PROPERTIES COMPILE_OPTIONS "-Wno-missing-field-initializers")
 add_library(brickvox::brickvox ALIAS brickvox)
 set(BRICKVOX_WARNINGS -Wall -Wextra)
 target_compile_options(brickvox PRIVATE ${BRICKVOX_WARNINGS})
 # The lattice snap must round identically on CPU and GPU: no FMA contraction.
-set_source_files_properties(src/core/snap.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+set_source_files_properties(src/core/snap.cpp src/scene/transform.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 # The tracer takes the same float decisions as shaders/trace.comp (precise): no contraction either.
 set_source_files_properties(src/trace/trace_cpu.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 target_include_directories(brickvox

@@ -2,8 +2,9 @@
 #extension GL_GOOGLE_include_directive : require
 // Stage `bricks`: one brick per occupied coarse cell, numbered in cell order (compaction by scan).
 // mode 0: cellCursor[c] = occupied flag (scanned into brickScan by the host's scan passes);
-// mode 1: cellBrick / brickCell from the scanned flags; mode 2 (one thread): the indirect dispatch
-// sizes of the fine stage, from the actual entry and brick counts.
+// mode 1: cellBrick / brickCell from the scanned flags. Modes 2 and 3 (one thread) size indirect
+// dispatches from counts the GPU just made: 2 = one thread per cell entry (after the coarse scan),
+// 3 = one thread per sub-cell entry (after the fine scan).
 // The workgroup size comes first: frame.glsl reads gl_WorkGroupSize.
 layout(local_size_x = 64) in;
 #include "frame.glsl"
@@ -19,10 +20,11 @@ void writeArgs(uint slot, uint threads) {
 void main() {
     uint c = linearThread();
     if (pc.mode == 2u) {
-        if (c == 0u) {
-            writeArgs(CNT_FINE_GROUPS, min(cellTriBegin[pc.cells], pc.cellCap));
-            writeArgs(CNT_SORT_GROUPS, min(brickScan[pc.cells], pc.brickCap) * 64u);
-        }
+        if (c == 0u) writeArgs(CNT_FINE_GROUPS, min(cellTriBegin[pc.cells], pc.cellCap));
+        return;
+    }
+    if (pc.mode == 3u) {
+        if (c == 0u) writeArgs(CNT_SORT_GROUPS, min(counters[CNT_SUB_ENTRIES], pc.subCap));
         return;
     }
     if (c >= pc.cells) return;

@@ -28,7 +28,7 @@ void emitCell(i64vec3 c) {
 #if BVX_FILL
     uint slot = atomicAdd(cellCursor[cell], 1u);
     if (slot < pc.cellCap) {
-        cellTris[slot] = gTri;
+        cellTrisUnsorted[slot] = gTri;
         entryCell[slot] = cell;
     }
 #else

@@ -45,7 +45,10 @@ void main() {
 #if BVX_FILL
         uint left = atomicAdd(subCount[b * 64u + s], 0xFFFFFFFFu);  // returns the count before -1
         uint slot = brickTriBegin[b * 64u + s] + left - 1u;
-        if (slot < pc.subCap) brickTris[slot] = cellTris[e];
+        if (slot < pc.subCap) {
+            brickTrisUnsorted[slot] = cellTris[e];
+            entrySub[slot] = b * 64u + s;
+        }
 #else
         atomicAdd(subCount[b * 64u + s], 1u);
 #endif

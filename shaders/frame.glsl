@@ -30,8 +30,9 @@ const uint CNT_BRICKS = 6u;
 const uint CNT_SUB_ENTRIES = 7u;
 const uint CNT_SUBCELLS = 8u;  // occupied sub-cells (bits newly set in brickMask)
 const uint CNT_FINE_GROUPS = 9u;   // indirect args (x, y, z): one thread per (cell, triangle) entry
-const uint CNT_SORT_GROUPS = 12u;  // indirect args (x, y, z): one thread per brick sub-cell
+const uint CNT_SORT_GROUPS = 12u;  // indirect args (x, y, z): one thread per sub-cell list entry
 const uint CNT_REJECTED = 15u;     // triangles with a non-finite coordinate
+const uint CNT_BOUNDS = 16u;       // 6 ordered-uint keys: min xyz, max xyz (bounds.comp)
 
 layout(scalar, binding = 0) readonly buffer InTris { InTri inTris[]; };
 layout(scalar, binding = 1) buffer Snapped { SnapRec snapped[]; };
@@ -51,6 +52,10 @@ layout(scalar, binding = 14) buffer EntryMask { uvec2 entryMask[]; };
 layout(scalar, binding = 15) buffer SubCount { uint subCount[]; };
 layout(scalar, binding = 16) buffer BrickTriBegin { uint brickTriBegin[]; };
 layout(scalar, binding = 17) buffer BrickTris { uint brickTris[]; };
+// The fills write in atomic (arbitrary) order; sort.comp ranks each list into cellTris / brickTris.
+layout(scalar, binding = 18) buffer CellTrisUnsorted { uint cellTrisUnsorted[]; };
+layout(scalar, binding = 19) buffer BrickTrisUnsorted { uint brickTrisUnsorted[]; };
+layout(scalar, binding = 20) buffer EntrySub { uint entrySub[]; };  // brick * 64 + sub-cell of each fine entry
 
 layout(push_constant, scalar) uniform Frame {
     vec3 origin;

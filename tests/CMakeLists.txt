@@ -56,3 +56,11 @@ if(BRICKVOX_BUILD_TOOLS)
   add_test(NAME Cli.UnknownOption COMMAND ${bvx} voxelize --frobnicate)
   set_tests_properties(Cli.UnknownOption PROPERTIES PASS_REGULAR_EXPRESSION "unknown option --frobnicate")
 endif()
+
+# The installed package works for a consumer project (find_package(brickvox)).
+add_test(NAME Install.ConsumerFindsPackage
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer-work -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(Install.ConsumerFindsPackage PROPERTIES TIMEOUT 600)
+
+brickvox_test(test_dynamic_scene)

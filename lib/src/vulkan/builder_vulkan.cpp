@@ -8,6 +8,7 @@
 
 #include "brickvox/builder.h"
 #include "core/gather.h"
+#include "vulkan/builder_device.h"
 #include "vulkan/context.h"
 #include "vulkan/frame.h"
 #include "vulkan/pipelines.h"
@@ -23,9 +24,7 @@ void computeBarrier(VkCommandBuffer cmd) {
     mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
     mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
                        VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_INDIRECT_COMMAND_READ_BIT;
-    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
-                         VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT,
-                         0, 1, &mb, 0, nullptr, 0, nullptr);
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
 }
 
 // Dispatches `groups` workgroups split over x and y (the shaders linearize them).
@@ -60,7 +59,7 @@ public:
         if (!sub) return sub.status();
         mSubmitter = std::move(*sub);
         if (Status s = mPipelines.create(*mCtx); !s) return s;
-        VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * (kFrameBindings + 12)};
+        VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * (kFrameBindings + 12)};  // frame set + 3 scan sets, 2 frames
         VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
         pi.maxSets = 8;
         pi.poolSizeCount = 1;
@@ -84,24 +83,14 @@ public:
         const auto start = std::chrono::steady_clock::now();
         Result<GridDesc> grid = resolveGrid(spec, meshes);
         if (!grid) return grid.status();
-        BuildStats st;
         std::uint64_t total = 0;
         if (Status s = detail::checkMeshViews(meshes, total); !s) return s;
-        st.inputTriangles = total;
-
-        // Gather the finite triangles into the upload buffer of the frame being written.
-        FrameResources& f = mFrames[mCurrent < 0 ? 0 : 1 - mCurrent];
-        // Capacities are the builder's (both frames grow together); sizes follow the frame.
-        FrameSizes& sizes = mCaps;
-        sizes.triangles = std::max<std::uint64_t>(total, 1);
-        sizes.cells = cellCount(*grid);
-        if (sizes.cellCap == 0) sizes.cellCap = mDesc.initialCellEntries ? mDesc.initialCellEntries : std::max<std::uint64_t>(4096, 8 * total);
-        if (sizes.brickCap == 0) sizes.brickCap = mDesc.initialBricks ? mDesc.initialBricks : std::max<std::uint64_t>(64, std::min<std::uint64_t>(sizes.cells, 2 * total + 64));
-        if (sizes.subCap == 0) sizes.subCap = mDesc.initialSubCellEntries ? mDesc.initialSubCellEntries : 4 * sizes.cellCap;
-        if (Status s = f.ensure(*mCtx, mPipelines, mPool, sizes); !s) return s;
-        auto* in = static_cast<std::uint8_t*>(f.buffers[kInTris].mapped);
+        FrameResources* f = nullptr;
+        if (Status s = prepare(total, cellCount(*grid), f); !s) return s;
+        // Gather every triangle into the upload buffer; non-finite ones too: the setup shader
+        // rejects them, as it must for device-side input.
+        auto* in = static_cast<std::uint8_t*>(f->buffers[kInTris].mapped);
         std::uint32_t n = 0;
-        // Non-finite triangles are copied too: the setup shader rejects them, as the device path needs.
         Status gs = detail::forEachTriangle(meshes, [&](const glm::vec3 p[3], const MeshView& m, std::size_t t, bool) {
             TriRecord r;  // same 48-byte shape as InTri: p0, meshId, p1, primId, p2, instanceId
             r.v0 = p[0];
@@ -113,12 +102,108 @@ public:
             std::memcpy(in + std::size_t(n++) * sizeof r, &r, sizeof r);
         });
         if (!gs) return gs;
+        return run(*f, *grid, n, nullptr, start);
+    }
 
+    // Device-side input (DynamicScene): `record` writes `triCount` InTri records into the given
+    // buffer from GPU work recorded into the build's command buffer, before the setup stage; no
+    // host round trip, except one extra submit to read the bounds when the grid is fitted.
+    Status buildDevice(std::uint32_t triCount, const RecordInput& record, const GridSpec& spec) {
+        const auto start = std::chrono::steady_clock::now();
+        GridDesc grid{};
+        FrameResources* f = nullptr;
+        if (!spec.fitted) {
+            if (Status s = validateGrid(spec.explicitGrid); !s) return s;
+            grid = spec.explicitGrid;
+            if (Status s = prepare(triCount, cellCount(grid), f); !s) return s;
+            return run(*f, grid, triCount, &record, start);
+        }
+        if (Status s = prepare(triCount, std::max<std::uint64_t>(mCaps.cells, 1), f); !s) return s;
+        Result<Bounds> b = deviceBounds(*f, triCount, record);
+        if (!b) return b.status();
+        Result<GridDesc> g = fitGrid(*b, spec.resolution);
+        if (!g) return g.status();
+        if (Status s = prepare(triCount, cellCount(*g), f); !s) return s;
+        return run(*f, *g, triCount, nullptr, start);  // the input is already in inTris
+    }
+
+    const std::shared_ptr<Context>& contextRef() const { return mCtx; }
+    VkCommandBuffer beginCommands() { return mSubmitter->begin(); }
+    Status submitCommands() { return mSubmitter->submitAndWait(); }
+
+    const Brickmap& result() const override {
+        if (!mDownloaded && mCurrent >= 0) {
+            Status s = const_cast<VulkanBuilder*>(this)->download();
+            if (!s) mResult = Brickmap{};
+        }
+        return mResult;
+    }
+    const BuildStats& stats() const override { return mStats; }
+    Backend backend() const override { return Backend::Vulkan; }
+    const VulkanBrickmapBuffers* vulkanBuffers() const override { return mCurrent >= 0 ? &mBuffers : nullptr; }
+    std::string deviceName() const override { return mCtx ? mCtx->deviceName() : "none"; }
+    const std::shared_ptr<Context>& context() const { return mCtx; }  // for builderContext()
+
+private:
+    // Sizes the frame that the next build writes for `triangles` input triangles and `cells`.
+    Status prepare(std::uint64_t triangles, std::uint64_t cells, FrameResources*& out) {
+        FrameResources& f = mFrames[mCurrent < 0 ? 0 : 1 - mCurrent];
+        // Capacities are the builder's (both frames grow together); sizes follow the frame.
+        FrameSizes& sizes = mCaps;
+        sizes.triangles = std::max<std::uint64_t>(triangles, 1);
+        sizes.cells = cells;
+        if (sizes.cellCap == 0) sizes.cellCap = mDesc.initialCellEntries ? mDesc.initialCellEntries : std::max<std::uint64_t>(4096, 8 * triangles);
+        if (sizes.brickCap == 0) sizes.brickCap = mDesc.initialBricks ? mDesc.initialBricks : std::max<std::uint64_t>(64, std::min<std::uint64_t>(cells, 2 * triangles + 64));
+        if (sizes.subCap == 0) sizes.subCap = mDesc.initialSubCellEntries ? mDesc.initialSubCellEntries : 4 * sizes.cellCap;
+        if (Status s = f.ensure(*mCtx, mPipelines, mPool, sizes); !s) return s;
+        out = &f;
+        return Status::ok();
+    }
+
+    // Runs the device input and the bounds pass; returns the bounds of the finite triangles
+    // (the same set as computeBounds on the CPU).
+    Result<Bounds> deviceBounds(FrameResources& f, std::uint32_t n, const RecordInput& record) {
+        VkCommandBuffer cmd = mSubmitter->begin();
+        std::uint32_t init[6] = {0xFFFFFFFFu, 0xFFFFFFFFu, 0xFFFFFFFFu, 0, 0, 0};
+        vkCmdUpdateBuffer(cmd, f.buffers[kCounters].buffer, kCntBounds * 4, sizeof init, init);
+        computeBarrier(cmd);
+        record(cmd, f.buffers[kInTris].buffer);
+        computeBarrier(cmd);
+        FramePush push{};
+        push.triCount = n;
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipelines.bounds.pipeline);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipelines.bounds.layout, 0, 1, &f.frameSet, 0, nullptr);
+        vkCmdPushConstants(cmd, mPipelines.bounds.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+        dispatchLinear(cmd, groupsFor(n, 64));
+        VkMemoryBarrier hb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+        hb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+        hb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &hb, 0, nullptr, 0, nullptr);
+        if (Status s = mSubmitter->submitAndWait(); !s) return s;
+        const auto* c = static_cast<const std::uint32_t*>(f.buffers[kCounters].mapped) + kCntBounds;
+        auto decode = [](std::uint32_t k) {  // inverse of the ordered-uint key in bounds.comp
+            std::uint32_t bits = (k & 0x80000000u) ? (k & 0x7FFFFFFFu) : ~k;
+            float x;
+            std::memcpy(&x, &bits, 4);
+            return x;
+        };
+        Bounds b;
+        if (c[0] == 0xFFFFFFFFu) return b;  // no finite triangle
+        b.lo = glm::vec3(decode(c[0]), decode(c[1]), decode(c[2]));
+        b.hi = glm::vec3(decode(c[3]), decode(c[4]), decode(c[5]));
+        return b;
+    }
+
+    // Runs the frame (with `pre` recorded ahead of setup when given), grows capacities and
+    // rebuilds on overflow, and publishes the result.
+    Status run(FrameResources& f, const GridDesc& grid, std::uint32_t n, const RecordInput* pre,
+               std::chrono::steady_clock::time_point start) {
+        BuildStats st;
+        st.inputTriangles = n;
         for (int attempt = 0;; ++attempt) {
-            if (Status s = runFrame(f, *grid, n); !s) return s;
+            if (Status s = runFrame(f, grid, n, attempt == 0 ? pre : nullptr); !s) return s;
             const auto* c = static_cast<const std::uint32_t*>(f.buffers[kCounters].mapped);
             const std::uint64_t entries = c[kCntCellEntries], bricks = c[kCntBricks], subs = c[kCntSubEntries];
-            if (std::getenv("BVX_DEBUG")) std::fprintf(stderr, "counters: big %u clipped %u outside %u entries %u bricks %u subs %u occ %u | caps %llu %llu %llu cells %llu\n", c[0], c[3], c[4], c[5], c[6], c[7], c[8], (unsigned long long)f.capacity.cellCap, (unsigned long long)f.capacity.brickCap, (unsigned long long)f.capacity.subCap, (unsigned long long)f.capacity.cells);
             FrameSizes& grow = mCaps;
             std::string note;
             auto check = [&](std::uint64_t need, std::uint64_t& cap, const char* name) {
@@ -135,7 +220,7 @@ public:
             if (note.empty()) check(subs, grow.subCap, "subCellEntries");
             else if (grow.cellCap > oldCellCap) grow.subCap = std::max(grow.subCap, grow.subCap * grow.cellCap / oldCellCap);
             if (note.empty()) {
-                f.grid = *grid;
+                f.grid = grid;
                 f.triangles = n;
                 f.cellEntries = std::uint32_t(entries);
                 f.bricks = std::uint32_t(bricks);
@@ -163,20 +248,6 @@ public:
         return Status::ok();
     }
 
-    const Brickmap& result() const override {
-        if (!mDownloaded && mCurrent >= 0) {
-            Status s = const_cast<VulkanBuilder*>(this)->download();
-            if (!s) mResult = Brickmap{};
-        }
-        return mResult;
-    }
-    const BuildStats& stats() const override { return mStats; }
-    Backend backend() const override { return Backend::Vulkan; }
-    const VulkanBrickmapBuffers* vulkanBuffers() const override { return mCurrent >= 0 ? &mBuffers : nullptr; }
-    std::string deviceName() const override { return mCtx ? mCtx->deviceName() : "none"; }
-    const std::shared_ptr<Context>& context() const { return mCtx; }  // for builderContext()
-
-private:
     static constexpr std::uint32_t kStamps = 5;
 
     void stamp(VkCommandBuffer cmd, std::uint32_t i) {
@@ -198,7 +269,7 @@ private:
         }
     }
 
-    Status runFrame(FrameResources& f, const GridDesc& g, std::uint32_t n) {
+    Status runFrame(FrameResources& f, const GridDesc& g, std::uint32_t n, const RecordInput* pre) {
         const FrameSizes& cap = f.capacity;
         FramePush push{};
         for (int i = 0; i < 3; ++i) {
@@ -223,6 +294,10 @@ private:
         vkCmdFillBuffer(cmd, B[kBrickMask].buffer, 0, VK_WHOLE_SIZE, 0);
         vkCmdFillBuffer(cmd, B[kSubCount].buffer, 0, VK_WHOLE_SIZE, 0);
         computeBarrier(cmd);
+        if (pre) {
+            (*pre)(cmd, B[kInTris].buffer);
+            computeBarrier(cmd);
+        }
         stamp(cmd, 0);
 
         // indirect: byte offset of (x, y, z) in the counters buffer, or -1 for a direct dispatch.
@@ -243,23 +318,24 @@ private:
         run(mPipelines.coarseCount, 0, triGroups);
         run(mPipelines.coarseCount, 1, 0, kCntBigGroups * 4);
         scan(cmd, f.scanSets[0], cap.cells, kCntCellEntries);
+        run(mPipelines.bricks, 2, 1);  // dispatch size of the per-entry passes
         VkBufferCopy cc{0, 0, cap.cells * 4};
         vkCmdCopyBuffer(cmd, B[kCellTriBegin].buffer, B[kCellCursor].buffer, 1, &cc);
         computeBarrier(cmd);
         run(mPipelines.coarseFill, 0, triGroups);
         run(mPipelines.coarseFill, 1, 0, kCntBigGroups * 4);
-        run(mPipelines.sort, 0, cellGroups);
+        run(mPipelines.sort, 0, 0, kCntFineGroups * 4);
         stamp(cmd, 2);
         // bricks: occupied flags -> scan -> ids
         run(mPipelines.bricks, 0, cellGroups);
         scan(cmd, f.scanSets[1], cap.cells, kCntBricks);
         run(mPipelines.bricks, 1, cellGroups);
-        run(mPipelines.bricks, 2, 1);
         stamp(cmd, 3);
         // fine: count -> scan -> fill -> sort
         const std::uint64_t subs = cap.brickCap * kBrickCells;
         run(mPipelines.fineCount, 0, 0, kCntFineGroups * 4);
         scan(cmd, f.scanSets[2], subs, kCntSubEntries, kCntBricks, kBrickCells);
+        run(mPipelines.bricks, 3, 1);
         run(mPipelines.fineFill, 0, 0, kCntFineGroups * 4);
         run(mPipelines.sort, 1, 0, kCntSortGroups * 4);
         stamp(cmd, 4);
@@ -382,6 +458,25 @@ Result<std::unique_ptr<Builder>> createVulkanBuilder(const BuilderDesc& d) {
 std::shared_ptr<Context> builderContext(const Builder& b) {
     // VulkanBuilder is the only Backend::Vulkan implementation of Builder.
     return b.backend() == Backend::Vulkan ? static_cast<const VulkanBuilder&>(b).context() : nullptr;
+}
+
+}  // namespace bvx::vk
+
+namespace bvx::vk {
+
+Status buildFromDevice(Builder& b, std::uint32_t triCount, const RecordInput& record, const GridSpec& spec) {
+    auto* vb = dynamic_cast<VulkanBuilder*>(&b);
+    if (!vb) return Status(ErrorCode::InvalidArgument, "buildFromDevice needs a builder created with Backend::Vulkan");
+    return vb->buildDevice(triCount, record, spec);
+}
+
+Status runOnBuilderQueue(Builder& b, const std::function<void(VkCommandBuffer)>& record) {
+    auto* vb = dynamic_cast<VulkanBuilder*>(&b);
+    if (!vb) return Status(ErrorCode::InvalidArgument, "runOnBuilderQueue needs a builder created with Backend::Vulkan");
+    VkCommandBuffer cmd = vb->beginCommands();
+    if (cmd == VK_NULL_HANDLE) return Status(ErrorCode::DeviceError, "the builder's command buffer is still in use");
+    record(cmd);
+    return vb->submitCommands();
 }
 
 }  // namespace bvx::vk

@@ -8,7 +8,8 @@ namespace {
 const char* kBindingNames[kFrameBindings] = {"inTris", "snapped", "triangles", "counters", "bigList", "cellCount",
                                              "cellTriBegin", "cellCursor", "cellTris", "entryCell", "brickScan",
                                              "cellBrick", "brickCell", "brickMask", "entryMask", "subCount",
-                                             "brickTriBegin", "brickTris"};
+                                             "brickTriBegin", "brickTris", "cellTrisUnsorted",
+                                             "brickTrisUnsorted", "entrySub"};
 constexpr VkDeviceSize kScanChunk = 1024;
 }  // namespace
 
@@ -20,13 +21,13 @@ VkDeviceSize bindingBytes(FrameBinding b, const FrameSizes& s) {
         case kBigList: return s.triangles * u;
         case kCellCount: case kCellCursor: case kCellBrick: return s.cells * u;
         case kCellTriBegin: case kBrickScan: return (s.cells + 1) * u;
-        case kCellTris: case kEntryCell: return s.cellCap * u;
+        case kCellTris: case kEntryCell: case kCellTrisUnsorted: return s.cellCap * u;
         case kEntryMask: return s.cellCap * 8;
         case kBrickCell: return s.brickCap * u;
         case kBrickMask: return s.brickCap * 8;
         case kSubCount: return subs * u;
         case kBrickTriBegin: return (subs + 1) * u;
-        case kBrickTris: return s.subCap * u;
+        case kBrickTris: case kBrickTrisUnsorted: case kEntrySub: return s.subCap * u;
         default: return 0;
     }
 }

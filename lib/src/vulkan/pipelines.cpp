@@ -2,6 +2,7 @@
 
 #include <cstdint>
 
+#include "bounds_spv.h"
 #include "bricks_spv.h"
 #include "coarse_count_spv.h"
 #include "coarse_fill_spv.h"
@@ -29,6 +30,7 @@ Status Pipelines::create(const Context& ctx) {
         {&fineFill, fine_fill_spv, kFrameBindings, sizeof(FramePush), "fine_fill"},
         {&sort, sort_spv, kFrameBindings, sizeof(FramePush), "sort"},
         {&scan, scan_spv, 4, sizeof(ScanPush), "scan"},
+        {&bounds, bounds_spv, kFrameBindings, sizeof(FramePush), "bounds"},
     };
     for (const Item& it : items) {
         auto p = createPipeline(ctx, it.code, it.bindings, it.push, it.name);
@@ -42,7 +44,7 @@ Status Pipelines::create(const Context& ctx) {
 }
 
 void Pipelines::destroy(const Context& ctx) {
-    for (Pipeline* p : {&setup, &coarseCount, &coarseFill, &bricks, &fineCount, &fineFill, &sort, &scan}) destroyPipeline(ctx, *p);
+    for (Pipeline* p : {&setup, &coarseCount, &coarseFill, &bricks, &fineCount, &fineFill, &sort, &scan, &bounds}) destroyPipeline(ctx, *p);
 }
 
 }  // namespace bvx::vk

@@ -11,11 +11,11 @@ namespace bvx::vk {
 enum FrameBinding : std::uint32_t {
     kInTris, kSnapped, kTriangles, kCounters, kBigList, kCellCount, kCellTriBegin, kCellCursor, kCellTris,
     kEntryCell, kBrickScan, kCellBrick, kBrickCell, kBrickMask, kEntryMask, kSubCount, kBrickTriBegin,
-    kBrickTris, kFrameBindings
+    kBrickTris, kCellTrisUnsorted, kBrickTrisUnsorted, kEntrySub, kFrameBindings
 };
 
 // counters[] slots (shaders/frame.glsl CNT_*).
-enum Counter : std::uint32_t { kCntBigGroups = 0, kCntClipped = 3, kCntOutside = 4, kCntCellEntries = 5, kCntBricks = 6, kCntSubEntries = 7, kCntSubCells = 8, kCntFineGroups = 9, kCntSortGroups = 12, kCntRejected = 15, kCounterSlots = 16 };
+enum Counter : std::uint32_t { kCntBigGroups = 0, kCntClipped = 3, kCntOutside = 4, kCntCellEntries = 5, kCntBricks = 6, kCntSubEntries = 7, kCntSubCells = 8, kCntFineGroups = 9, kCntSortGroups = 12, kCntRejected = 15, kCntBounds = 16, kCounterSlots = 32 };
 
 // Push constants of the frame shaders (shaders/frame.glsl `Frame`, scalar layout).
 struct FramePush {
@@ -33,7 +33,7 @@ struct ScanPush {
 inline constexpr std::uint32_t kNoSlot = 0xFFFFFFFFu;
 
 struct Pipelines {
-    Pipeline setup, coarseCount, coarseFill, bricks, fineCount, fineFill, sort, scan;
+    Pipeline setup, coarseCount, coarseFill, bricks, fineCount, fineFill, sort, scan, bounds;
     Status create(const Context& ctx);
     void destroy(const Context& ctx);
 };

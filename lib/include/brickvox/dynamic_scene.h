@@ -1,0 +1,50 @@
+// The per-frame scene an engine keeps: meshes registered once, instances moved every frame, one
+// brickmap build per frame. Deformation runs on the builder's backend: on Vulkan, the frame's
+// triangles are made on the GPU and never pass through the host.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "brickvox/builder.h"
+
+namespace bvx {
+
+using MeshHandle = std::uint32_t;
+using InstanceHandle = std::uint32_t;
+
+// Usage: create once; addMesh / addInstance once per object; each frame setTransform for what
+// moved, then build(spec) and read result() / vulkanBuffers() / stats() of builder().
+// TriRecord ids: meshId = the MeshHandle, instanceId = the InstanceHandle, primId = the triangle
+// within the mesh. Triangles are numbered instance by instance, in the order instances were added.
+class DynamicScene {
+public:
+    static Result<std::unique_ptr<DynamicScene>> create(const BuilderDesc& desc = {});
+    virtual ~DynamicScene() = default;
+
+    // A static mesh in its own space; copied (and on Vulkan uploaded) once.
+    // Preconditions: indices.size() % 3 == 0, every index < positions.size().
+    virtual Result<MeshHandle> addMesh(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
+                                       std::string name = {}) = 0;
+    // An instance of `mesh` placed by the affine `transform` (mesh space -> world).
+    virtual Result<InstanceHandle> addInstance(MeshHandle mesh, const glm::mat4& transform) = 0;
+    virtual Status setTransform(InstanceHandle instance, const glm::mat4& transform) = 0;
+
+    // Deforms what changed and builds the frame's brickmap. A failed build keeps the previous result.
+    virtual Status build(const GridSpec& spec) = 0;
+
+    virtual Builder& builder() = 0;
+    virtual std::uint64_t triangleCount() const = 0;
+    // Instances whose world-space triangles were recomputed in the last build (unchanged ones are not).
+    virtual std::uint32_t deformedInstances() const = 0;
+};
+
+// Mesh space -> world with the operation order both backends use (x' = ((m00 x + m01 y) + m02 z) + m03,
+// no fused multiply-add), so CPU and GPU triangles are bit-identical.
+glm::vec3 transformPoint(const glm::mat4& m, const glm::vec3& p);
+
+}  // namespace bvx

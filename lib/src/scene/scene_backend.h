@@ -1,0 +1,40 @@
+// How a DynamicScene deforms and builds: the CPU reference and the Vulkan path.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+
+#include "brickvox/builder.h"
+
+namespace bvx::detail {
+
+struct SceneMesh {
+    std::string name;
+    std::vector<glm::vec3> positions;
+    std::vector<std::uint32_t> indices;
+    std::uint32_t gpu = 0;  // backend's index of its uploaded copy
+};
+
+struct SceneInstance {
+    std::uint32_t mesh = 0;
+    glm::mat4 transform{1.0f};
+    std::uint32_t firstTri = 0;  // first triangle in the frame's numbering
+    bool dirty = true;           // transform (or mesh) changed since its triangles were made
+};
+
+class SceneBackend {
+public:
+    virtual ~SceneBackend() = default;
+    virtual Status uploadMesh(SceneMesh& mesh) = 0;
+    // Re-deforms the dirty instances (clearing `dirty`; counted in `deformed`) and builds.
+    virtual Status build(const std::vector<SceneMesh>& meshes, std::vector<SceneInstance>& instances, std::uint32_t triangles,
+                         const GridSpec& spec, std::uint32_t& deformed) = 0;
+    virtual Builder& builder() = 0;
+};
+
+Result<std::unique_ptr<SceneBackend>> makeCpuSceneBackend(std::unique_ptr<Builder> builder);
+Result<std::unique_ptr<SceneBackend>> makeVulkanSceneBackend(std::unique_ptr<Builder> builder);
+
+}  // namespace bvx::detail

@@ -1,0 +1,161 @@
+// DynamicScene: instances of registered meshes moved per frame; the Vulkan path (GPU assembly,
+// device-side builder input) equals the CPU reference frame by frame; unchanged instances are not
+// re-deformed; bad handles and meshes give clear errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "brickvox/dynamic_scene.h"
+#include "brickvox/io.h"
+#include "vk_test.h"
+
+using namespace bvx;
+
+namespace {
+
+std::string firstDifference(const Brickmap& a, const Brickmap& b) {
+    auto cmp = [](const auto& x, const auto& y, const char* name) -> std::string {
+        if (x.size() != y.size()) return std::string(name) + ": size " + std::to_string(x.size()) + " vs " + std::to_string(y.size());
+        for (size_t i = 0; i < x.size(); ++i)
+            if (std::memcmp(&x[i], &y[i], sizeof x[i]) != 0) return std::string(name) + ": first difference at " + std::to_string(i);
+        return {};
+    };
+    for (auto s : {cmp(a.cellBrick, b.cellBrick, "cellBrick"), cmp(a.cellTriBegin, b.cellTriBegin, "cellTriBegin"),
+                   cmp(a.cellTris, b.cellTris, "cellTris"), cmp(a.brickCell, b.brickCell, "brickCell"),
+                   cmp(a.brickMask, b.brickMask, "brickMask"), cmp(a.brickTriBegin, b.brickTriBegin, "brickTriBegin"),
+                   cmp(a.brickTris, b.brickTris, "brickTris"), cmp(a.triangles, b.triangles, "triangles")})
+        if (!s.empty()) return s;
+    return {};
+}
+
+bool sameMap(const Brickmap& a, const Brickmap& b) {
+    auto eq = [](const auto& x, const auto& y) {
+        return x.size() == y.size() && (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof x[0]) == 0);
+    };
+    return eq(a.cellBrick, b.cellBrick) && eq(a.cellTriBegin, b.cellTriBegin) && eq(a.cellTris, b.cellTris) &&
+           eq(a.brickCell, b.brickCell) && eq(a.brickMask, b.brickMask) && eq(a.brickTriBegin, b.brickTriBegin) &&
+           eq(a.brickTris, b.brickTris) && eq(a.triangles, b.triangles);
+}
+
+glm::mat4 placement(int i, float time) {
+    glm::mat4 m = glm::translate(glm::mat4(1.0f), glm::vec3(float(i % 4) * 2.5f, 0.3f * std::sin(time + float(i)), float(i / 4) * 2.5f));
+    return glm::rotate(m, 0.7f * time + 0.3f * float(i), glm::vec3(0, 1, 0));
+}
+
+// Populates a scene with the built-in scene's meshes as one instance each plus a crowd of 6 tori.
+void populate(DynamicScene& s, float time) {
+    Scene src = builtinScene();
+    for (std::size_t m = 0; m < src.meshes.size(); ++m) {
+        auto h = s.addMesh(src.meshes[m].positions, src.meshes[m].indices, src.meshes[m].name);
+        ASSERT_TRUE(h.isOk()) << h.status().message();
+        const int copies = m == 1 ? 6 : 1;
+        for (int c = 0; c < copies; ++c) ASSERT_TRUE(s.addInstance(*h, placement(c, time)).isOk());
+    }
+}
+
+}  // namespace
+
+TEST(DynamicScene, CpuMatchesBuilderOnTransformedMeshes) {
+    auto scene = DynamicScene::create({});
+    ASSERT_TRUE(scene.isOk());
+    const std::vector<glm::vec3> tri = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    const std::vector<std::uint32_t> idx = {0, 1, 2, 0, 2, 3};
+    auto mesh = (*scene)->addMesh(tri, idx, "tet");
+    ASSERT_TRUE(mesh.isOk());
+    const glm::mat4 m = placement(3, 0.4f);
+    ASSERT_TRUE((*scene)->addInstance(*mesh, m).isOk());
+    ASSERT_TRUE((*scene)->build(GridSpec::fit(32)).isOk());
+    std::vector<glm::vec3> world;
+    for (const auto& p : tri) world.push_back(transformPoint(m, p));
+    // transformPoint is an affine transform: check it against glm.
+    for (std::size_t i = 0; i < tri.size(); ++i) {
+        const glm::vec4 g = m * glm::vec4(tri[i], 1.0f);
+        EXPECT_NEAR(world[i].x, g.x, 1e-5f);
+        EXPECT_NEAR(world[i].y, g.y, 1e-5f);
+        EXPECT_NEAR(world[i].z, g.z, 1e-5f);
+    }
+    MeshView v;
+    v.positions = world.data();
+    v.vertexCount = world.size();
+    v.indices = idx.data();
+    v.indexType = IndexType::U32;
+    v.triangleCount = 2;
+    auto ref = Builder::create({});
+    ASSERT_TRUE((*ref)->build({&v, 1}, GridSpec::fit(32)).isOk());
+    EXPECT_TRUE(sameMap((*ref)->result(), (*scene)->builder().result()));
+    EXPECT_EQ((*scene)->builder().result().triangles[1].primId, 1u);
+}
+
+TEST(DynamicScene, VulkanEqualsCpuFrameByFrame) {
+    auto cpu = DynamicScene::create({});
+    auto gpu = DynamicScene::create(bvxtest::vulkanDesc());
+    ASSERT_TRUE(cpu.isOk());
+    ASSERT_TRUE(gpu.isOk()) << gpu.status().message();
+    populate(**cpu, 0.0f);
+    populate(**gpu, 0.0f);
+    EXPECT_GT((*gpu)->triangleCount(), 50000u);
+    const GridDesc fixed{{-2.0f, -1.0f, -2.0f}, 0.25f, {56, 12, 40}, 0};
+    for (int frame = 0; frame < 4; ++frame) {
+        const float t = 0.25f * float(frame);
+        for (InstanceHandle i = 1; i < 7; ++i) {  // the tori move; the rest stays
+            ASSERT_TRUE((*cpu)->setTransform(i, placement(int(i) - 1, t)).isOk());
+            ASSERT_TRUE((*gpu)->setTransform(i, placement(int(i) - 1, t)).isOk());
+        }
+        const GridSpec spec = frame % 2 ? GridSpec::fixed(fixed) : GridSpec::fit(96);
+        ASSERT_TRUE((*cpu)->build(spec).isOk());
+        Status s = (*gpu)->build(spec);
+        ASSERT_TRUE(s.isOk()) << s.message();
+        EXPECT_EQ(firstDifference((*cpu)->builder().result(), (*gpu)->builder().result()), "") << "frame " << frame;
+        if (std::getenv("BVX_DEBUG")) {
+            const Brickmap& a = (*cpu)->builder().result();
+            const Brickmap& b = (*gpu)->builder().result();
+            for (size_t c = 0; c + 1 < a.cellTriBegin.size(); ++c)
+                for (auto e = a.cellTriBegin[c]; e < a.cellTriBegin[c + 1]; ++e)
+                    if (a.cellTris[e] != b.cellTris[e]) {
+                        fprintf(stderr, "frame %d cell %zu:", frame, c);
+                        for (auto k = a.cellTriBegin[c]; k < a.cellTriBegin[c + 1]; ++k) fprintf(stderr, " %u/%u", a.cellTris[k], b.cellTris[k]);
+                        fprintf(stderr, "\n");
+                        break;
+                    }
+        }
+        EXPECT_EQ((*cpu)->builder().stats().occupiedSubCells, (*gpu)->builder().stats().occupiedSubCells);
+        EXPECT_EQ((*gpu)->deformedInstances(), frame == 0 ? (*gpu)->triangleCount() ? 11u : 0u : 6u) << "frame " << frame;
+        EXPECT_EQ((*cpu)->deformedInstances(), (*gpu)->deformedInstances());
+    }
+    EXPECT_EQ(bvxtest::validationMessages().load(), 0);
+}
+
+TEST(DynamicScene, UnchangedFrameDeformsNothing) {
+    auto s = DynamicScene::create({});
+    populate(**s, 0.0f);
+    ASSERT_TRUE((*s)->build(GridSpec::fit(64)).isOk());
+    ASSERT_TRUE((*s)->setTransform(2, placement(1, 0.0f)).isOk());  // same transform: not a change
+    ASSERT_TRUE((*s)->build(GridSpec::fit(64)).isOk());
+    EXPECT_EQ((*s)->deformedInstances(), 0u);
+    ASSERT_TRUE((*s)->setTransform(2, placement(1, 1.0f)).isOk());
+    ASSERT_TRUE((*s)->build(GridSpec::fit(64)).isOk());
+    EXPECT_EQ((*s)->deformedInstances(), 1u);
+}
+
+TEST(DynamicScene, BadInputIsAClearError) {
+    auto s = DynamicScene::create({});
+    const std::vector<glm::vec3> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    auto bad = (*s)->addMesh(p, std::vector<std::uint32_t>{0, 1, 3}, "broken");
+    ASSERT_FALSE(bad.isOk());
+    EXPECT_NE(bad.status().message().find("'broken'"), std::string::npos);
+    EXPECT_NE(bad.status().message().find("index 3 out of range"), std::string::npos);
+    EXPECT_FALSE((*s)->addMesh(p, std::vector<std::uint32_t>{0, 1}, "short").isOk());
+    EXPECT_FALSE((*s)->addInstance(7, glm::mat4(1.0f)).isOk());
+    auto m = (*s)->addMesh(p, std::vector<std::uint32_t>{0, 1, 2}, "ok");
+    ASSERT_TRUE(m.isOk());
+    glm::mat4 nan(1.0f);
+    nan[3][0] = std::nanf("");
+    EXPECT_FALSE((*s)->addInstance(*m, nan).isOk());
+    EXPECT_FALSE((*s)->setTransform(0, glm::mat4(1.0f)).isOk());
+    ASSERT_TRUE((*s)->addInstance(*m, glm::mat4(1.0f)).isOk());
+    EXPECT_TRUE((*s)->build(GridSpec::fit(16)).isOk());
+    EXPECT_FALSE((*s)->build(GridSpec::fit(0)).isOk());
+}
