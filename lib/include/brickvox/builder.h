@@ -30,6 +30,10 @@ struct BuilderDesc {
     std::uint32_t initialBricks = 0;
     std::uint32_t initialSubCellEntries = 0;
     bool rebuildOnOverflow = true;
+    // Vulkan backend: order every cell and sub-cell list by triangle index, so the result equals
+    // the CPU reference buffer for buffer and is the same on every run. Without it the lists hold
+    // the same sets in the order the GPU's atomics produced; the sort costs O(length^2) per list.
+    bool sortLists = true;
 };
 
 // Builds one brickmap per frame.

@@ -269,6 +269,13 @@ private:
         }
     }
 
+    // Without sorting the unsorted lists are the result (copied whole: their length is on the GPU).
+    void copyUnsorted(VkCommandBuffer cmd, FrameResources& f, FrameBinding from, FrameBinding to, std::uint64_t cap) {
+        VkBufferCopy c{0, 0, cap * 4};
+        vkCmdCopyBuffer(cmd, f.buffers[from].buffer, f.buffers[to].buffer, 1, &c);
+        computeBarrier(cmd);
+    }
+
     Status runFrame(FrameResources& f, const GridDesc& g, std::uint32_t n, const RecordInput* pre) {
         const FrameSizes& cap = f.capacity;
         FramePush push{};
@@ -324,7 +331,8 @@ private:
         computeBarrier(cmd);
         run(mPipelines.coarseFill, 0, triGroups);
         run(mPipelines.coarseFill, 1, 0, kCntBigGroups * 4);
-        run(mPipelines.sort, 0, 0, kCntFineGroups * 4);
+        if (mDesc.sortLists) run(mPipelines.sort, 0, 0, kCntFineGroups * 4);
+        else copyUnsorted(cmd, f, kCellTrisUnsorted, kCellTris, cap.cellCap);
         stamp(cmd, 2);
         // bricks: occupied flags -> scan -> ids
         run(mPipelines.bricks, 0, cellGroups);
@@ -337,7 +345,8 @@ private:
         scan(cmd, f.scanSets[2], subs, kCntSubEntries, kCntBricks, kBrickCells);
         run(mPipelines.bricks, 3, 1);
         run(mPipelines.fineFill, 0, 0, kCntFineGroups * 4);
-        run(mPipelines.sort, 1, 0, kCntSortGroups * 4);
+        if (mDesc.sortLists) run(mPipelines.sort, 1, 0, kCntSortGroups * 4);
+        else copyUnsorted(cmd, f, kBrickTrisUnsorted, kBrickTris, cap.subCap);
         stamp(cmd, 4);
         // The totals are in the counters buffer (scans wrote them): make them visible to the host.
         VkMemoryBarrier hb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
