@@ -18,6 +18,11 @@ namespace {
 using gltf::fail;
 using gltf::str;
 
+// Thrown inside this file only; loadAnimatedGltf turns it into an Unsupported status.
+struct UnsupportedError {
+    std::string message;
+};
+
 std::string nodeName(const tinygltf::Model& m, std::size_t i) {
     return "node " + str(i) + (m.nodes[i].name.empty() ? "" : " '" + m.nodes[i].name + "'");
 }
@@ -270,7 +275,7 @@ private:
             return;
         }
         const std::string& mn = mM.meshes[std::size_t(mesh)].name;
-        throw UnsupportedMorph{cw + ": animates the morph target weights of mesh '" +
+        throw UnsupportedError{cw + ": animates the morph target weights of mesh '" +
                                (mn.empty() ? "mesh" + std::to_string(mesh) : mn) + "' (" + nodeName(mM, node) +
                                "): morph targets are not supported"};
     }
@@ -308,12 +313,6 @@ private:
         return s;
     }
 
-public:
-    struct UnsupportedMorph {
-        std::string message;
-    };
-
-private:
     const tinygltf::Model& mM;
     const std::string& mPath;
     AnimatedModel& mOut;
@@ -335,7 +334,7 @@ Result<AnimatedModel> loadAnimatedGltf(const std::string& path) {
         return loadImpl(path);
     } catch (const gltf::LoadError& e) {
         return Status(ErrorCode::ParseError, path + ": " + e.message);
-    } catch (const AnimLoader::UnsupportedMorph& e) {
+    } catch (const UnsupportedError& e) {
         return Status(ErrorCode::Unsupported, path + ": " + e.message);
     } catch (const std::bad_alloc&) {
         return Status(ErrorCode::OutOfMemory, path + ": out of memory while loading");

@@ -19,6 +19,9 @@ T vkStruct(VkStructureType type) {
     return v;
 }
 
+// The host arrays are uploaded as they are: packed like the shader's buffers.
+static_assert(sizeof(glm::vec3) == 12 && sizeof(glm::uvec4) == 16 && sizeof(glm::vec4) == 16 && sizeof(glm::mat4) == 64);
+
 struct SkinPush {
     std::uint32_t vertexCount, jointCount, rigid;
 };
