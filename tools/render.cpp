@@ -157,7 +157,7 @@ bvx::Status shade(const ShadeParams& p, std::span<const Ray> primary, std::span<
         switch (p.mode) {
             case Mode::Normals: c = 0.5f * (nf + 1.0f); break;
             case Mode::Shaded: c = glm::vec3(0.8f, 0.78f, 0.74f) * (0.12f + 0.88f * std::max(0.0f, glm::dot(nf, light)) * visible[i]); break;
-            default: c = glm::vec3(visible[i]); break;
+            default: c = glm::vec3(std::pow(visible[i], 2.2f)); break;  // shown linearly: put() applies gamma
         }
         put(img, i, c);
     }

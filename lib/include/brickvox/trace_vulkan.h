@@ -29,6 +29,8 @@ public:
     // preconditions and results as traceRays(); options.threads is ignored.
     // Fails (out untouched) when the builder has no result, out.size() < rays.size(),
     // costs is neither empty nor >= rays.size(), or the device fails.
+    // Submits on the builder's queue: not concurrently with build() or another trace() (VkQueue
+    // access is externally synchronized).
     Status trace(std::span<const Ray> rays, std::span<Hit> out, const TraceOptions& options, TraceStats* stats = nullptr,
                  std::span<RayCost> costs = {});
 
