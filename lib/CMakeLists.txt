@@ -20,6 +20,10 @@ add_library(brickvox
   src/scene/transform.cpp
   src/scene/scene_cpu.cpp
   src/scene/scene_vulkan.cpp
+  src/io/gltf_access.cpp
+  src/anim/gltf_anim.cpp
+  src/anim/animation.cpp
+  src/anim/skin_vulkan.cpp
   src/trace/trace_cpu.cpp
   src/trace/camera.cpp
 )

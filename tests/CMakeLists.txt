@@ -64,3 +64,11 @@ add_test(NAME Install.ConsumerFindsPackage
 set_tests_properties(Install.ConsumerFindsPackage PROPERTIES TIMEOUT 600)
 
 brickvox_test(test_dynamic_scene)
+
+# glTF animation and skinning: sampling vs hand values, bad input, the sandwich; GPU skinning = CPU.
+brickvox_test(test_animation)
+if(BRICKVOX_WITH_OPENVDB)
+  target_link_libraries(test_animation PRIVATE brickvox::vdb)
+  target_compile_definitions(test_animation PRIVATE BVX_TEST_VDB=1)
+endif()
+brickvox_test(test_skin_vulkan)
