@@ -77,13 +77,27 @@ INSTANTIATE_TEST_SUITE_P(Assets, TraceAssets, ::testing::ValuesIn(kAllModels), [
     return n;
 });
 
-Scene loadOrBuiltin(const char* rel) {
-    auto s = loadScene(bvxtest::asset(rel));
-    return s ? std::move(s.value()) : builtinScene();
+// Loads an asset; skips the test (fails under CI=true) when it is missing.
+#define LOAD_ASSET(scene, rel)                                            \
+    const std::string scene##Path = bvxtest::asset(rel);                  \
+    BVX_REQUIRE_ASSET(scene##Path);                                       \
+    auto scene##Loaded = loadScene(scene##Path);                          \
+    ASSERT_TRUE(scene##Loaded.isOk()) << scene##Loaded.status().message(); \
+    const Scene& scene = scene##Loaded.value()
+
+// A unit quad in the plane z = 0.5 (two triangles), for tests that need known geometry.
+Scene quadScene() {
+    Scene s;
+    s.source = "quad";
+    Mesh m;
+    m.positions = {{-0.5f, -0.5f, 0.5f}, {0.5f, -0.5f, 0.5f}, {0.5f, 0.5f, 0.5f}, {-0.5f, 0.5f, 0.5f}};
+    m.indices = {0, 1, 2, 0, 2, 3};
+    s.meshes.push_back(m);
+    return s;
 }
 
 TEST(Trace, CameraRaysEqualBruteForce) {
-    const Scene scene = loadOrBuiltin("gltf/CesiumMan/CesiumMan.glb");
+    LOAD_ASSET(scene, "gltf/CesiumMan/CesiumMan.glb");
     const auto views = scene.views();
     const Brickmap map = buildCpu(views, GridSpec::fit(128));
     const auto rays = generatePrimaryRays(defaultCamera(computeBounds(views)), 96, 96);
@@ -98,7 +112,7 @@ TEST(Trace, BuiltinSceneFineGrid) {
 }
 
 TEST(Trace, InvalidRays) {
-    const Scene scene = loadOrBuiltin("gltf/Box/Box.glb");
+    const Scene scene = quadScene();
     const auto views = scene.views();
     const Brickmap map = buildCpu(views, GridSpec::fit(32));
     const float nan = std::numeric_limits<float>::quiet_NaN(), inf = INFINITY;
@@ -143,7 +157,7 @@ TEST(Trace, EmptyMapsAndRaysThatNeverEnter) {
         for (const Hit& h : hits) EXPECT_EQ(h.flags, 0u);
     }
 
-    const Scene scene = loadOrBuiltin("gltf/Box/Box.glb");
+    const Scene scene = quadScene();
     const auto views = scene.views();
     const Brickmap map = buildCpu(views, GridSpec::fit(32));
     const glm::vec3 lo = map.grid.origin, hi = lo + map.grid.cellSize * glm::vec3(map.grid.dims);
@@ -166,7 +180,7 @@ TEST(Trace, EmptyMapsAndRaysThatNeverEnter) {
 }
 
 TEST(Trace, OriginsInsideBricksAndOnFaces) {
-    const Scene scene = loadOrBuiltin("opensubdiv/catmark_torus.obj");
+    LOAD_ASSET(scene, "opensubdiv/catmark_torus.obj");
     const auto views = scene.views();
     const Bounds b = computeBounds(views);
     const Brickmap map = buildCpu(views, GridSpec::fixed(bvxtest::binaryGrid(b)));
@@ -192,7 +206,7 @@ TEST(Trace, OriginsInsideBricksAndOnFaces) {
 }
 
 TEST(Trace, StepCapIsCountedNotAMiss) {
-    const Scene scene = loadOrBuiltin("gltf/Suzanne/Suzanne.gltf");
+    LOAD_ASSET(scene, "gltf/Suzanne/Suzanne.gltf");
     const auto views = scene.views();
     const Brickmap map = buildCpu(views, GridSpec::fit(64));
     const auto rays = testRays(map.grid, computeBounds(views), 2000, 5);
@@ -259,7 +273,7 @@ TEST(Trace, DeterministicAcrossThreadCounts) {
 
 TEST(Trace, ClippedGridFindsWhatIsInside) {
     // A grid that cuts the model: hits inside the grid box are found, the others are not.
-    const Scene scene = loadOrBuiltin("gltf/Suzanne/Suzanne.gltf");
+    LOAD_ASSET(scene, "gltf/Suzanne/Suzanne.gltf");
     const auto views = scene.views();
     const Bounds b = computeBounds(views);
     const glm::vec3 ext = b.hi - b.lo;

@@ -140,9 +140,8 @@ TEST_F(VulkanTrace, EmptyBrickmap) {
 
 // An engine's path: its own buffers and command buffer on the builder's device.
 TEST_F(VulkanTrace, DevicePathEqualsHostPath) {
-    const Scene scene = loadScene(bvxtest::asset("gltf/CesiumMan/CesiumMan.glb")).isOk()
-                            ? std::move(loadScene(bvxtest::asset("gltf/CesiumMan/CesiumMan.glb")).value())
-                            : builtinScene();
+    auto loaded = loadScene(bvxtest::asset("gltf/CesiumMan/CesiumMan.glb"));
+    const Scene scene = loaded ? std::move(loaded.value()) : builtinScene();  // any scene will do
     const auto views = scene.views();
     ASSERT_TRUE(sVk->build(views, GridSpec::fit(96)).isOk());
     const auto rays = generatePrimaryRays(defaultCamera(computeBounds(views)), 64, 64);
