@@ -20,12 +20,16 @@ add_library(brickvox
   src/scene/transform.cpp
   src/scene/scene_cpu.cpp
   src/scene/scene_vulkan.cpp
+  src/trace/trace_cpu.cpp
+  src/trace/camera.cpp
+  src/trace/trace_vulkan.cpp
+  src/subdiv/subdiv_obj.cpp
+  src/subdiv/subdivision.cpp
+  src/subdiv/subdiv_vulkan.cpp
   src/io/gltf_access.cpp
   src/anim/gltf_anim.cpp
   src/anim/animation.cpp
   src/anim/skin_vulkan.cpp
-  src/trace/trace_cpu.cpp
-  src/trace/camera.cpp
 )
 include(src/vulkan/vulkan.cmake)
 add_dependencies(brickvox brickvox_shaders)
@@ -47,6 +51,10 @@ target_include_directories(brickvox
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(brickvox PUBLIC glm::glm PRIVATE TinyGLTF::TinyGLTF Threads::Threads)
+# OpenSubdiv (subdivision surfaces): an imported target of our own, also installed for the package.
+include(${PROJECT_SOURCE_DIR}/cmake/brickvoxOpenSubdiv.cmake)
+target_link_libraries(brickvox PRIVATE OpenSubdiv::osdCPU)
+install(FILES ${PROJECT_SOURCE_DIR}/cmake/brickvoxOpenSubdiv.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brickvox)
 set_target_properties(brickvox PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME brickvox)
 set(BRICKVOX_EXPORTED brickvox)
 

@@ -33,6 +33,24 @@ brickvox_test(test_vulkan_context ${test_spv})
 target_include_directories(test_vulkan_context PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/spv)
 brickvox_test(test_vulkan_build)
 
+# The installed package works for a consumer project (find_package(brickvox)).
+add_test(NAME Install.ConsumerFindsPackage
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer-work -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(Install.ConsumerFindsPackage PROPERTIES TIMEOUT 600)
+
+# Stage trace: CPU tracer vs brute force; Vulkan tracer vs CPU.
+brickvox_test(test_trace)
+brickvox_test(test_trace_vulkan)
+if(BRICKVOX_BUILD_TOOLS)
+  # brickvox trace: every primary ray checked against brute force on the GPU tracer; --time is later work.
+  add_test(NAME Cli.TraceCheckVulkan COMMAND $<TARGET_FILE:brickvox_cli> trace ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb
+           --backend vulkan --vk-validation --check --size 160x160 --out ${CMAKE_CURRENT_BINARY_DIR}/trace_cesium.png --json)
+  set_tests_properties(Cli.TraceCheckVulkan PROPERTIES PASS_REGULAR_EXPRESSION "\"mismatches\": 0, .*\"validation_messages\": 0" TIMEOUT 300)
+  add_test(NAME Cli.TraceTimeUnsupported COMMAND $<TARGET_FILE:brickvox_cli> trace --time 1.5)
+  set_tests_properties(Cli.TraceTimeUnsupported PROPERTIES PASS_REGULAR_EXPRESSION "animation is not supported yet")
+endif()
+
 # The command-line tool: JSON keys, exit codes, errors that name the file.
 if(BRICKVOX_BUILD_TOOLS)
   set(bvx $<TARGET_FILE:brickvox_cli>)
@@ -42,7 +60,7 @@ if(BRICKVOX_BUILD_TOOLS)
   add_test(NAME Cli.VoxelizeVulkanCesiumMan COMMAND ${bvx} voxelize ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb
            --backend vulkan --vk-validation --resolution 256 --validate --json)
   set_tests_properties(Cli.VoxelizeVulkanCesiumMan PROPERTIES PASS_REGULAR_EXPRESSION
-    "\"backend\": \"vulkan\".*\"triangles\": 4672.*\"validation_messages\": 0.*\"validation\": {\"missed\": 0, \"spurious\": 0")
+    "\"backend\": \"vulkan\".*\"triangles\": 4672.*\"validation\": {\"missed\": 0, \"spurious\": 0.*\"validation_messages\": 0")
   add_test(NAME Cli.MissingFileNamesIt COMMAND ${bvx} voxelize /nonexistent/model.glb)
   set_tests_properties(Cli.MissingFileNamesIt PROPERTIES WILL_FAIL ON)
   add_test(NAME Cli.MissingFileMessage COMMAND ${bvx} voxelize /nonexistent/model.glb)
@@ -57,12 +75,15 @@ if(BRICKVOX_BUILD_TOOLS)
   set_tests_properties(Cli.UnknownOption PROPERTIES PASS_REGULAR_EXPRESSION "unknown option --frobnicate")
 endif()
 
-# The installed package works for a consumer project (find_package(brickvox)).
-add_test(NAME Install.ConsumerFindsPackage
-  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer-work -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
-set_tests_properties(Install.ConsumerFindsPackage PROPERTIES TIMEOUT 600)
-
+# Subdivision: stencils vs OpenSubdiv's PrimvarRefiner (CPU, Vulkan); the sandwich on animated cages.
+brickvox_test(test_subdiv)
+target_link_libraries(test_subdiv PRIVATE OpenSubdiv::osdCPU)
+if(BRICKVOX_WITH_OPENVDB)
+  target_link_libraries(test_subdiv PRIVATE brickvox::vdb)
+  target_compile_definitions(test_subdiv PRIVATE BVX_TEST_VDB=1)
+endif()
+brickvox_test(test_subdiv_vulkan)
+target_link_libraries(test_subdiv_vulkan PRIVATE OpenSubdiv::osdCPU)
 brickvox_test(test_dynamic_scene)
 
 # glTF animation and skinning: sampling vs hand values, bad input, the sandwich; GPU skinning = CPU.
@@ -72,3 +93,17 @@ if(BRICKVOX_WITH_OPENVDB)
   target_compile_definitions(test_animation PRIVATE BVX_TEST_VDB=1)
 endif()
 brickvox_test(test_skin_vulkan)
+
+if(BRICKVOX_BUILD_TOOLS)
+  # Animated input through the command line: a skinned frame on the GPU, validated with the CPU-deformed
+  # triangles of the same frame; a frame sequence of a waving subdivision surface.
+  add_test(NAME Cli.VoxelizeCesiumManTimeVulkan COMMAND $<TARGET_FILE:brickvox_cli> voxelize ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb
+           --time 0.7 --backend vulkan --vk-validation --validate --json)
+  set_tests_properties(Cli.VoxelizeCesiumManTimeVulkan PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"time\": 0.7.*\"validation\": {\"missed\": 0, \"spurious\": 0, \"checked\": [1-9][0-9]*, \"ms\": [0-9.e+-]+, \"gpu_equals_cpu\": true}.*\"validation_messages\": 0")
+  add_test(NAME Cli.VoxelizeSubdivFrames COMMAND $<TARGET_FILE:brickvox_cli> voxelize ${BRICKVOX_ASSETS}/opensubdiv/catmark_pawn.obj
+           --subdiv 2 --frames 0:1:0.25 --backend vulkan --validate --json)
+  set_tests_properties(Cli.VoxelizeSubdivFrames PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"frames\": \\[{\"time\": 0,.*\"time\": 1,.*\"gpu_equals_cpu\": true}}\\]")
+  set_tests_properties(Cli.VoxelizeSubdivFrames PROPERTIES FAIL_REGULAR_EXPRESSION "\"missed\": [1-9]|\"spurious\": [1-9]|gpu_equals_cpu\": false")
+endif()

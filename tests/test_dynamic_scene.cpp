@@ -8,6 +8,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "assets.h"
+#include "brickvox/animation.h"
 #include "brickvox/dynamic_scene.h"
 #include "brickvox/io.h"
 #include "vk_test.h"
@@ -158,4 +160,58 @@ TEST(DynamicScene, BadInputIsAClearError) {
     ASSERT_TRUE((*s)->addInstance(*m, glm::mat4(1.0f)).isOk());
     EXPECT_TRUE((*s)->build(GridSpec::fit(16)).isOk());
     EXPECT_FALSE((*s)->build(GridSpec::fit(0)).isOk());
+}
+
+// Skinned characters: joint matrices from the glTF animation each frame; the GPU deform pass
+// (skinning + instance transform) gives the same bits as the CPU, so the brickmaps are identical.
+TEST(DynamicScene, SkinnedCrowdVulkanEqualsCpu) {
+    const std::string path = bvxtest::asset("gltf/CesiumMan/CesiumMan.glb");
+    BVX_REQUIRE_ASSET(path);
+    auto model = loadAnimatedGltf(path);
+    ASSERT_TRUE(model.isOk()) << model.status().message();
+    auto cpu = DynamicScene::create({});
+    auto gpu = DynamicScene::create(bvxtest::vulkanDesc());
+    ASSERT_TRUE(gpu.isOk()) << gpu.status().message();
+    std::vector<std::vector<InstanceHandle>> inst(2);
+    const int crowd = 3;
+    std::vector<glm::mat4> mats;
+    Pose pose;
+    for (int b = 0; b < 2; ++b) {
+        DynamicScene& s = b ? **gpu : **cpu;
+        for (const AnimatedPrimitive& p : model->primitives) {
+            ASSERT_GE(p.skin, 0);
+            evaluatePose(*model, 0, 0.0, TimeMode::Loop, pose);
+            jointMatrices(*model, p, pose, mats);
+            auto h = s.addSkinnedMesh(p.positions, p.joints, p.weights, std::uint32_t(mats.size()), p.indices, p.name);
+            ASSERT_TRUE(h.isOk()) << h.status().message();
+            for (int i = 0; i < crowd; ++i) inst[b].push_back(*s.addInstance(*h, placement(i, 0.0f)));
+        }
+    }
+    for (double t : {0.0, 0.35, 0.7, 1.4}) {
+        for (int b = 0; b < 2; ++b) {
+            DynamicScene& s = b ? **gpu : **cpu;
+            for (int i = 0; i < crowd; ++i) {
+                evaluatePose(*model, 0, t + 0.2 * i, TimeMode::Loop, pose);  // each one at its own phase
+                jointMatrices(*model, model->primitives[0], pose, mats);
+                ASSERT_TRUE(s.setJointMatrices(inst[b][i], mats).isOk());
+            }
+            ASSERT_TRUE(s.build(GridSpec::fit(128)).isOk());
+        }
+        EXPECT_EQ(firstDifference((*cpu)->builder().result(), (*gpu)->builder().result()), "") << "t = " << t;
+        EXPECT_EQ((*gpu)->deformedInstances(), unsigned(crowd));
+        EXPECT_GT((*cpu)->builder().stats().bricks, 100u);
+    }
+    // The skinned CPU triangles equal the animation module's own skinning (up to float rounding).
+    auto ref = evaluateAnimatedGltf(*model, AnimationSelect{}, 1.4 + 0.0);
+    ASSERT_TRUE(ref.isOk());
+    const Brickmap& m = (*cpu)->builder().result();
+    const glm::mat4 place = placement(0, 0.0f);
+    const auto& tri0 = m.triangles[0];
+    const glm::vec3 expect = transformPoint(place, ref->meshes[0].positions[ref->meshes[0].indices[0]]);
+    EXPECT_NEAR(tri0.v0.x, expect.x, 1e-4f);
+    EXPECT_NEAR(tri0.v0.y, expect.y, 1e-4f);
+    EXPECT_NEAR(tri0.v0.z, expect.z, 1e-4f);
+    EXPECT_EQ(bvxtest::validationMessages().load(), 0);
+    const std::vector<glm::mat4> wrong(2, glm::mat4(1.0f));
+    EXPECT_FALSE((*cpu)->setJointMatrices(inst[0][0], wrong).isOk());
 }

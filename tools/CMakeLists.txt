@@ -1,7 +1,11 @@
-add_executable(brickvox_cli brickvox.cpp voxelize.cpp bench.cpp)
+add_executable(brickvox_cli brickvox.cpp voxelize.cpp frames.cpp bench.cpp trace.cpp render.cpp)
 set_target_properties(brickvox_cli PROPERTIES OUTPUT_NAME brickvox)
 target_compile_options(brickvox_cli PRIVATE -Wall -Wextra)
 target_link_libraries(brickvox_cli PRIVATE brickvox::brickvox)
+# PNG output of `brickvox trace` (stb_image_write; the implementation is in libstb).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+target_link_libraries(brickvox_cli PRIVATE PkgConfig::STB)
 if(BRICKVOX_WITH_OPENVDB)
   target_link_libraries(brickvox_cli PRIVATE brickvox::vdb)
   target_compile_definitions(brickvox_cli PRIVATE BRICKVOX_WITH_OPENVDB=1)

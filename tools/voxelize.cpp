@@ -1,5 +1,7 @@
 // brickvox voxelize: build one brickmap and report it.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -12,6 +14,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "frames.h"
 #include "json.h"
 
 namespace bvxtool {
@@ -36,6 +39,14 @@ const char* kHelp =
     "  --cells            with --out, also write the coarse cells as a BoolGrid 'cells'\n"
     "  --validate         check the occupancy against OpenVDB's unsigned distance field;\n"
     "                     exit status 1 unless missed = spurious = 0\n"
+    "  --time T           animated input: build the frame at T seconds (glTF animation, looped;\n"
+    "                     OBJ cages with --subdiv: a travelling wave on the cage)\n"
+    "  --animation A      glTF animation by name or index (default the first)\n"
+    "  --instances N      N copies of a glTF model side by side, each at its own animation phase\n"
+    "  --subdiv L         OBJ cage: subdivide to level L (1..4; Catmull-Clark, Loop or bilinear by the\n"
+    "                     file name prefix catmark_/loop_/bilinear_)\n"
+    "  --frames A:B:S     animated input: build every frame from A to B seconds in steps of S and\n"
+    "                     report each (with --validate, each is validated)\n"
     "  --json             print one JSON object instead of text\n"
     "  --help             this text\n"
     "\n"
@@ -64,7 +75,7 @@ int fail(const std::string& msg) {
 
 int runVoxelize(int argc, char** argv) {
     Args args;
-    if (std::string e = args.parse(argc, argv, 2, {"resolution", "grid", "backend", "threads", "out", "device"},
+    if (std::string e = args.parse(argc, argv, 2, {"resolution", "grid", "backend", "threads", "out", "device", "time", "animation", "instances", "subdiv", "frames"},
                                    {"validate", "json", "help", "cells", "vk-validation"});
         !e.empty())
         return fail(e + " (see --help)");
@@ -91,18 +102,6 @@ int runVoxelize(int argc, char** argv) {
     }
 
     using clock = std::chrono::steady_clock;
-    auto t0 = clock::now();
-    bvx::Scene scene;
-    if (args.positional().empty()) {
-        scene = bvx::builtinScene();
-    } else {
-        auto loaded = bvx::loadScene(args.positional()[0]);
-        if (!loaded) return fail(loaded.status().message());
-        scene = std::move(loaded.value());
-    }
-    const double loadMs = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
-    for (const auto& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-
     bvx::BuilderDesc desc;
     desc.backend = backend == "vulkan" ? bvx::Backend::Vulkan : bvx::Backend::Cpu;
     desc.threads = unsigned(*threads);
@@ -119,110 +118,199 @@ int runVoxelize(int argc, char** argv) {
             std::fprintf(stderr, "vulkan: %s\n", m);
         };
     }
-    auto builder = bvx::Builder::create(desc);
-    if (!builder) return fail(builder.status().message());
-    const auto views = scene.views();
-    if (bvx::Status s = (*builder)->build(views, spec); !s) return fail("build failed: " + s.message());
-    const bvx::Brickmap& map = (*builder)->result();
-    const bvx::BuildStats& st = (*builder)->stats();
+
+    // Animated input: the frame times to build.
+    const bool animated = args.has("time") || args.has("animation") || args.has("frames") || args.has("subdiv") || args.has("instances");
+    std::vector<double> times;
+    if (args.has("frames")) {
+        double a, b, step;
+        char c1, c2;
+        std::istringstream in(args.get("frames"));
+        if (!(in >> a >> c1 >> b >> c2 >> step) || c1 != ':' || c2 != ':' || !(step > 0) || !(b >= a) || (b - a) / step > 100000)
+            return fail("--frames expects A:B:STEP with A <= B and STEP > 0, got '" + args.get("frames") + "'");
+        for (double t = a; t <= b + 1e-9; t += step) times.push_back(t);
+    } else {
+        double t = 0;
+        if (args.has("time")) {
+            std::istringstream in(args.get("time"));
+            if (!(in >> t) || !std::isfinite(t)) return fail("--time expects seconds, got '" + args.get("time") + "'");
+        }
+        times.push_back(t);
+    }
+    if (animated && args.positional().empty()) return fail("--time, --animation, --frames, --subdiv and --instances need a SCENE file");
+
+    auto t0 = clock::now();
+    bvx::Scene scene;
+    std::unique_ptr<FrameSource> frames, cpuFrames;
+    std::unique_ptr<bvx::Builder> ownBuilder;
+    bvx::Builder* builder = nullptr;
+    std::string source;
+    if (animated) {
+        FrameOptions fo;
+        fo.path = args.positional()[0];
+        fo.animation = args.get("animation");
+        auto inst = args.getUnsigned("instances", 1, err);
+        auto level = args.getUnsigned("subdiv", 0, err);
+        if (!inst || !level) return fail(err);
+        if (*inst < 1 || *inst > 10000) return fail("--instances must be 1..10000");
+        fo.instances = unsigned(*inst);
+        fo.subdivLevel = int(std::min<unsigned long long>(*level, 100));
+        auto fs = FrameSource::create(fo, desc);
+        if (!fs) return fail(fs.status().message());
+        frames = std::move(*fs);
+        builder = &frames->scene().builder();
+        source = frames->description();
+        if (desc.backend == bvx::Backend::Vulkan && args.has("validate")) {  // the CPU-deformed reference
+            bvx::BuilderDesc cd;
+            cd.threads = desc.threads;
+            auto cf = FrameSource::create(fo, cd);
+            if (!cf) return fail(cf.status().message());
+            cpuFrames = std::move(*cf);
+        }
+    } else {
+        if (args.positional().empty()) {
+            scene = bvx::builtinScene();
+        } else {
+            auto loaded = bvx::loadScene(args.positional()[0]);
+            if (!loaded) return fail(loaded.status().message());
+            scene = std::move(loaded.value());
+        }
+        for (const auto& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+        auto b = bvx::Builder::create(desc);
+        if (!b) return fail(b.status().message());
+        ownBuilder = std::move(*b);
+        builder = ownBuilder.get();
+        source = scene.source;
+    }
+    const double loadMs = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
 
     bool valid = true;
-    bvx::Status outStatus;
+    Json j;
+    j.beginObject();
+    const bool many = times.size() > 1;
+    if (many) j.value("input", source).value("backend", backend).value("device", builder->deviceName()).beginArray("frames");
+    for (double time : times) {
+        if (frames) {
+            if (bvx::Status s = frames->setTime(time); !s) return fail(s.message());
+            if (bvx::Status s = frames->scene().build(spec); !s) return fail("build failed at t=" + std::to_string(time) + ": " + s.message());
+        } else {
+            const auto views = scene.views();
+            if (bvx::Status s = builder->build(views, spec); !s) return fail("build failed: " + s.message());
+        }
+        const bvx::Brickmap& map = builder->result();
+        const bvx::BuildStats& st = builder->stats();
 #ifdef BRICKVOX_WITH_OPENVDB
-    if (args.has("out")) {
-        bvx::VdbExportOptions o;
-        o.coarseCells = args.has("cells");
-        outStatus = bvx::exportVdb(map, args.get("out"), o);
-        if (!outStatus) return fail(outStatus.message());
-    }
-    bvx::ValidationCounts vc;
-    double validateMs = 0;
-    if (args.has("validate")) {
-        if (!args.has("json")) std::fprintf(stderr, "validating against OpenVDB...\n");
-        auto t1 = clock::now();
-        auto r = bvx::validateOccupancy(map);
-        if (!r) return fail("validation failed to run: " + r.status().message());
-        vc = *r;
-        validateMs = std::chrono::duration<double, std::milli>(clock::now() - t1).count();
-        valid = vc.missed == 0 && vc.spurious == 0;
-    }
+        if (args.has("out") && !many) {
+            bvx::VdbExportOptions o;
+            o.coarseCells = args.has("cells");
+            if (bvx::Status s = bvx::exportVdb(map, args.get("out"), o); !s) return fail(s.message());
+        }
+        bvx::ValidationCounts vc;
+        double validateMs = 0;
+        int gpuEqualsCpu = -1;
+        if (args.has("validate")) {
+            if (!args.has("json")) std::fprintf(stderr, "validating against OpenVDB...\n");
+            auto t1 = clock::now();
+            bvx::Brickmap checked = map;
+            if (cpuFrames) {  // validate with the CPU-deformed triangles of the same frame
+                if (bvx::Status s = cpuFrames->setTime(time); !s) return fail(s.message());
+                if (bvx::Status s = cpuFrames->scene().build(spec); !s) return fail("CPU reference build failed: " + s.message());
+                const bvx::Brickmap& ref = cpuFrames->scene().builder().result();
+                gpuEqualsCpu = ref.cellBrick == map.cellBrick && ref.cellTriBegin == map.cellTriBegin && ref.cellTris == map.cellTris &&
+                               ref.brickMask == map.brickMask && ref.brickTriBegin == map.brickTriBegin && ref.brickTris == map.brickTris;
+                checked.triangles = ref.triangles;
+            }
+            auto r = bvx::validateOccupancy(checked);
+            if (!r) return fail("validation failed to run: " + r.status().message());
+            vc = *r;
+            validateMs = std::chrono::duration<double, std::milli>(clock::now() - t1).count();
+            valid = valid && vc.missed == 0 && vc.spurious == 0 && gpuEqualsCpu != 0;
+        }
 #endif
-
-    const bvx::GridDesc& g = map.grid;
+        const bvx::GridDesc& g = map.grid;
+        if (args.has("json")) {
+            if (many) j.beginObject().value("time", time);
+            else j.value("input", source).value("backend", backend).value("device", builder->deviceName());
+            if (animated && !many) j.value("time", time);
+            j.value("triangles", (unsigned long long)st.acceptedTriangles);
+            j.value("input_triangles", (unsigned long long)st.inputTriangles);
+            j.value("rejected", (unsigned long long)st.rejectedTriangles);
+            j.value("outside", (unsigned long long)st.outsideTriangles);
+            j.value("clipped", (unsigned long long)st.clippedTriangles);
+            j.beginObject("grid");
+            j.beginArray("origin").value(nullptr, double(g.origin.x)).value(nullptr, double(g.origin.y)).value(nullptr, double(g.origin.z)).endArray();
+            j.value("cell_size", double(g.cellSize));
+            j.value("subcell_size", double(g.cellSize) / 4);
+            j.beginArray("dims").value(nullptr, g.dims.x).value(nullptr, g.dims.y).value(nullptr, g.dims.z).endArray();
+            j.endObject();
+            j.value("occupied_cells", (unsigned long long)st.occupiedCells);
+            j.value("bricks", (unsigned long long)st.bricks);
+            j.value("occupied_subcells", (unsigned long long)st.occupiedSubCells);
+            j.value("cell_entries", (unsigned long long)st.cellEntries);
+            j.value("subcell_entries", (unsigned long long)st.subCellEntries);
+            j.value("bytes", (unsigned long long)st.bytes);
+            j.beginObject("stages_ms");
+            for (const auto& x : st.stages) j.value(x.stage.c_str(), x.ms);
+            j.endObject();
+            j.value("build_ms", st.totalMs);
+            j.value("host_ms", st.hostMs);
+            j.value("stage_clock", backend == "vulkan" ? "gpu timestamps" : "cpu wall");
+            j.value("capacity_rebuilds", st.capacityRebuilds);
+            if (!st.capacityNote.empty()) j.value("capacity_note", st.capacityNote);
+            if (frames) j.value("deformed_instances", frames->scene().deformedInstances());
+#ifdef BRICKVOX_WITH_OPENVDB
+            if (args.has("validate")) {
+                j.beginObject("validation");
+                j.value("missed", (unsigned long long)vc.missed);
+                j.value("spurious", (unsigned long long)vc.spurious);
+                j.value("checked", (unsigned long long)vc.checked);
+                j.value("ms", validateMs);
+                if (gpuEqualsCpu >= 0) j.value("gpu_equals_cpu", gpuEqualsCpu == 1);
+                j.endObject();
+            }
+#endif
+            if (many) j.endObject();
+        } else {
+            if (many) std::printf("t = %.3f s: ", time);
+            if (!many || time == times.front()) {
+                std::printf("scene      %s\n", source.c_str());
+                std::printf("backend    %s on %s\n", backend.c_str(), builder->deviceName().c_str());
+            }
+            std::printf("triangles  %llu accepted, %llu rejected (non-finite), %llu outside, %llu clipped\n",
+                        (unsigned long long)st.acceptedTriangles, (unsigned long long)st.rejectedTriangles,
+                        (unsigned long long)st.outsideTriangles, (unsigned long long)st.clippedTriangles);
+            std::printf("grid       origin (%g, %g, %g), cell %g, %u x %u x %u cells (%u x %u x %u sub-cells)\n", g.origin.x,
+                        g.origin.y, g.origin.z, g.cellSize, g.dims.x, g.dims.y, g.dims.z, 4 * g.dims.x, 4 * g.dims.y, 4 * g.dims.z);
+            std::printf("occupancy  %llu cells (= bricks), %llu sub-cells\n", (unsigned long long)st.occupiedCells,
+                        (unsigned long long)st.occupiedSubCells);
+            std::printf("lists      %llu cell entries, %llu sub-cell entries, %.2f MiB\n", (unsigned long long)st.cellEntries,
+                        (unsigned long long)st.subCellEntries, double(st.bytes) / (1 << 20));
+            if (st.capacityRebuilds) std::printf("capacity   rebuilt %u time(s): %s\n", st.capacityRebuilds, st.capacityNote.c_str());
+            std::printf("time       load %.2f ms, build %.2f ms host, stages (%s) %.2f ms (", loadMs, st.hostMs,
+                        backend == "vulkan" ? "GPU" : "CPU", st.totalMs);
+            for (size_t i = 0; i < st.stages.size(); ++i)
+                std::printf("%s%s %.2f", i ? ", " : "", st.stages[i].stage.c_str(), st.stages[i].ms);
+            std::printf(")\n");
+            if (args.has("out") && !many) std::printf("wrote      %s\n", args.get("out").c_str());
+#ifdef BRICKVOX_WITH_OPENVDB
+            if (args.has("validate"))
+                std::printf("validation %s: missed %llu, spurious %llu, checked %llu (%.0f ms)%s\n",
+                            vc.missed == 0 && vc.spurious == 0 ? "passed" : "FAILED", (unsigned long long)vc.missed,
+                            (unsigned long long)vc.spurious, (unsigned long long)vc.checked, validateMs,
+                            gpuEqualsCpu < 0 ? "" : gpuEqualsCpu ? ", GPU = CPU" : ", GPU != CPU");
+#endif
+        }
+    }
     if (args.has("json")) {
-        Json j;
-        j.beginObject();
-        j.value("input", scene.source);
-        j.value("backend", backend);
-        j.value("device", (*builder)->deviceName());
-        j.value("meshes", (unsigned long long)scene.meshes.size());
-        j.value("triangles", (unsigned long long)st.acceptedTriangles);
-        j.value("input_triangles", (unsigned long long)st.inputTriangles);
-        j.value("rejected", (unsigned long long)st.rejectedTriangles);
-        j.value("outside", (unsigned long long)st.outsideTriangles);
-        j.value("clipped", (unsigned long long)st.clippedTriangles);
-        j.beginObject("grid");
-        j.beginArray("origin").value(nullptr, double(g.origin.x)).value(nullptr, double(g.origin.y)).value(nullptr, double(g.origin.z)).endArray();
-        j.value("cell_size", double(g.cellSize));
-        j.value("subcell_size", double(g.cellSize) / 4);
-        j.beginArray("dims").value(nullptr, g.dims.x).value(nullptr, g.dims.y).value(nullptr, g.dims.z).endArray();
-        j.endObject();
-        j.value("occupied_cells", (unsigned long long)st.occupiedCells);
-        j.value("bricks", (unsigned long long)st.bricks);
-        j.value("occupied_subcells", (unsigned long long)st.occupiedSubCells);
-        j.value("cell_entries", (unsigned long long)st.cellEntries);
-        j.value("subcell_entries", (unsigned long long)st.subCellEntries);
-        j.value("bytes", (unsigned long long)st.bytes);
-        j.beginObject("stages_ms");
-        for (const auto& s : st.stages) j.value(s.stage.c_str(), s.ms);
-        j.endObject();
-        j.value("build_ms", st.totalMs);
-        j.value("host_ms", st.hostMs);
-        j.value("stage_clock", backend == "vulkan" ? "gpu timestamps" : "cpu wall");
-        j.value("capacity_rebuilds", st.capacityRebuilds);
-        if (!st.capacityNote.empty()) j.value("capacity_note", st.capacityNote);
-        if (args.has("vk-validation")) j.value("validation_messages", (unsigned long long)vkMessages);
+        if (many) j.endArray();
         j.value("load_ms", loadMs);
         j.beginArray("warnings");
         for (const auto& w : scene.warnings) j.value(nullptr, w);
         j.endArray();
         if (args.has("out")) j.value("out", args.get("out"));
-#ifdef BRICKVOX_WITH_OPENVDB
-        if (args.has("validate")) {
-            j.beginObject("validation");
-            j.value("missed", (unsigned long long)vc.missed);
-            j.value("spurious", (unsigned long long)vc.spurious);
-            j.value("checked", (unsigned long long)vc.checked);
-            j.value("ms", validateMs);
-            j.endObject();
-        }
-#endif
+        if (args.has("vk-validation")) j.value("validation_messages", (unsigned long long)vkMessages);
         j.endObject();
         std::printf("%s\n", j.str().c_str());
-    } else {
-        std::printf("scene      %s (%zu meshes)\n", scene.source.c_str(), scene.meshes.size());
-        std::printf("backend    %s on %s\n", backend.c_str(), (*builder)->deviceName().c_str());
-        std::printf("triangles  %llu accepted, %llu rejected (non-finite), %llu outside, %llu clipped\n",
-                    (unsigned long long)st.acceptedTriangles, (unsigned long long)st.rejectedTriangles,
-                    (unsigned long long)st.outsideTriangles, (unsigned long long)st.clippedTriangles);
-        std::printf("grid       origin (%g, %g, %g), cell %g, %u x %u x %u cells (%u x %u x %u sub-cells)\n", g.origin.x,
-                    g.origin.y, g.origin.z, g.cellSize, g.dims.x, g.dims.y, g.dims.z, 4 * g.dims.x, 4 * g.dims.y, 4 * g.dims.z);
-        std::printf("occupancy  %llu cells (= bricks), %llu sub-cells\n", (unsigned long long)st.occupiedCells,
-                    (unsigned long long)st.occupiedSubCells);
-        std::printf("lists      %llu cell entries, %llu sub-cell entries, %.2f MiB\n", (unsigned long long)st.cellEntries,
-                    (unsigned long long)st.subCellEntries, double(st.bytes) / (1 << 20));
-        if (st.capacityRebuilds) std::printf("capacity   rebuilt %u time(s): %s\n", st.capacityRebuilds, st.capacityNote.c_str());
-        std::printf("time       load %.2f ms, build %.2f ms host, stages (%s) %.2f ms (", loadMs, st.hostMs,
-                    backend == "vulkan" ? "GPU" : "CPU", st.totalMs);
-        for (size_t i = 0; i < st.stages.size(); ++i)
-            std::printf("%s%s %.2f", i ? ", " : "", st.stages[i].stage.c_str(), st.stages[i].ms);
-        std::printf(")\n");
-        if (args.has("out")) std::printf("wrote      %s\n", args.get("out").c_str());
-#ifdef BRICKVOX_WITH_OPENVDB
-        if (args.has("validate"))
-            std::printf("validation %s: missed %llu, spurious %llu, checked %llu (%.0f ms)\n", valid ? "passed" : "FAILED",
-                        (unsigned long long)vc.missed, (unsigned long long)vc.spurious, (unsigned long long)vc.checked, validateMs);
-#endif
     }
     return valid && vkMessages == 0 ? 0 : 1;
 }

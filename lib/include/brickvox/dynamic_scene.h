@@ -30,9 +30,23 @@ public:
     // Preconditions: indices.size() % 3 == 0, every index < positions.size().
     virtual Result<MeshHandle> addMesh(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
                                        std::string name = {}) = 0;
-    // An instance of `mesh` placed by the affine `transform` (mesh space -> world).
+    // A skinned mesh: bind-pose positions, four joints and weights per vertex (weights >= 0 summing
+    // to 1; a zero weight's joint is not read), and the number of joint matrices each of its
+    // instances supplies with setJointMatrices (e.g. AnimatedModel: skin joints + node joint).
+    // Preconditions: the spans have one element per vertex; every joint with a nonzero weight
+    // < jointCount; indices as for addMesh.
+    virtual Result<MeshHandle> addSkinnedMesh(std::span<const glm::vec3> bindPositions, std::span<const glm::uvec4> joints,
+                                              std::span<const glm::vec4> weights, std::uint32_t jointCount,
+                                              std::span<const std::uint32_t> indices, std::string name = {}) = 0;
+    // An instance of `mesh` placed by the affine `transform` (mesh space -> world). A skinned
+    // mesh's instance starts with identity joint matrices (the bind pose).
     virtual Result<InstanceHandle> addInstance(MeshHandle mesh, const glm::mat4& transform) = 0;
     virtual Status setTransform(InstanceHandle instance, const glm::mat4& transform) = 0;
+    // New mesh-space positions of a static mesh (same vertex count), e.g. a subdivision surface
+    // refined from an animated cage; its instances are deformed again at the next build.
+    virtual Status setMeshPositions(MeshHandle mesh, std::span<const glm::vec3> positions) = 0;
+    // The joint matrices (jointCount of them) of a skinned mesh's instance for this frame.
+    virtual Status setJointMatrices(InstanceHandle instance, std::span<const glm::mat4> matrices) = 0;
 
     // Deforms what changed and builds the frame's brickmap. A failed build keeps the previous result.
     virtual Status build(const GridSpec& spec) = 0;
@@ -46,5 +60,9 @@ public:
 // Mesh space -> world with the operation order both backends use (x' = ((m00 x + m01 y) + m02 z) + m03,
 // no fused multiply-add), so CPU and GPU triangles are bit-identical.
 glm::vec3 transformPoint(const glm::mat4& m, const glm::vec3& p);
+
+// Linear blend skinning of one vertex with the same operation order on both backends:
+// r = 0; for i in 0..3 with w[i] != 0: r = r + w[i] * transformPoint(M[j[i]], p).
+glm::vec3 skinPoint(std::span<const glm::mat4> matrices, const glm::uvec4& joints, const glm::vec4& weights, const glm::vec3& p);
 
 }  // namespace bvx

@@ -1,6 +1,7 @@
 // DynamicScene: the registry of meshes and instances, with a CPU and a Vulkan deformation path.
 #include "brickvox/dynamic_scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -17,7 +18,14 @@ public:
 
     Result<MeshHandle> addMesh(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
                                std::string name) override {
-        const std::string what = "addMesh '" + name + "'";
+        auto m = makeMesh(positions, indices, std::move(name), "addMesh");
+        if (!m) return m.status();
+        return registerMesh(std::move(*m));
+    }
+
+    Result<detail::SceneMesh> makeMesh(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
+                                       std::string name, const char* where) {
+        const std::string what = std::string(where) + " '" + name + "'";
         if (indices.size() % 3 != 0)
             return Status(ErrorCode::InvalidArgument, what + ": " + std::to_string(indices.size()) + " indices is not a multiple of 3");
         for (std::size_t i = 0; i < indices.size(); ++i)
@@ -29,9 +37,72 @@ public:
         m.name = std::move(name);
         m.positions.assign(positions.begin(), positions.end());
         m.indices.assign(indices.begin(), indices.end());
+        return m;
+    }
+
+    Result<MeshHandle> registerMesh(detail::SceneMesh&& m) {
         if (Status s = mBackend->uploadMesh(m); !s) return s;
         mMeshes.push_back(std::move(m));
         return MeshHandle(mMeshes.size() - 1);
+    }
+
+    Result<MeshHandle> addSkinnedMesh(std::span<const glm::vec3> bind, std::span<const glm::uvec4> joints,
+                                      std::span<const glm::vec4> weights, std::uint32_t jointCount,
+                                      std::span<const std::uint32_t> indices, std::string name) override {
+        const std::string what = "addSkinnedMesh '" + name + "'";
+        if (jointCount == 0) return Status(ErrorCode::InvalidArgument, what + ": jointCount is 0");
+        if (joints.size() != bind.size() || weights.size() != bind.size())
+            return Status(ErrorCode::InvalidArgument, what + ": " + std::to_string(bind.size()) + " positions but " +
+                                                          std::to_string(joints.size()) + " joints and " + std::to_string(weights.size()) + " weights");
+        for (std::size_t v = 0; v < bind.size(); ++v)
+            for (int i = 0; i < 4; ++i) {
+                if (!(weights[v][i] >= 0.0f) || !std::isfinite(weights[v][i]))
+                    return Status(ErrorCode::InvalidArgument, what + ": vertex " + std::to_string(v) + " has weight " + std::to_string(weights[v][i]));
+                if (weights[v][i] != 0.0f && joints[v][i] >= jointCount)
+                    return Status(ErrorCode::InvalidArgument, what + ": vertex " + std::to_string(v) + " uses joint " +
+                                                                  std::to_string(joints[v][i]) + " of " + std::to_string(jointCount));
+            }
+        auto m = makeMesh(bind, indices, std::move(name), "addSkinnedMesh");
+        if (!m) return m.status();
+        m->joints.assign(joints.begin(), joints.end());
+        m->weights.assign(weights.begin(), weights.end());
+        m->jointCount = jointCount;
+        return registerMesh(std::move(*m));
+    }
+
+    Status setMeshPositions(MeshHandle mesh, std::span<const glm::vec3> positions) override {
+        if (mesh >= mMeshes.size())
+            return Status(ErrorCode::InvalidArgument, "setMeshPositions: mesh handle " + std::to_string(mesh) + " does not exist");
+        detail::SceneMesh& m = mMeshes[mesh];
+        if (m.skinned()) return Status(ErrorCode::InvalidArgument, "setMeshPositions: mesh '" + m.name + "' is skinned: set joint matrices");
+        if (positions.size() != m.positions.size())
+            return Status(ErrorCode::InvalidArgument, "setMeshPositions: mesh '" + m.name + "' has " + std::to_string(m.positions.size()) +
+                                                          " vertices, got " + std::to_string(positions.size()));
+        m.positions.assign(positions.begin(), positions.end());
+        if (Status s = mBackend->updatePositions(m); !s) return s;
+        for (auto& in : mInstances)
+            if (in.mesh == mesh) in.dirty = true;
+        return Status::ok();
+    }
+
+    Status setJointMatrices(InstanceHandle i, std::span<const glm::mat4> matrices) override {
+        if (i >= mInstances.size())
+            return Status(ErrorCode::InvalidArgument, "setJointMatrices: instance handle " + std::to_string(i) + " does not exist");
+        detail::SceneInstance& in = mInstances[i];
+        const detail::SceneMesh& m = mMeshes[in.mesh];
+        if (!m.skinned())
+            return Status(ErrorCode::InvalidArgument, "setJointMatrices: instance " + std::to_string(i) + " is of mesh '" + m.name +
+                                                          "', which is not skinned");
+        if (matrices.size() != m.jointCount)
+            return Status(ErrorCode::InvalidArgument, "setJointMatrices: mesh '" + m.name + "' needs " + std::to_string(m.jointCount) +
+                                                          " matrices, got " + std::to_string(matrices.size()));
+        for (const auto& mat : matrices)
+            if (Status s = checkTransform(mat, "setJointMatrices"); !s) return s;
+        if (!std::equal(matrices.begin(), matrices.end(), in.jointMatrices.begin())) {
+            in.jointMatrices.assign(matrices.begin(), matrices.end());
+            in.dirty = in.jointsDirty = true;
+        }
+        return Status::ok();
     }
 
     Result<InstanceHandle> addInstance(MeshHandle mesh, const glm::mat4& transform) override {
@@ -43,6 +114,8 @@ public:
         in.mesh = mesh;
         in.transform = transform;
         in.firstTri = std::uint32_t(mTriangles);
+        if (mMeshes[mesh].skinned()) in.jointMatrices.assign(mMeshes[mesh].jointCount, glm::mat4(1.0f));
+        if (Status s = mBackend->addInstance(mMeshes[mesh], in); !s) return s;
         mTriangles += mMeshes[mesh].indices.size() / 3;
         mInstances.push_back(std::move(in));
         return InstanceHandle(mInstances.size() - 1);

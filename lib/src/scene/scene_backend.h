@@ -15,6 +15,11 @@ struct SceneMesh {
     std::vector<glm::vec3> positions;
     std::vector<std::uint32_t> indices;
     std::uint32_t gpu = 0;  // backend's index of its uploaded copy
+    // Skinned meshes (jointCount > 0): per vertex four joints and weights.
+    std::vector<glm::uvec4> joints;
+    std::vector<glm::vec4> weights;
+    std::uint32_t jointCount = 0;
+    bool skinned() const { return jointCount > 0; }
 };
 
 struct SceneInstance {
@@ -22,12 +27,17 @@ struct SceneInstance {
     glm::mat4 transform{1.0f};
     std::uint32_t firstTri = 0;  // first triangle in the frame's numbering
     bool dirty = true;           // transform (or mesh) changed since its triangles were made
+    bool jointsDirty = true;     // skinned: joint matrices changed (to upload)
+    std::vector<glm::mat4> jointMatrices;  // skinned meshes only
+    std::uint32_t gpu = 0;                 // backend's per-instance slot
 };
 
 class SceneBackend {
 public:
     virtual ~SceneBackend() = default;
     virtual Status uploadMesh(SceneMesh& mesh) = 0;
+    virtual Status addInstance(const SceneMesh& mesh, SceneInstance& instance) = 0;
+    virtual Status updatePositions(const SceneMesh& mesh) = 0;  // mesh.positions changed (same count)
     // Re-deforms the dirty instances (clearing `dirty`; counted in `deformed`) and builds.
     virtual Status build(const std::vector<SceneMesh>& meshes, std::vector<SceneInstance>& instances, std::uint32_t triangles,
                          const GridSpec& spec, std::uint32_t& deformed) = 0;

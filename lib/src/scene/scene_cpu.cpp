@@ -10,6 +10,8 @@ public:
     explicit CpuSceneBackend(std::unique_ptr<Builder> b) : mBuilder(std::move(b)) {}
 
     Status uploadMesh(SceneMesh&) override { return Status::ok(); }
+    Status addInstance(const SceneMesh&, SceneInstance&) override { return Status::ok(); }
+    Status updatePositions(const SceneMesh&) override { return Status::ok(); }
 
     Status build(const std::vector<SceneMesh>& meshes, std::vector<SceneInstance>& instances, std::uint32_t,
                  const GridSpec& spec, std::uint32_t& deformed) override {
@@ -23,7 +25,11 @@ public:
             std::vector<glm::vec3>& w = mWorld[i];
             if (in.dirty || w.size() != m.positions.size()) {
                 w.resize(m.positions.size());
-                for (std::size_t v = 0; v < w.size(); ++v) w[v] = transformPoint(in.transform, m.positions[v]);
+                if (m.skinned())
+                    for (std::size_t v = 0; v < w.size(); ++v)
+                        w[v] = transformPoint(in.transform, skinPoint(in.jointMatrices, m.joints[v], m.weights[v], m.positions[v]));
+                else
+                    for (std::size_t v = 0; v < w.size(); ++v) w[v] = transformPoint(in.transform, m.positions[v]);
                 in.dirty = false;
                 ++deformed;
             }

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "assemble_spv.h"
+#include "deform_spv.h"
 #include "brickvox/dynamic_scene.h"
 #include "scene/scene_backend.h"
 #include "vulkan/builder_context.h"
@@ -23,9 +24,17 @@ struct AssemblePush {
 static_assert(sizeof(AssemblePush) == 64);
 
 struct GpuMesh {
-    vk::Buffer positions, indices;
-    VkDescriptorSet set = VK_NULL_HANDLE;
-    std::uint32_t triangles = 0;
+    vk::Buffer positions, indices, joints, weights;
+    VkDescriptorSet set = VK_NULL_HANDLE;  // assemble: (world, positions, indices)
+    std::uint32_t triangles = 0, vertices = 0;
+};
+
+// A skinned instance: its joint matrices (host-visible, written when they change) and its skinned
+// mesh-space positions, made by deform.comp and read by assemble.comp.
+struct GpuSkinned {
+    vk::Buffer matrices, skinned;
+    VkDescriptorSet deformSet = VK_NULL_HANDLE;    // (bind, joints, weights, matrices, skinned)
+    VkDescriptorSet assembleSet = VK_NULL_HANDLE;  // (world, skinned, indices)
 };
 
 class VulkanSceneBackend final : public SceneBackend {
@@ -34,10 +43,13 @@ public:
     ~VulkanSceneBackend() override {
         if (!mCtx) return;
         vkDeviceWaitIdle(mCtx->device());
-        for (auto& m : mMeshes) {
-            vk::destroyBuffer(*mCtx, m.positions);
-            vk::destroyBuffer(*mCtx, m.indices);
+        for (auto& m : mMeshes)
+            for (vk::Buffer* b : {&m.positions, &m.indices, &m.joints, &m.weights}) vk::destroyBuffer(*mCtx, *b);
+        for (auto& s : mSkinned) {
+            vk::destroyBuffer(*mCtx, s.matrices);
+            vk::destroyBuffer(*mCtx, s.skinned);
         }
+        vk::destroyPipeline(*mCtx, mDeform);
         vk::destroyBuffer(*mCtx, mWorld);
         for (VkDescriptorPool p : mPools) vkDestroyDescriptorPool(mCtx->device(), p, nullptr);
         vk::destroyPipeline(*mCtx, mAssemble);
@@ -48,39 +60,85 @@ public:
         auto p = vk::createPipeline(*mCtx, assemble_spv, 3, sizeof(AssemblePush), "assemble");
         if (!p) return p.status();
         mAssemble = *p;
+        auto d = vk::createPipeline(*mCtx, deform_spv, 5, sizeof(std::uint32_t), "deform");
+        if (!d) return d.status();
+        mDeform = *d;
+        return Status::ok();
+    }
+
+    // Device buffer holding `bytes` from `data`, through a staging copy on the builder's queue.
+    Result<vk::Buffer> uploadBuffer(const void* data, VkDeviceSize bytes) {
+        auto buf = vk::createBuffer(*mCtx, std::max<VkDeviceSize>(bytes, 16), vk::MemoryKind::Device);
+        if (!buf || bytes == 0) return buf;
+        auto staging = vk::createBuffer(*mCtx, bytes, vk::MemoryKind::HostVisible);
+        if (!staging) {
+            vk::destroyBuffer(*mCtx, *buf);
+            return staging.status();
+        }
+        std::memcpy(staging->mapped, data, bytes);
+        Status s = vk::runOnBuilderQueue(*mBuilder, [&](VkCommandBuffer cmd) {
+            VkBufferCopy c{0, 0, bytes};
+            vkCmdCopyBuffer(cmd, staging->buffer, buf->buffer, 1, &c);
+        });
+        vk::destroyBuffer(*mCtx, *staging);
+        if (!s) {
+            vk::destroyBuffer(*mCtx, *buf);
+            return s;
+        }
+        return buf;
+    }
+
+    Status updatePositions(const SceneMesh& m) override {
+        const GpuMesh& g = mMeshes[m.gpu];
+        const VkDeviceSize bytes = m.positions.size() * sizeof(glm::vec3);
+        if (bytes == 0) return Status::ok();
+        auto staging = vk::createBuffer(*mCtx, bytes, vk::MemoryKind::HostVisible);
+        if (!staging) return staging.status();
+        std::memcpy(staging->mapped, m.positions.data(), bytes);
+        Status s = vk::runOnBuilderQueue(*mBuilder, [&](VkCommandBuffer cmd) {
+            VkBufferCopy c{0, 0, bytes};
+            vkCmdCopyBuffer(cmd, staging->buffer, g.positions.buffer, 1, &c);
+        });
+        vk::destroyBuffer(*mCtx, *staging);
+        return s;
+    }
+
+    Status addInstance(const SceneMesh& m, SceneInstance& in) override {
+        if (!m.skinned()) return Status::ok();
+        GpuSkinned s;
+        auto mats = vk::createBuffer(*mCtx, VkDeviceSize(m.jointCount) * 64, vk::MemoryKind::HostVisible);
+        if (!mats) return mats.status();
+        s.matrices = *mats;
+        auto out = vk::createBuffer(*mCtx, std::max<VkDeviceSize>(16, VkDeviceSize(m.positions.size()) * 12), vk::MemoryKind::Device);
+        if (!out) {
+            vk::destroyBuffer(*mCtx, s.matrices);
+            return out.status();
+        }
+        s.skinned = *out;
+        in.gpu = std::uint32_t(mSkinned.size());
+        mSkinned.push_back(s);
+        mSetsDirty = true;
         return Status::ok();
     }
 
     Status uploadMesh(SceneMesh& m) override {
         GpuMesh g;
         g.triangles = std::uint32_t(m.indices.size() / 3);
-        const VkDeviceSize pb = m.positions.size() * sizeof(glm::vec3), ib = m.indices.size() * 4;
-        auto pos = vk::createBuffer(*mCtx, std::max<VkDeviceSize>(pb, 16), vk::MemoryKind::Device);
+        g.vertices = std::uint32_t(m.positions.size());
+        auto pos = uploadBuffer(m.positions.data(), m.positions.size() * sizeof(glm::vec3));
         if (!pos) return pos.status();
         g.positions = *pos;
-        auto idx = vk::createBuffer(*mCtx, std::max<VkDeviceSize>(ib, 16), vk::MemoryKind::Device);
-        if (!idx) {
-            vk::destroyBuffer(*mCtx, g.positions);
-            return idx.status();
-        }
+        auto idx = uploadBuffer(m.indices.data(), m.indices.size() * 4);
+        if (!idx) return idx.status();
         g.indices = *idx;
-        // One staging buffer for both, copied on the builder's queue.
-        auto staging = vk::createBuffer(*mCtx, std::max<VkDeviceSize>(pb + ib, 16), vk::MemoryKind::HostVisible);
-        if (!staging) return staging.status();
-        std::memcpy(staging->mapped, m.positions.data(), pb);
-        std::memcpy(static_cast<char*>(staging->mapped) + pb, m.indices.data(), ib);
-        Status s = vk::runOnBuilderQueue(*mBuilder, [&](VkCommandBuffer cmd) {
-            if (pb) {
-                VkBufferCopy c{0, 0, pb};
-                vkCmdCopyBuffer(cmd, staging->buffer, g.positions.buffer, 1, &c);
-            }
-            if (ib) {
-                VkBufferCopy c{pb, 0, ib};
-                vkCmdCopyBuffer(cmd, staging->buffer, g.indices.buffer, 1, &c);
-            }
-        });
-        vk::destroyBuffer(*mCtx, *staging);
-        if (!s) return s;
+        if (m.skinned()) {
+            auto j = uploadBuffer(m.joints.data(), m.joints.size() * sizeof(glm::uvec4));
+            if (!j) return j.status();
+            g.joints = *j;
+            auto w = uploadBuffer(m.weights.data(), m.weights.size() * sizeof(glm::vec4));
+            if (!w) return w.status();
+            g.weights = *w;
+        }
         m.gpu = std::uint32_t(mMeshes.size());
         mMeshes.push_back(g);
         mSetsDirty = true;
@@ -100,11 +158,35 @@ public:
             for (auto& in : instances) in.dirty = true;  // the new buffer holds nothing yet
         }
         if (mSetsDirty)
-            if (Status s = writeSets(); !s) return s;
-        std::vector<std::size_t> dirty;
-        for (std::size_t i = 0; i < instances.size(); ++i)
-            if (instances[i].dirty) dirty.push_back(i);
+            if (Status s = writeSets(meshes, instances); !s) return s;
+        std::vector<std::size_t> dirty, skin;
+        for (std::size_t i = 0; i < instances.size(); ++i) {
+            SceneInstance& in = instances[i];
+            if (!in.dirty) continue;
+            dirty.push_back(i);
+            if (!meshes[in.mesh].skinned()) continue;
+            skin.push_back(i);
+            if (in.jointsDirty) {  // only changed data is uploaded
+                std::memcpy(mSkinned[in.gpu].matrices.mapped, in.jointMatrices.data(), in.jointMatrices.size() * 64);
+                in.jointsDirty = false;
+            }
+        }
         auto record = [&](VkCommandBuffer cmd, VkBuffer inTris) {
+            if (!skin.empty()) {
+                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mDeform.pipeline);
+                for (std::size_t i : skin) {
+                    const GpuMesh& g = mMeshes[meshes[instances[i].mesh].gpu];
+                    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mDeform.layout, 0, 1,
+                                            &mSkinned[instances[i].gpu].deformSet, 0, nullptr);
+                    vkCmdPushConstants(cmd, mDeform.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, 4, &g.vertices);
+                    dispatch(cmd, g.vertices);
+                }
+                VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+                mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+                mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
+                vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &mb, 0,
+                                     nullptr, 0, nullptr);
+            }
             if (!dirty.empty()) {
                 vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mAssemble.pipeline);
                 for (std::size_t i : dirty) {
@@ -117,11 +199,10 @@ public:
                     p.triCount = g.triangles;
                     p.meshId = in.mesh;
                     p.instanceId = std::uint32_t(i);
-                    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mAssemble.layout, 0, 1, &g.set, 0, nullptr);
+                    const VkDescriptorSet set = meshes[in.mesh].skinned() ? mSkinned[in.gpu].assembleSet : g.set;
+                    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mAssemble.layout, 0, 1, &set, 0, nullptr);
                     vkCmdPushConstants(cmd, mAssemble.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof p, &p);
-                    const std::uint32_t groups = (g.triangles + 63) / 64;
-                    const std::uint32_t x = std::min<std::uint32_t>(groups, 65535);
-                    if (groups) vkCmdDispatch(cmd, x, (groups + x - 1) / x, 1);
+                    dispatch(cmd, g.triangles);
                 }
                 VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
                 mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
@@ -145,38 +226,58 @@ public:
     Builder& builder() override { return *mBuilder; }
 
 private:
-    // One descriptor set per mesh: (world triangles, its positions, its indices).
-    Status writeSets() {
-        VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, std::uint32_t(3 * std::max<std::size_t>(1, mMeshes.size()))};
+    static void dispatch(VkCommandBuffer cmd, std::uint32_t threads) {
+        const std::uint32_t groups = (threads + 63) / 64;
+        const std::uint32_t x = std::min<std::uint32_t>(groups, 65535);
+        if (groups) vkCmdDispatch(cmd, x, (groups + x - 1) / x, 1);
+    }
+
+    // Descriptor sets: per mesh (world, positions, indices); per skinned instance the deform set
+    // and (world, skinned positions, indices). Rewritten when a buffer they name changes.
+    Status writeSets(const std::vector<SceneMesh>& meshes, const std::vector<SceneInstance>& instances) {
+        const std::size_t sets = mMeshes.size() + 2 * mSkinned.size();
+        VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, std::uint32_t(5 * std::max<std::size_t>(1, sets))};
         VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-        pi.maxSets = std::uint32_t(std::max<std::size_t>(1, mMeshes.size()));
+        pi.maxSets = std::uint32_t(std::max<std::size_t>(1, sets));
         pi.poolSizeCount = 1;
         pi.pPoolSizes = &ps;
         VkDescriptorPool pool;
         if (VkResult r = vkCreateDescriptorPool(mCtx->device(), &pi, nullptr, &pool); r != VK_SUCCESS)
             return Status(ErrorCode::DeviceError, "vkCreateDescriptorPool: " + vk::resultString(r));
-        // Old pools stay alive until destruction: sets of a finished frame only, few and small.
-        mPools.push_back(pool);
-        std::vector<VkDescriptorBufferInfo> infos(3 * mMeshes.size());
+        // The previous pool is idle (every build waits) and is freed with its sets.
+        for (VkDescriptorPool p : mPools) vkDestroyDescriptorPool(mCtx->device(), p, nullptr);
+        mPools = {pool};
+        std::vector<VkDescriptorBufferInfo> infos;
+        infos.reserve(5 * sets);
         std::vector<VkWriteDescriptorSet> writes;
-        for (std::size_t i = 0; i < mMeshes.size(); ++i) {
+        auto make = [&](const vk::Pipeline& p, std::initializer_list<const vk::Buffer*> bufs, VkDescriptorSet& set) -> Status {
             VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
             ai.descriptorPool = pool;
             ai.descriptorSetCount = 1;
-            ai.pSetLayouts = &mAssemble.setLayout;
-            if (VkResult r = vkAllocateDescriptorSets(mCtx->device(), &ai, &mMeshes[i].set); r != VK_SUCCESS)
+            ai.pSetLayouts = &p.setLayout;
+            if (VkResult r = vkAllocateDescriptorSets(mCtx->device(), &ai, &set); r != VK_SUCCESS)
                 return Status(ErrorCode::DeviceError, "vkAllocateDescriptorSets: " + vk::resultString(r));
-            const vk::Buffer* bufs[3] = {&mWorld, &mMeshes[i].positions, &mMeshes[i].indices};
-            for (std::uint32_t b = 0; b < 3; ++b) {
-                infos[3 * i + b] = {bufs[b]->buffer, 0, VK_WHOLE_SIZE};
+            std::uint32_t b = 0;
+            for (const vk::Buffer* buf : bufs) {
+                infos.push_back({buf->buffer, 0, VK_WHOLE_SIZE});
                 VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-                w.dstSet = mMeshes[i].set;
-                w.dstBinding = b;
+                w.dstSet = set;
+                w.dstBinding = b++;
                 w.descriptorCount = 1;
                 w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-                w.pBufferInfo = &infos[3 * i + b];
+                w.pBufferInfo = &infos.back();
                 writes.push_back(w);
             }
+            return Status::ok();
+        };
+        for (GpuMesh& g : mMeshes)
+            if (Status s = make(mAssemble, {&mWorld, &g.positions, &g.indices}, g.set); !s) return s;
+        for (const SceneInstance& in : instances) {
+            if (!meshes[in.mesh].skinned()) continue;
+            GpuMesh& g = mMeshes[meshes[in.mesh].gpu];
+            GpuSkinned& s = mSkinned[in.gpu];
+            if (Status st = make(mDeform, {&g.positions, &g.joints, &g.weights, &s.matrices, &s.skinned}, s.deformSet); !st) return st;
+            if (Status st = make(mAssemble, {&mWorld, &s.skinned, &g.indices}, s.assembleSet); !st) return st;
         }
         vkUpdateDescriptorSets(mCtx->device(), std::uint32_t(writes.size()), writes.data(), 0, nullptr);
         mSetsDirty = false;
@@ -185,8 +286,9 @@ private:
 
     std::unique_ptr<Builder> mBuilder;
     std::shared_ptr<vk::Context> mCtx;
-    vk::Pipeline mAssemble;
+    vk::Pipeline mAssemble, mDeform;
     std::vector<GpuMesh> mMeshes;
+    std::vector<GpuSkinned> mSkinned;
     vk::Buffer mWorld;
     std::vector<VkDescriptorPool> mPools;
     bool mSetsDirty = true;

@@ -10,4 +10,16 @@ glm::vec3 transformPoint(const glm::mat4& m, const glm::vec3& p) {
     return {x, y, z};
 }
 
+glm::vec3 skinPoint(std::span<const glm::mat4> m, const glm::uvec4& j, const glm::vec4& w, const glm::vec3& p) {
+    glm::vec3 r(0.0f);
+    for (int i = 0; i < 4; ++i) {
+        if (w[i] == 0.0f) continue;
+        const glm::vec3 q = transformPoint(m[j[i]], p);
+        r.x = r.x + w[i] * q.x;
+        r.y = r.y + w[i] * q.y;
+        r.z = r.z + w[i] * q.z;
+    }
+    return r;
+}
+
 }  // namespace bvx
