@@ -2,7 +2,7 @@ add_executable(engine_loop main.cpp)
 target_link_libraries(engine_loop PRIVATE brickvox::brickvox)
 target_compile_options(engine_loop PRIVATE -Wall -Wextra)
 if(BRICKVOX_BUILD_TESTS)
-  # The integration example runs 100 frames of a 66k-triangle animated scene on the Vulkan backend.
-  add_test(NAME Sample.EngineLoop100Frames COMMAND engine_loop --backend vulkan --frames 100 --instances 2 --resolution 128)
+  # The integration example runs 100 frames of a 57k-triangle animated scene on the Vulkan backend.
+  add_test(NAME Sample.EngineLoop100Frames COMMAND engine_loop --backend vulkan --frames 100 --instances 9 --resolution 128 --assets ${BRICKVOX_ASSETS})
   set_tests_properties(Sample.EngineLoop100Frames PROPERTIES TIMEOUT 900 PASS_REGULAR_EXPRESSION "100 frames, mean")
 endif()
