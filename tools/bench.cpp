@@ -1,5 +1,6 @@
 // brickvox bench: build time per stage, CPU vs Vulkan, on the shared models and a crowd scene.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "frames.h"
 #include "json.h"
 
 namespace bvxtool {
@@ -31,6 +33,7 @@ const char* kHelp =
     "  --instances N      CesiumMan copies in the crowd scene (default 20)\n"
     "  --repeat N         builds per scene and backend, after one warm-up (default 5)\n"
     "  --device N|NAME    Vulkan device\n"
+    "  --no-animated      skip the animated crowd (skinned CesiumMan copies, deform + build per frame)\n"
     "  --json             one JSON object\n"
     "  --help             this text\n";
 
@@ -91,7 +94,7 @@ Timing timeBuild(bvx::Builder& b, const bvx::Scene& s, unsigned res, unsigned re
 
 int runBench(int argc, char** argv) {
     Args args;
-    if (std::string e = args.parse(argc, argv, 2, {"assets", "backends", "resolution", "instances", "repeat", "device"}, {"json", "help"});
+    if (std::string e = args.parse(argc, argv, 2, {"assets", "backends", "resolution", "instances", "repeat", "device"}, {"json", "help", "no-animated"});
         !e.empty()) {
         std::fprintf(stderr, "brickvox bench: %s (see --help)\n", e.c_str());
         return 2;
@@ -194,7 +197,53 @@ int runBench(int argc, char** argv) {
         }
         j.endArray().endObject();
     }
-    j.endArray().endObject();
+    j.endArray();
+
+    // The animated crowd: per frame, animation sampling + skinning + instancing + build.
+    const std::string cesium = (std::filesystem::path(args.get("assets", "../shared/assets")) / "gltf/CesiumMan/CesiumMan.glb").string();
+    if (!args.has("no-animated") && args.positional().empty() && std::filesystem::exists(cesium) && *inst > 0) {
+        if (!json) std::printf("\nanimated crowd: %llu skinned CesiumMan, per frame deform + build (host wall time, median of %llu frames)\n",
+                               (unsigned long long)*inst, (unsigned long long)*repeat);
+        j.beginObject("animated").value("scene", cesium).value("instances", (unsigned long long)*inst).beginArray("backends");
+        std::vector<double> medians;
+        for (auto be : backends) {
+            bvx::BuilderDesc d;
+            d.backend = be;
+            if (args.has("device")) d.vulkan.deviceName = args.get("device");
+            FrameOptions fo;
+            fo.path = cesium;
+            fo.instances = unsigned(*inst);
+            auto fs = FrameSource::create(fo, d);
+            if (!fs) {
+                std::fprintf(stderr, "brickvox bench: %s\n", fs.status().message().c_str());
+                return 2;
+            }
+            std::vector<double> ms;
+            for (unsigned f = 0; f <= *repeat; ++f) {
+                const auto t0 = std::chrono::steady_clock::now();
+                bvx::Status st = (*fs)->setTime(0.1 * f);
+                if (st) st = (*fs)->scene().build(bvx::GridSpec::fit(unsigned(*res)));
+                if (!st) {
+                    std::fprintf(stderr, "brickvox bench: %s\n", st.message().c_str());
+                    return 2;
+                }
+                if (f > 0) ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+            }
+            medians.push_back(median(ms));
+            j.beginObject().value("backend", bvx::toString(be)).value("triangles", (unsigned long long)(*fs)->scene().triangleCount())
+                .value("frame_ms", medians.back()).endObject();
+            if (!json)
+                std::printf("  %-7s %8llu triangles  %9.2f ms per frame\n", bvx::toString(be),
+                            (unsigned long long)(*fs)->scene().triangleCount(), medians.back());
+        }
+        j.endArray();
+        if (medians.size() == 2 && medians[0] > 0) {
+            j.value("vulkan_over_cpu", medians[1] / medians[0]);
+            if (!json) std::printf("  ratio   vulkan/cpu %.2fx\n", medians[1] / medians[0]);
+        }
+        j.endObject();
+    }
+    j.endObject();
     if (json) std::printf("%s\n", j.str().c_str());
     return 0;
 }
