@@ -20,7 +20,9 @@ void main() {
     if (i >= pc.stencilCount) return;
     uint begin = offsets[i];
     uint end = begin + sizes[i];
-    vec3 p = vec3(0.0);
+    // precise: the same roundings as SubdivSurface::refineCpu (no fused multiply-add), so a
+    // DynamicScene refined here equals the CPU's bit for bit.
+    precise vec3 p = vec3(0.0);
     for (uint k = begin; k < end; ++k) p += weights[k] * cage[indices[k]];
     refined[i] = p;
 }

@@ -12,6 +12,7 @@
 #include "brickvox/animation.h"
 #include "brickvox/dynamic_scene.h"
 #include "brickvox/io.h"
+#include "brickvox/subdivision.h"
 #include "vk_test.h"
 
 using namespace bvx;
@@ -214,4 +215,40 @@ TEST(DynamicScene, SkinnedCrowdVulkanEqualsCpu) {
     EXPECT_EQ(bvxtest::validationMessages().load(), 0);
     const std::vector<glm::mat4> wrong(2, glm::mat4(1.0f));
     EXPECT_FALSE((*cpu)->setJointMatrices(inst[0][0], wrong).isOk());
+}
+
+// A subdivision surface with a moving cage: refined on the GPU by the stencil pass inside the
+// frame's build, bit-identical to the CPU's refineCpu.
+TEST(DynamicScene, SubdivCageVulkanEqualsCpu) {
+    const std::string path = bvxtest::asset("opensubdiv/catmark_torus.obj");
+    BVX_REQUIRE_ASSET(path);
+    auto cage = loadSubdivObj(path, SubdivScheme::CatmullClark);
+    ASSERT_TRUE(cage.isOk()) << cage.status().message();
+    auto surface = SubdivSurface::create(*cage, 3);
+    ASSERT_TRUE(surface.isOk()) << surface.status().message();
+    auto cpu = DynamicScene::create({});
+    auto gpu = DynamicScene::create(bvxtest::vulkanDesc());
+    ASSERT_TRUE(gpu.isOk());
+    MeshHandle h[2];
+    for (int b = 0; b < 2; ++b) {
+        DynamicScene& s = b ? **gpu : **cpu;
+        auto m = s.addSubdivMesh(*surface, cage->points, "torus");
+        ASSERT_TRUE(m.isOk()) << m.status().message();
+        h[b] = *m;
+        ASSERT_TRUE(s.addInstance(*m, placement(0, 0.0f)).isOk());
+        ASSERT_TRUE(s.addInstance(*m, placement(3, 0.5f)).isOk());
+    }
+    for (float t : {0.0f, 0.3f, 0.9f}) {
+        std::vector<glm::vec3> pts = cage->points;
+        for (auto& p : pts) p.y += 0.1f * std::sin(4.0f * p.x + 3.0f * t);
+        for (int b = 0; b < 2; ++b) {
+            DynamicScene& s = b ? **gpu : **cpu;
+            ASSERT_TRUE(s.setCagePoints(h[b], pts).isOk());
+            ASSERT_TRUE(s.build(GridSpec::fit(96)).isOk());
+        }
+        EXPECT_EQ(firstDifference((*cpu)->builder().result(), (*gpu)->builder().result()), "") << "t = " << t;
+        EXPECT_EQ((*gpu)->deformedInstances(), 2u);
+    }
+    EXPECT_FALSE((*cpu)->setCagePoints(h[0], std::vector<glm::vec3>(3)).isOk());
+    EXPECT_EQ(bvxtest::validationMessages().load(), 0);
 }

@@ -24,10 +24,7 @@ bvx::Result<std::unique_ptr<FrameSource>> FrameSource::create(const FrameOptions
         auto surface = bvx::SubdivSurface::create(fs->mCage, opt.subdivLevel);
         if (!surface) return bvx::Status(surface.status().code(), opt.path + ": " + surface.status().message());
         fs->mSurface = std::make_unique<bvx::SubdivSurface>(std::move(*surface));
-        std::vector<glm::vec3> refined;
-        if (bvx::Status s = fs->mSurface->refineCpu(fs->mCage.points, refined); !s) return s;
-        std::vector<std::uint32_t> tris(fs->mSurface->triangles().begin(), fs->mSurface->triangles().end());
-        auto h = fs->mScene->addMesh(refined, tris, opt.path);
+        auto h = fs->mScene->addSubdivMesh(*fs->mSurface, fs->mCage.points, opt.path);
         if (!h) return h.status();
         fs->mCageMesh = *h;
         fs->mInstances.push_back(*fs->mScene->addInstance(*h, glm::mat4(1.0f)));
@@ -72,15 +69,13 @@ bvx::Result<std::unique_ptr<FrameSource>> FrameSource::create(const FrameOptions
 bvx::Status FrameSource::setTime(double t) {
     if (!std::isfinite(t)) return bvx::Status(bvx::ErrorCode::InvalidArgument, "time is not finite");
     if (mSurface) {
-        // A travelling wave on the cage, refined on the CPU by the stencils (the GPU stencil pass,
-        // vk::SubdivEvaluator, is not wired into DynamicScene yet), uploaded as the mesh's positions.
-        std::vector<glm::vec3> cage = mCage.points, refined;
+        // A travelling wave on the cage; the scene refines it (on Vulkan by the GPU stencil pass).
+        std::vector<glm::vec3> cage = mCage.points;
         bvx::Bounds b;
         for (const auto& p : cage) b.extend(p);
         const float ext = std::max({b.hi.x - b.lo.x, b.hi.y - b.lo.y, b.hi.z - b.lo.z, 1e-6f});
         for (auto& p : cage) p.y += 0.1f * ext * std::sin(6.2831853f * (p.x / ext + 0.5f * float(t)));
-        if (bvx::Status s = mSurface->refineCpu(cage, refined); !s) return s;
-        return mScene->setMeshPositions(mCageMesh, refined);
+        return mScene->setCagePoints(mCageMesh, cage);
     }
     bvx::Pose pose;
     std::vector<glm::mat4> mats;

@@ -74,18 +74,18 @@ int fail(const bvx::Status& s) {
 
 }  // namespace
 
-// A subdivision surface whose cage waves: refined on the CPU each frame by its stencil table.
+// A subdivision surface whose cage waves: the scene refines it by its stencil table each frame
+// (on Vulkan in a compute pass of the frame's build).
 struct WavingSurface {
     bvx::SubdivCage cage;
     std::unique_ptr<bvx::SubdivSurface> surface;
     bvx::MeshHandle mesh = 0;
-    std::vector<glm::vec3> points, refined;
+    std::vector<glm::vec3> points;
 
     bvx::Status update(bvx::DynamicScene& scene, float t) {
         points = cage.points;
         for (auto& p : points) p.y += 0.08f * std::sin(3.0f * p.x + 2.0f * t);
-        if (bvx::Status s = surface->refineCpu(points, refined); !s) return s;
-        return scene.setMeshPositions(mesh, refined);
+        return scene.setCagePoints(mesh, points);
     }
 };
 
@@ -139,9 +139,7 @@ int main(int argc, char** argv) {
         auto surface = bvx::SubdivSurface::create(wave.cage, 2);
         if (!surface) return fail(surface.status());
         wave.surface = std::make_unique<bvx::SubdivSurface>(std::move(*surface));
-        if (bvx::Status s = wave.surface->refineCpu(wave.cage.points, wave.refined); !s) return fail(s);
-        std::vector<std::uint32_t> tris(wave.surface->triangles().begin(), wave.surface->triangles().end());
-        auto h = scene.addMesh(wave.refined, tris, "pawn");
+        auto h = scene.addSubdivMesh(*wave.surface, wave.cage.points, "pawn");
         if (!h) return fail(h.status());
         wave.mesh = *h;
         scene.addInstance(wave.mesh, glm::translate(glm::mat4(1.0f), glm::vec3(-1.7f, 0.0f, 1.4f)));

@@ -11,6 +11,7 @@
 #include <glm/vec3.hpp>
 
 #include "brickvox/builder.h"
+#include "brickvox/subdivision.h"
 
 namespace bvx {
 
@@ -42,6 +43,13 @@ public:
     // mesh's instance starts with identity joint matrices (the bind pose).
     virtual Result<InstanceHandle> addInstance(MeshHandle mesh, const glm::mat4& transform) = 0;
     virtual Status setTransform(InstanceHandle instance, const glm::mat4& transform) = 0;
+    // A subdivision surface: `surface`'s refined, triangulated topology (the surface is copied),
+    // refined from `cagePoints` and again from every setCagePoints — on Vulkan by the stencil
+    // pass on the GPU (subdiv.comp), recorded into the frame's build.
+    virtual Result<MeshHandle> addSubdivMesh(const SubdivSurface& surface, std::span<const glm::vec3> cagePoints,
+                                             std::string name = {}) = 0;
+    // New cage points (same count) of a subdivision mesh; refined and re-deformed at the next build.
+    virtual Status setCagePoints(MeshHandle mesh, std::span<const glm::vec3> cagePoints) = 0;
     // New mesh-space positions of a static mesh (same vertex count), e.g. a subdivision surface
     // refined from an animated cage; its instances are deformed again at the next build.
     virtual Status setMeshPositions(MeshHandle mesh, std::span<const glm::vec3> positions) = 0;

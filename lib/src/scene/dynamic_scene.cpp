@@ -70,11 +70,37 @@ public:
         return registerMesh(std::move(*m));
     }
 
+    Result<MeshHandle> addSubdivMesh(const SubdivSurface& surface, std::span<const glm::vec3> cagePoints, std::string name) override {
+        std::vector<glm::vec3> refined;
+        if (Status s = surface.refineCpu(cagePoints, refined); !s) return Status(s.code(), "addSubdivMesh '" + name + "': " + s.message());
+        auto m = makeMesh(refined, surface.triangles(), std::move(name), "addSubdivMesh");
+        if (!m) return m.status();
+        m->subdiv = std::make_shared<const SubdivSurface>(surface);
+        m->cage.assign(cagePoints.begin(), cagePoints.end());
+        m->cageDirty = true;
+        return registerMesh(std::move(*m));
+    }
+
+    Status setCagePoints(MeshHandle mesh, std::span<const glm::vec3> cagePoints) override {
+        if (mesh >= mMeshes.size() || !mMeshes[mesh].subdiv)
+            return Status(ErrorCode::InvalidArgument, "setCagePoints: mesh handle " + std::to_string(mesh) + " is not a subdivision mesh");
+        detail::SceneMesh& m = mMeshes[mesh];
+        if (cagePoints.size() != m.cage.size())
+            return Status(ErrorCode::InvalidArgument, "setCagePoints: mesh '" + m.name + "' has " + std::to_string(m.cage.size()) +
+                                                          " cage points, got " + std::to_string(cagePoints.size()) + " (the cage topology is fixed)");
+        m.cage.assign(cagePoints.begin(), cagePoints.end());
+        m.cageDirty = true;
+        for (auto& in : mInstances)
+            if (in.mesh == mesh) in.dirty = true;
+        return Status::ok();
+    }
+
     Status setMeshPositions(MeshHandle mesh, std::span<const glm::vec3> positions) override {
         if (mesh >= mMeshes.size())
             return Status(ErrorCode::InvalidArgument, "setMeshPositions: mesh handle " + std::to_string(mesh) + " does not exist");
         detail::SceneMesh& m = mMeshes[mesh];
         if (m.skinned()) return Status(ErrorCode::InvalidArgument, "setMeshPositions: mesh '" + m.name + "' is skinned: set joint matrices");
+        if (m.subdiv) return Status(ErrorCode::InvalidArgument, "setMeshPositions: mesh '" + m.name + "' is subdivided: set cage points");
         if (positions.size() != m.positions.size())
             return Status(ErrorCode::InvalidArgument, "setMeshPositions: mesh '" + m.name + "' has " + std::to_string(m.positions.size()) +
                                                           " vertices, got " + std::to_string(positions.size()));
@@ -136,6 +162,8 @@ public:
         if (mTriangles >= 0xFFFFFFFFull) return Status(ErrorCode::InvalidArgument, "scene has too many triangles");
         std::uint32_t deformed = 0;
         Status s = mBackend->build(mMeshes, mInstances, std::uint32_t(mTriangles), spec, deformed);
+        if (s)
+            for (auto& m : mMeshes) m.cageDirty = false;
         mDeformed = deformed;
         return s;
     }

@@ -7,6 +7,7 @@
 #include <glm/mat4x4.hpp>
 
 #include "brickvox/builder.h"
+#include "brickvox/subdivision.h"
 
 namespace bvx::detail {
 
@@ -20,6 +21,10 @@ struct SceneMesh {
     std::vector<glm::vec4> weights;
     std::uint32_t jointCount = 0;
     bool skinned() const { return jointCount > 0; }
+    // Subdivision meshes: the surface, its cage points, whether they changed since refined.
+    std::shared_ptr<const SubdivSurface> subdiv;
+    std::vector<glm::vec3> cage;
+    bool cageDirty = false;
 };
 
 struct SceneInstance {
@@ -39,7 +44,9 @@ public:
     virtual Status addInstance(const SceneMesh& mesh, SceneInstance& instance) = 0;
     virtual Status updatePositions(const SceneMesh& mesh) = 0;  // mesh.positions changed (same count)
     // Re-deforms the dirty instances (clearing `dirty`; counted in `deformed`) and builds.
-    virtual Status build(const std::vector<SceneMesh>& meshes, std::vector<SceneInstance>& instances, std::uint32_t triangles,
+    // Refines the meshes with cageDirty (their instances are already marked dirty), then deforms
+    // and builds; the scene clears cageDirty after a successful build.
+    virtual Status build(std::vector<SceneMesh>& meshes, std::vector<SceneInstance>& instances, std::uint32_t triangles,
                          const GridSpec& spec, std::uint32_t& deformed) = 0;
     virtual Builder& builder() = 0;
 };

@@ -13,8 +13,11 @@ public:
     Status addInstance(const SceneMesh&, SceneInstance&) override { return Status::ok(); }
     Status updatePositions(const SceneMesh&) override { return Status::ok(); }
 
-    Status build(const std::vector<SceneMesh>& meshes, std::vector<SceneInstance>& instances, std::uint32_t,
+    Status build(std::vector<SceneMesh>& meshes, std::vector<SceneInstance>& instances, std::uint32_t,
                  const GridSpec& spec, std::uint32_t& deformed) override {
+        for (SceneMesh& m : meshes)
+            if (m.subdiv && m.cageDirty)
+                if (Status s = m.subdiv->refineCpu(m.cage, m.positions); !s) return s;
         mWorld.resize(instances.size());
         std::vector<MeshView> views;
         views.reserve(instances.size());

@@ -9,6 +9,7 @@
 #include "deform_spv.h"
 #include "brickvox/dynamic_scene.h"
 #include "scene/scene_backend.h"
+#include "subdiv/subdiv_vulkan.h"
 #include "vulkan/builder_context.h"
 #include "vulkan/builder_device.h"
 #include "vulkan/context.h"
@@ -26,6 +27,7 @@ static_assert(sizeof(AssemblePush) == 64);
 struct GpuMesh {
     vk::Buffer positions, indices, joints, weights;
     VkDescriptorSet set = VK_NULL_HANDLE;  // assemble: (world, positions, indices)
+    std::shared_ptr<vk::SubdivEvaluator> subdiv;  // subdivision meshes: positions are its refined points
     std::uint32_t triangles = 0, vertices = 0;
 };
 
@@ -139,13 +141,18 @@ public:
             if (!w) return w.status();
             g.weights = *w;
         }
+        if (m.subdiv) {
+            auto ev = vk::SubdivEvaluator::create(mCtx, *m.subdiv);
+            if (!ev) return ev.status();
+            g.subdiv = std::move(*ev);
+        }
         m.gpu = std::uint32_t(mMeshes.size());
         mMeshes.push_back(g);
         mSetsDirty = true;
         return Status::ok();
     }
 
-    Status build(const std::vector<SceneMesh>& meshes, std::vector<SceneInstance>& instances, std::uint32_t triangles,
+    Status build(std::vector<SceneMesh>& meshes, std::vector<SceneInstance>& instances, std::uint32_t triangles,
                  const GridSpec& spec, std::uint32_t& deformed) override {
         deformed = 0;
         const VkDeviceSize worldBytes = std::max<VkDeviceSize>(16, VkDeviceSize(triangles) * 48);
@@ -159,6 +166,13 @@ public:
         }
         if (mSetsDirty)
             if (Status s = writeSets(meshes, instances); !s) return s;
+        std::vector<const GpuMesh*> refine;  // subdivision meshes whose cage moved
+        for (const SceneMesh& m : meshes)
+            if (m.subdiv && m.cageDirty) {
+                const GpuMesh& g = mMeshes[m.gpu];
+                if (Status s = g.subdiv->setCagePoints(m.cage); !s) return s;
+                refine.push_back(&g);
+            }
         std::vector<std::size_t> dirty, skin;
         for (std::size_t i = 0; i < instances.size(); ++i) {
             SceneInstance& in = instances[i];
@@ -172,6 +186,7 @@ public:
             }
         }
         auto record = [&](VkCommandBuffer cmd, VkBuffer inTris) {
+            for (const GpuMesh* g : refine) g->subdiv->record(cmd);  // ends with a barrier for later reads
             if (!skin.empty()) {
                 vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mDeform.pipeline);
                 for (std::size_t i : skin) {
@@ -271,7 +286,8 @@ private:
             return Status::ok();
         };
         for (GpuMesh& g : mMeshes)
-            if (Status s = make(mAssemble, {&mWorld, &g.positions, &g.indices}, g.set); !s) return s;
+            if (Status s = make(mAssemble, {&mWorld, g.subdiv ? &g.subdiv->refinedPoints() : &g.positions, &g.indices}, g.set); !s)
+                return s;
         for (const SceneInstance& in : instances) {
             if (!meshes[in.mesh].skinned()) continue;
             GpuMesh& g = mMeshes[meshes[in.mesh].gpu];
