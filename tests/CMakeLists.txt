@@ -47,8 +47,11 @@ if(BRICKVOX_BUILD_TOOLS)
   add_test(NAME Cli.TraceCheckVulkan COMMAND $<TARGET_FILE:brickvox_cli> trace ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb
            --backend vulkan --vk-validation --check --size 160x160 --out ${CMAKE_CURRENT_BINARY_DIR}/trace_cesium.png --json)
   set_tests_properties(Cli.TraceCheckVulkan PROPERTIES PASS_REGULAR_EXPRESSION "\"mismatches\": 0, .*\"validation_messages\": 0" TIMEOUT 300)
-  add_test(NAME Cli.TraceTimeUnsupported COMMAND $<TARGET_FILE:brickvox_cli> trace --time 1.5)
-  set_tests_properties(Cli.TraceTimeUnsupported PROPERTIES PASS_REGULAR_EXPRESSION "animation is not supported yet")
+  add_test(NAME Cli.TraceTimeNeedsScene COMMAND $<TARGET_FILE:brickvox_cli> trace --time 1.5)
+  set_tests_properties(Cli.TraceTimeNeedsScene PROPERTIES PASS_REGULAR_EXPRESSION "--time needs a SCENE file")
+  add_test(NAME Cli.TraceAnimatedCheckVulkan COMMAND $<TARGET_FILE:brickvox_cli> trace ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb
+           --time 0.5 --backend vulkan --vk-validation --check --size 120x120 --json)
+  set_tests_properties(Cli.TraceAnimatedCheckVulkan PROPERTIES PASS_REGULAR_EXPRESSION "\"mismatches\": 0, .*\"validation_messages\": 0" TIMEOUT 300)
 endif()
 
 # The command-line tool: JSON keys, exit codes, errors that name the file.

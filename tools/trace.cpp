@@ -16,6 +16,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "frames.h"
 #include "json.h"
 #include "render.h"
 
@@ -45,7 +46,9 @@ const char* kHelp =
     "  --out FILE.png     write the picture (written to a temporary name, then renamed)\n"
     "  --check            trace every primary ray also by brute force over all triangles; exit status 1\n"
     "                     on any mismatch (other hit/miss, or another triangle farther than 2 eps)\n"
-    "  --time T           animation time (not supported yet: must be 0)\n"
+    "  --time T           animated SCENE (glTF animation, or an OBJ cage with --subdiv): trace the\n"
+    "                     frame at T seconds, deformed as `brickvox voxelize --time` does\n"
+    "  --subdiv L         OBJ cage: subdivide to level L (with --time)\n"
     "  --json             print one JSON object instead of text\n"
     "  --help             this text\n"
     "\n"
@@ -103,7 +106,7 @@ double since(std::chrono::steady_clock::time_point t0) {
 int runTrace(int argc, char** argv) {
     Args args;
     if (std::string e = args.parse(argc, argv, 2,
-                                   {"resolution", "size", "camera", "mode", "backend", "out", "time", "device", "threads", "max-steps", "ao-rays"},
+                                   {"resolution", "size", "camera", "mode", "backend", "out", "time", "device", "threads", "max-steps", "ao-rays", "subdiv"},
                                    {"check", "json", "help", "vk-validation"});
         !e.empty())
         return fail(e + " (see --help)");
@@ -112,10 +115,11 @@ int runTrace(int argc, char** argv) {
         return 0;
     }
     if (args.positional().size() > 1) return fail("expected at most one SCENE, got " + std::to_string(args.positional().size()));
-    if (args.has("time")) {
-        float t = 0;
-        if (!parseFloats(args.get("time"), &t, 1)) return fail("--time expects a number, got '" + args.get("time") + "'");
-        if (t != 0.0f) return fail("animation is not supported yet (--time must be 0)");
+    float animTime = 0;
+    const bool animated = args.has("time");
+    if (animated) {
+        if (!parseFloats(args.get("time"), &animTime, 1)) return fail("--time expects a number, got '" + args.get("time") + "'");
+        if (args.positional().empty()) return fail("--time needs a SCENE file (a glTF animation or an OBJ cage with --subdiv)");
     }
     std::string err;
     auto res = args.getUnsigned("resolution", 256, err);
@@ -141,7 +145,9 @@ int runTrace(int argc, char** argv) {
     const bool json = args.has("json");
     auto t0 = std::chrono::steady_clock::now();
     bvx::Scene scene;
-    if (args.positional().empty()) {
+    if (animated) {
+        // loaded below, by the frame source
+    } else if (args.positional().empty()) {
         scene = bvx::builtinScene();
     } else {
         auto loaded = bvx::loadScene(args.positional()[0]);
@@ -167,20 +173,39 @@ int runTrace(int argc, char** argv) {
             std::fprintf(stderr, "vulkan: %s\n", m);
         };
     }
-    auto builder = bvx::Builder::create(desc);
-    if (!builder) return fail(builder.status().message());
+    std::unique_ptr<bvx::Builder> ownBuilder;
+    std::unique_ptr<FrameSource> frames;
+    bvx::Builder* bld = nullptr;
     const auto views = scene.views();
-    if (bvx::Status s = (*builder)->build(views, bvx::GridSpec::fit(unsigned(*res))); !s) return fail("build failed: " + s.message());
-    const bvx::BuildStats buildStats = (*builder)->stats();
+    if (animated) {
+        FrameOptions fo;
+        fo.path = args.positional()[0];
+        auto level = args.getUnsigned("subdiv", 0, err);
+        if (!level) return fail(err);
+        fo.subdivLevel = int(std::min<unsigned long long>(*level, 100));
+        auto fs = FrameSource::create(fo, desc);
+        if (!fs) return fail(fs.status().message());
+        frames = std::move(*fs);
+        if (bvx::Status s = frames->setTime(animTime); !s) return fail(s.message());
+        if (bvx::Status s = frames->scene().build(bvx::GridSpec::fit(unsigned(*res))); !s) return fail("build failed: " + s.message());
+        bld = &frames->scene().builder();
+    } else {
+        auto builder = bvx::Builder::create(desc);
+        if (!builder) return fail(builder.status().message());
+        ownBuilder = std::move(*builder);
+        bld = ownBuilder.get();
+        if (bvx::Status s = bld->build(views, bvx::GridSpec::fit(unsigned(*res))); !s) return fail("build failed: " + s.message());
+    }
+    const bvx::BuildStats buildStats = bld->stats();
 
     std::unique_ptr<bvx::VulkanTracer> vkTracer;
     const bvx::Brickmap* map = nullptr;  // host copy: the CPU tracer's input, and --check's
     if (backend == "vulkan") {
-        auto t = bvx::VulkanTracer::create(**builder);
+        auto t = bvx::VulkanTracer::create(*bld);
         if (!t) return fail(t.status().message());
         vkTracer = std::move(t.value());
     }
-    if (backend == "cpu" || args.has("check")) map = &(*builder)->result();
+    if (backend == "cpu" || args.has("check")) map = &bld->result();
     const unsigned nThreads = unsigned(*threads);
     TraceFn trace = [&](std::span<const bvx::Ray> r, std::span<bvx::Hit> h, const bvx::TraceOptions& o, bvx::TraceStats* st,
                         std::span<bvx::RayCost> c) -> bvx::Status {
@@ -191,7 +216,11 @@ int runTrace(int argc, char** argv) {
         return bvx::Status::ok();
     };
 
-    const bvx::Bounds bounds = bvx::computeBounds(views);
+    bvx::Bounds bounds = bvx::computeBounds(views);
+    if (animated)  // the deformed frame's own triangles
+        for (const bvx::TriRecord& r : bld->result().triangles)
+            for (const glm::vec3& p : {r.v0, r.v0 + r.e1, r.v0 + r.e2})
+                if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) bounds.extend(p);
     bvx::Camera camera = bvx::defaultCamera(bounds, float(width) / float(height));
     if (args.has("camera")) {
         camera.eye = {cam[0], cam[1], cam[2]};
@@ -210,7 +239,7 @@ int runTrace(int argc, char** argv) {
     const double traceMs = since(t0);
     const double gpuMs = vkTracer ? vkTracer->lastDispatchMs() : 0.0;
 
-    const bvx::GridDesc& g = (*builder)->vulkanBuffers() ? (*builder)->vulkanBuffers()->grid : (*builder)->result().grid;
+    const bvx::GridDesc& g = bld->vulkanBuffers() ? bld->vulkanBuffers()->grid : bld->result().grid;
     const glm::vec3 ext = g.cellSize * glm::vec3(g.dims);
     ShadeParams sp;
     sp.mode = mode;
@@ -242,11 +271,11 @@ int runTrace(int argc, char** argv) {
 
     const double n = double(std::max<std::uint64_t>(st.rays, 1));
     const double mrays = traceMs > 0 ? double(st.rays) / (traceMs * 1e3) : 0.0;
-    const std::string device = (*builder)->deviceName();
+    const std::string device = bld->deviceName();
     if (json) {
         Json j;
         j.beginObject();
-        j.value("input", scene.source);
+        j.value("input", frames ? frames->description() : scene.source);
         j.value("backend", backend);
         j.value("device", device);
         j.value("mode", toString(mode));
@@ -288,7 +317,7 @@ int runTrace(int argc, char** argv) {
         j.endObject();
         std::printf("%s\n", j.str().c_str());
     } else {
-        std::printf("scene      %s (%llu triangles), grid %u x %u x %u cells\n", scene.source.c_str(),
+        std::printf("scene      %s (%llu triangles), grid %u x %u x %u cells\n", (frames ? frames->description() : scene.source).c_str(),
                     (unsigned long long)buildStats.acceptedTriangles, g.dims.x, g.dims.y, g.dims.z);
         std::printf("backend    %s on %s\n", backend.c_str(), device.c_str());
         std::printf("primary    %llu rays, %llu hits, %llu capped, %llu invalid in %.2f ms: %.3f Mrays/s", (unsigned long long)st.rays,
