@@ -39,7 +39,8 @@ struct VulkanDeviceDesc {
 namespace bvx {
 
 // One result buffer of the Vulkan backend: bind [offset, offset + size) of `buffer` as a storage
-// buffer; its elements are as in brickvox_layout.h / Brickmap.
+// buffer; its elements are as in brickvox_layout.h / Brickmap. An empty list has size 0, which a
+// descriptor cannot name: bind VK_WHOLE_SIZE then (the buffer itself is never empty).
 struct VulkanBufferRange {
     VkBuffer buffer = VK_NULL_HANDLE;
     VkDeviceSize offset = 0;
