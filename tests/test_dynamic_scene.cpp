@@ -13,35 +13,15 @@
 #include "brickvox/dynamic_scene.h"
 #include "brickvox/io.h"
 #include "brickvox/subdivision.h"
+#include "brickmap_compare.h"
 #include "vk_test.h"
 
 using namespace bvx;
 
 namespace {
 
-std::string firstDifference(const Brickmap& a, const Brickmap& b) {
-    auto cmp = [](const auto& x, const auto& y, const char* name) -> std::string {
-        if (x.size() != y.size()) return std::string(name) + ": size " + std::to_string(x.size()) + " vs " + std::to_string(y.size());
-        for (size_t i = 0; i < x.size(); ++i)
-            if (std::memcmp(&x[i], &y[i], sizeof x[i]) != 0) return std::string(name) + ": first difference at " + std::to_string(i);
-        return {};
-    };
-    for (auto s : {cmp(a.cellBrick, b.cellBrick, "cellBrick"), cmp(a.cellTriBegin, b.cellTriBegin, "cellTriBegin"),
-                   cmp(a.cellTris, b.cellTris, "cellTris"), cmp(a.brickCell, b.brickCell, "brickCell"),
-                   cmp(a.brickMask, b.brickMask, "brickMask"), cmp(a.brickTriBegin, b.brickTriBegin, "brickTriBegin"),
-                   cmp(a.brickTris, b.brickTris, "brickTris"), cmp(a.triangles, b.triangles, "triangles")})
-        if (!s.empty()) return s;
-    return {};
-}
+using bvxtest::firstDifference;
 
-bool sameMap(const Brickmap& a, const Brickmap& b) {
-    auto eq = [](const auto& x, const auto& y) {
-        return x.size() == y.size() && (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof x[0]) == 0);
-    };
-    return eq(a.cellBrick, b.cellBrick) && eq(a.cellTriBegin, b.cellTriBegin) && eq(a.cellTris, b.cellTris) &&
-           eq(a.brickCell, b.brickCell) && eq(a.brickMask, b.brickMask) && eq(a.brickTriBegin, b.brickTriBegin) &&
-           eq(a.brickTris, b.brickTris) && eq(a.triangles, b.triangles);
-}
 
 glm::mat4 placement(int i, float time) {
     glm::mat4 m = glm::translate(glm::mat4(1.0f), glm::vec3(float(i % 4) * 2.5f, 0.3f * std::sin(time + float(i)), float(i / 4) * 2.5f));
@@ -88,7 +68,7 @@ TEST(DynamicScene, CpuMatchesBuilderOnTransformedMeshes) {
     v.triangleCount = 2;
     auto ref = Builder::create({});
     ASSERT_TRUE((*ref)->build({&v, 1}, GridSpec::fit(32)).isOk());
-    EXPECT_TRUE(sameMap((*ref)->result(), (*scene)->builder().result()));
+    EXPECT_EQ(firstDifference((*ref)->result(), (*scene)->builder().result()), "");
     EXPECT_EQ((*scene)->builder().result().triangles[1].primId, 1u);
 }
 

@@ -15,6 +15,7 @@
 #include <brickvox/trace_vulkan.h>
 
 #include "args.h"
+#include "builder_options.h"
 #include "commands.h"
 #include "frames.h"
 #include "json.h"
@@ -157,22 +158,9 @@ int runTrace(int argc, char** argv) {
     const double loadMs = since(t0);
     for (const auto& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
 
-    bvx::BuilderDesc desc;
-    desc.backend = backend == "vulkan" ? bvx::Backend::Vulkan : bvx::Backend::Cpu;
-    desc.threads = unsigned(*threads);
-    if (args.has("device")) {
-        const std::string d = args.get("device");
-        if (!d.empty() && d.find_first_not_of("0123456789") == std::string::npos) desc.vulkan.deviceIndex = std::stoi(d);
-        else desc.vulkan.deviceName = d;
-    }
-    std::uint64_t vkMessages = 0;
-    if (args.has("vk-validation")) {
-        desc.vulkan.validation = true;
-        desc.vulkan.onMessage = [&](bvx::VulkanMessageSeverity, const char* m) {
-            ++vkMessages;
-            std::fprintf(stderr, "vulkan: %s\n", m);
-        };
-    }
+    auto vkMessageCount = std::make_shared<std::atomic<std::uint64_t>>(0);
+    const bvx::BuilderDesc desc = builderDesc(args, backend, unsigned(*threads), vkMessageCount);
+    const std::atomic<std::uint64_t>& vkMessages = *vkMessageCount;
     std::unique_ptr<bvx::Builder> ownBuilder;
     std::unique_ptr<FrameSource> frames;
     bvx::Builder* bld = nullptr;
@@ -312,7 +300,7 @@ int runTrace(int argc, char** argv) {
             j.value("check_ms", checkMs);
             if (!firstMismatch.empty()) j.value("first_mismatches", firstMismatch);
         }
-        if (args.has("vk-validation")) j.value("validation_messages", (unsigned long long)vkMessages);
+        if (args.has("vk-validation")) j.value("validation_messages", (unsigned long long)vkMessages.load());
         if (args.has("out")) j.value("out", args.get("out"));
         j.endObject();
         std::printf("%s\n", j.str().c_str());

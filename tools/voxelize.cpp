@@ -13,6 +13,7 @@
 #endif
 
 #include "args.h"
+#include "builder_options.h"
 #include "commands.h"
 #include "frames.h"
 #include "json.h"
@@ -102,22 +103,9 @@ int runVoxelize(int argc, char** argv) {
     }
 
     using clock = std::chrono::steady_clock;
-    bvx::BuilderDesc desc;
-    desc.backend = backend == "vulkan" ? bvx::Backend::Vulkan : bvx::Backend::Cpu;
-    desc.threads = unsigned(*threads);
-    if (args.has("device")) {
-        const std::string d = args.get("device");
-        if (!d.empty() && d.find_first_not_of("0123456789") == std::string::npos) desc.vulkan.deviceIndex = std::stoi(d);
-        else desc.vulkan.deviceName = d;
-    }
-    std::uint64_t vkMessages = 0;
-    if (args.has("vk-validation")) {
-        desc.vulkan.validation = true;
-        desc.vulkan.onMessage = [&](bvx::VulkanMessageSeverity, const char* m) {
-            ++vkMessages;
-            std::fprintf(stderr, "vulkan: %s\n", m);
-        };
-    }
+    auto vkMessageCount = std::make_shared<std::atomic<std::uint64_t>>(0);
+    const bvx::BuilderDesc desc = builderDesc(args, backend, unsigned(*threads), vkMessageCount);
+    const std::atomic<std::uint64_t>& vkMessages = *vkMessageCount;
 
     // Animated input: the frame times to build.
     const bool animated = args.has("time") || args.has("animation") || args.has("frames") || args.has("subdiv") || args.has("instances");
@@ -308,7 +296,7 @@ int runVoxelize(int argc, char** argv) {
         for (const auto& w : scene.warnings) j.value(nullptr, w);
         j.endArray();
         if (args.has("out")) j.value("out", args.get("out"));
-        if (args.has("vk-validation")) j.value("validation_messages", (unsigned long long)vkMessages);
+        if (args.has("vk-validation")) j.value("validation_messages", (unsigned long long)vkMessages.load());
         j.endObject();
         std::printf("%s\n", j.str().c_str());
     }
