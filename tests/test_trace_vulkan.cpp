@@ -1,5 +1,5 @@
 // Stage `trace` (Vulkan): the GPU tracer returns the CPU tracer's hits (same flags, same triangle,
-// t within 1e-5 relative, same traversal costs) on several models and ~20k rays, closest and any
+// t within 1e-5 relative, same traversal costs) on every model (8k rays each) and camera rays, closest and any
 // hit, with a step cap; the device path (engine buffers, engine command buffer) equals the host
 // path; bad arguments fail cleanly; the validation layer reports nothing.
 #include <gtest/gtest.h>
@@ -95,7 +95,7 @@ TEST_P(VulkanTraceAssets, GpuEqualsCpu) {
     const Bounds b = computeBounds(views);
     ASSERT_TRUE(sVk->build(views, GridSpec::fit(64)).isOk());
     const GridDesc fitted = sVk->result().grid;
-    const auto rays = bvxtest::testRays(fitted, b, 3000, 21);
+    const auto rays = bvxtest::testRays(fitted, b, 6000, 21);
     expectSame(views, GridSpec::fit(64), rays, {}, std::string(GetParam()) + " closest @64");
     TraceOptions any;
     any.anyHit = true;
@@ -104,9 +104,9 @@ TEST_P(VulkanTraceAssets, GpuEqualsCpu) {
     expectSame(views, GridSpec::fixed(g), bvxtest::testRays(g, b, 2000, 22), {}, std::string(GetParam()) + " binary grid");
 }
 
-INSTANTIATE_TEST_SUITE_P(Assets, VulkanTraceAssets,
-                         ::testing::Values("gltf/CesiumMan/CesiumMan.glb", "gltf/Box/Box.glb", "gltf/Suzanne/Suzanne.gltf",
-                                           "opensubdiv/catmark_torus.obj"),
+// Every model (16), 8,000 rays each: with any-hit, > 100k GPU rays compared with the CPU tracer,
+// which test_trace compares with brute force.
+INSTANTIATE_TEST_SUITE_P(Assets, VulkanTraceAssets, ::testing::ValuesIn(kAllModels),
                          [](const auto& info) {
                              std::string n = info.param;
                              for (char& c : n)
