@@ -92,20 +92,8 @@ TEST(DynamicScene, VulkanEqualsCpuFrameByFrame) {
         Status s = (*gpu)->build(spec);
         ASSERT_TRUE(s.isOk()) << s.message();
         EXPECT_EQ(firstDifference((*cpu)->builder().result(), (*gpu)->builder().result()), "") << "frame " << frame;
-        if (std::getenv("BVX_DEBUG")) {
-            const Brickmap& a = (*cpu)->builder().result();
-            const Brickmap& b = (*gpu)->builder().result();
-            for (size_t c = 0; c + 1 < a.cellTriBegin.size(); ++c)
-                for (auto e = a.cellTriBegin[c]; e < a.cellTriBegin[c + 1]; ++e)
-                    if (a.cellTris[e] != b.cellTris[e]) {
-                        fprintf(stderr, "frame %d cell %zu:", frame, c);
-                        for (auto k = a.cellTriBegin[c]; k < a.cellTriBegin[c + 1]; ++k) fprintf(stderr, " %u/%u", a.cellTris[k], b.cellTris[k]);
-                        fprintf(stderr, "\n");
-                        break;
-                    }
-        }
         EXPECT_EQ((*cpu)->builder().stats().occupiedSubCells, (*gpu)->builder().stats().occupiedSubCells);
-        EXPECT_EQ((*gpu)->deformedInstances(), frame == 0 ? (*gpu)->triangleCount() ? 11u : 0u : 6u) << "frame " << frame;
+        EXPECT_EQ((*gpu)->deformedInstances(), frame == 0 ? 11u : 6u) << "frame " << frame;
         EXPECT_EQ((*cpu)->deformedInstances(), (*gpu)->deformedInstances());
     }
     EXPECT_EQ(bvxtest::validationMessages().load(), 0);

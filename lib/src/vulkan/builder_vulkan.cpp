@@ -2,8 +2,6 @@
 // bricks, fine) into one command buffer, submits, waits, and grows buffers when a count overflows.
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 
 #include "brickvox/builder.h"
