@@ -47,6 +47,9 @@ public:
     // Builds the frame. Triangles with a NaN/Inf coordinate are rejected and counted; triangles
     // wholly outside the grid are counted as outside; an index >= vertexCount fails the build.
     virtual Status build(std::span<const MeshView> meshes, const GridSpec& spec) = 0;
+    // The last good result on the host. Vulkan: downloaded from the device on the first call after
+    // a build (one copy of the result buffers); should that copy fail (device lost), an empty
+    // brickmap. Engines that only bind vulkanBuffers() never pay for it.
     virtual const Brickmap& result() const = 0;
     virtual const BuildStats& stats() const = 0;
     virtual Backend backend() const = 0;
