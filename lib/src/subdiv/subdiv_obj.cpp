@@ -12,39 +12,13 @@
 #include <vector>
 
 #include "brickvox/subdivision.h"
+#include "io/obj_parse.h"
 
 namespace bvx {
 namespace {
 
 // Thrown inside this file only; turned into a Status naming file and line.
-struct LineError {
-    std::string message;
-    ErrorCode code = ErrorCode::ParseError;
-};
-
-std::vector<std::string_view> splitWords(std::string_view s) {
-    std::vector<std::string_view> words;
-    std::size_t i = 0;
-    while (i < s.size()) {
-        while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
-        std::size_t j = i;
-        while (j < s.size() && s[j] != ' ' && s[j] != '\t') ++j;
-        if (j > i) words.push_back(s.substr(i, j - i));
-        i = j;
-    }
-    return words;
-}
-
-float parseFloat(std::string_view w) {
-    std::string_view s = w;
-    if (!s.empty() && s[0] == '+') s.remove_prefix(1);  // from_chars rejects a leading '+'
-    float v = 0.0f;
-    auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (s.empty() || ec != std::errc() || end != s.data() + s.size())
-        throw LineError{"cannot parse number '" + std::string(w) + "'"};
-    if (!std::isfinite(v)) throw LineError{"non-finite number '" + std::string(w) + "'"};
-    return v;
-}
+using namespace detail::obj;
 
 long long parseInt(std::string_view w, const char* what) {
     long long v = 0;
@@ -52,19 +26,6 @@ long long parseInt(std::string_view w, const char* what) {
     if (w.empty() || ec != std::errc() || end != w.data() + w.size())
         throw LineError{std::string("cannot parse ") + what + " '" + std::string(w) + "'"};
     return v;
-}
-
-// Position index of one `a`, `a/b`, `a//c` or `a/b/c` face reference (0-based, resolved).
-int parseVertexRef(std::string_view w, std::size_t vertexCount) {
-    std::string_view first = w.substr(0, w.find('/'));
-    if (first.empty()) throw LineError{"face vertex '" + std::string(w) + "' has no position index"};
-    long long v = parseInt(first, "face index");
-    if (v == 0) throw LineError{"face index 0 (OBJ indices start at 1)"};
-    long long resolved = v > 0 ? v - 1 : (long long)vertexCount + v;  // negative: relative to the end
-    if (resolved < 0 || resolved >= (long long)vertexCount)
-        throw LineError{"face index " + std::to_string(v) + " out of range (" + std::to_string(vertexCount) +
-                        " vertices so far)"};
-    return int(resolved);
 }
 
 float parseSharpness(std::string_view w) {
@@ -235,7 +196,7 @@ Result<SubdivCage> loadImpl(const std::string& path, SubdivScheme scheme) {
                 if (w.size() < 4)
                     throw LineError{"face has " + std::to_string(w.size() - 1) + " vertices, needs at least 3"};
                 for (std::size_t i = 1; i < w.size(); ++i)
-                    cage.faceVertexIndices.push_back(parseVertexRef(w[i], cage.points.size()));
+                    cage.faceVertexIndices.push_back(int(parseVertexRef(w[i], cage.points.size())));
                 cage.faceVertexCounts.push_back(int(w.size() - 1));
             } else if (key == "t") {
                 applyTag(parseTag(w), cage, pending, lineNo, where);
