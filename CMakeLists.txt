@@ -24,6 +24,8 @@ find_package(Vulkan REQUIRED)
 
 if(BRICKVOX_BUILD_TESTS)
   enable_testing()
+  # Test models (never committed): tests/ and samples/ read them from here.
+  set(BRICKVOX_ASSETS "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH "Test models (../shared/assets)")
 endif()
 add_subdirectory(shaders)
 add_subdirectory(lib)

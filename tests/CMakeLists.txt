@@ -1,6 +1,5 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-set(BRICKVOX_ASSETS "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH "Test models (../shared/assets)")
 
 function(brickvox_test name)
   add_executable(${name} ${name}.cpp ${ARGN})
