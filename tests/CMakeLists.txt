@@ -109,3 +109,16 @@ if(BRICKVOX_BUILD_TOOLS)
     "\"frames\": \\[{\"time\": 0,.*\"time\": 1,.*\"gpu_equals_cpu\": true}}\\]")
   set_tests_properties(Cli.VoxelizeSubdivFrames PROPERTIES FAIL_REGULAR_EXPRESSION "\"missed\": [1-9]|\"spurious\": [1-9]|gpu_equals_cpu\": false")
 endif()
+
+if(BRICKVOX_BUILD_TOOLS)
+  # Every skinned model at 5 animation times on the Vulkan backend: the sandwich holds and the GPU frame
+  # equals the CPU-deformed one (voxelize validates each frame with the CPU's triangles).
+  foreach(model SimpleSkin/SimpleSkin.gltf RiggedSimple/RiggedSimple.glb RiggedFigure/RiggedFigure.glb CesiumMan/CesiumMan.glb)
+    get_filename_component(name ${model} NAME_WE)
+    add_test(NAME Cli.AnimatedFramesVulkan.${name} COMMAND $<TARGET_FILE:brickvox_cli> voxelize ${BRICKVOX_ASSETS}/gltf/${model}
+             --frames 0:1.2:0.3 --resolution 128 --backend vulkan --validate --json)
+    set_tests_properties(Cli.AnimatedFramesVulkan.${name} PROPERTIES
+      PASS_REGULAR_EXPRESSION "\"time\": 1.2[0-9]*,.*\"gpu_equals_cpu\": true}}\\]"
+      FAIL_REGULAR_EXPRESSION "\"missed\": [1-9]|\"spurious\": [1-9]|gpu_equals_cpu\": false")
+  endforeach()
+endif()
