@@ -1,6 +1,7 @@
 // Walking the caller's meshes triangle by triangle: shared by the CPU `setup` stage and the
 // Vulkan backend's upload, so both accept, reject and number triangles identically.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <span>
 #include <string>
@@ -21,11 +22,16 @@ TriRecord rejectedRecord(const MeshView& m, std::size_t t);
 // when a coordinate is NaN or infinite (such triangles are rejected: kept in the triangle records
 // so that ids stay the input order, listed in no cell). Fails, naming mesh, triangle and index, on
 // an index >= vertexCount. Precondition: checkMeshViews() passed.
+// The same for the triangles whose frame index (mesh by mesh, in order) lies in [lo, hi).
 template <typename Fn>
-Status forEachTriangle(std::span<const MeshView> meshes, Fn&& fn) {
-    for (std::size_t k = 0; k < meshes.size(); ++k) {
+Status forEachTriangleIn(std::span<const MeshView> meshes, std::uint64_t lo, std::uint64_t hi, Fn&& fn) {
+    std::uint64_t base = 0;
+    for (std::size_t k = 0; k < meshes.size() && base < hi; base += meshes[k].triangleCount, ++k) {
         const MeshView& m = meshes[k];
-        for (std::size_t t = 0; t < m.triangleCount; ++t) {
+        if (base + m.triangleCount <= lo) continue;
+        const std::size_t first = lo > base ? std::size_t(lo - base) : 0;
+        const std::size_t last = std::size_t(std::min<std::uint64_t>(m.triangleCount, hi - base));
+        for (std::size_t t = first; t < last; ++t) {
             glm::vec3 p[3];
             bool finite = true;
             for (int c = 0; c < 3; ++c) {
@@ -42,5 +48,11 @@ Status forEachTriangle(std::span<const MeshView> meshes, Fn&& fn) {
     }
     return Status::ok();
 }
+
+template <typename Fn>
+Status forEachTriangle(std::span<const MeshView> meshes, Fn&& fn) {
+    return forEachTriangleIn(meshes, 0, ~std::uint64_t(0), fn);
+}
+
 
 }  // namespace bvx::detail

@@ -27,7 +27,7 @@ public:
         Brickmap map;
         map.grid = *grid;
         FrameTriangles tris;
-        if (Status s = stageSetup(meshes, map.grid, tris); !s) return s;
+        if (Status s = stageSetup(meshes, map.grid, mThreads, tris); !s) return s;
         lap("setup");
         Result<std::uint64_t> outside = stageCoarse(tris, map.grid, mThreads, map);
         if (!outside) return outside.status();

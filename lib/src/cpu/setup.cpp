@@ -2,6 +2,7 @@
 #include <string>
 
 #include "core/gather.h"
+#include "core/parallel.h"
 #include "core/snap.h"
 #include "cpu/stages.h"
 
@@ -42,33 +43,63 @@ TriRecord rejectedRecord(const MeshView& m, std::size_t t) {
 
 namespace bvx::cpu {
 
-Status stageSetup(std::span<const MeshView> meshes, const GridDesc& grid, FrameTriangles& out) {
+Status stageSetup(std::span<const MeshView> meshes, const GridDesc& grid, unsigned threads, FrameTriangles& out) {
     out = FrameTriangles{};
     if (Status s = detail::checkMeshViews(meshes, out.input); !s) return s;
-    out.records.reserve(out.input);
-    out.pieces.reserve(out.input);
-    out.pieceBegin.reserve(out.input + 1);
+    const std::uint64_t n = out.input;
+    out.records.resize(n);
+    out.rejectedFlag.assign(n, 0);
+    std::vector<std::uint8_t> pieceCount(n, 0);
     const detail::SnapParams sp = detail::snapParams(grid);
-    return detail::forEachTriangle(meshes, [&](const glm::vec3 p[3], const MeshView& m, std::size_t t, bool finite) {
-        if (!finite) {
-            ++out.rejected;
-            out.records.push_back(detail::rejectedRecord(m, t));
-            out.rejectedFlag.push_back(1);
-            out.pieceBegin.push_back(std::uint32_t(out.pieces.size()));
-            return;
-        }
-        out.rejectedFlag.push_back(0);
-        TriRecord r;
-        r.v0 = p[0];
-        r.e1 = p[1] - p[0];
-        r.e2 = p[2] - p[0];
-        r.meshId = m.meshId;
-        r.primId = std::uint32_t(t);
-        r.instanceId = m.instanceId;
-        out.records.push_back(r);
-        if (detail::snapTriangle(sp, p, out.pieces) == detail::SnapOutcome::Clipped) ++out.clipped;
-        out.pieceBegin.push_back(std::uint32_t(out.pieces.size()));
+    // Contiguous blocks of triangles in parallel; pieces are joined in block order, so the result
+    // does not depend on the thread count. An index error reports the first bad triangle.
+    const std::size_t blocks = std::max<std::size_t>(1, std::min<std::size_t>(n / 4096, 64));
+    struct Block {
+        std::vector<detail::SnappedTri> pieces;
+        std::uint64_t rejected = 0, clipped = 0;
+        Status error;
+    };
+    std::vector<Block> part(blocks);
+    detail::parallelBlocks(n, blocks, threads, [&](std::size_t lo, std::size_t hi, std::size_t b) {
+        Block& blk = part[b];
+        std::size_t g = lo;  // frame index of the triangle being visited
+        blk.error = detail::forEachTriangleIn(meshes, lo, hi, [&](const glm::vec3 p[3], const MeshView& m, std::size_t t, bool finite) {
+            if (!finite) {
+                ++blk.rejected;
+                out.records[g] = detail::rejectedRecord(m, t);
+                out.rejectedFlag[g++] = 1;
+                return;
+            }
+            TriRecord& r = out.records[g];
+            r.v0 = p[0];
+            r.e1 = p[1] - p[0];
+            r.e2 = p[2] - p[0];
+            r.meshId = m.meshId;
+            r.primId = std::uint32_t(t);
+            r.instanceId = m.instanceId;
+            const std::size_t before = blk.pieces.size();
+            if (detail::snapTriangle(sp, p, blk.pieces) == detail::SnapOutcome::Clipped) ++blk.clipped;
+            pieceCount[g++] = std::uint8_t(blk.pieces.size() - before);
+        });
     });
+    for (const Block& blk : part)
+        if (!blk.error) return blk.error;
+    std::size_t total = 0;
+    for (const Block& blk : part) {
+        out.rejected += blk.rejected;
+        out.clipped += blk.clipped;
+        total += blk.pieces.size();
+    }
+    out.pieces.reserve(total);
+    for (const Block& blk : part) out.pieces.insert(out.pieces.end(), blk.pieces.begin(), blk.pieces.end());
+    out.pieceBegin.resize(n + 1);
+    std::uint32_t sum = 0;
+    for (std::uint64_t t = 0; t < n; ++t) {
+        out.pieceBegin[t] = sum;
+        sum += pieceCount[t];
+    }
+    out.pieceBegin[n] = sum;
+    return Status::ok();
 }
 
 }  // namespace bvx::cpu
