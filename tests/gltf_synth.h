@@ -8,46 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "test_files.h"
+
 namespace bvxtest {
-
-// A fresh folder under the system temp directory, removed with everything in it.
-class TempDir {
-public:
-    TempDir() {
-        std::random_device rd;
-        mPath = std::filesystem::temp_directory_path() / ("brickvox_anim_" + std::to_string(rd()) + std::to_string(rd()));
-        std::filesystem::create_directories(mPath);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        std::filesystem::remove_all(mPath, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-    std::string write(const std::string& name, const std::string& bytes) const {
-        std::string p = (mPath / name).string();
-        std::ofstream(p, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
-        return p;
-    }
-
-private:
-    std::filesystem::path mPath;
-};
-
-inline std::string base64(const std::string& in) {
-    static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    for (std::size_t i = 0; i < in.size(); i += 3) {
-        std::uint32_t v = std::uint32_t(std::uint8_t(in[i])) << 16;
-        if (i + 1 < in.size()) v |= std::uint32_t(std::uint8_t(in[i + 1])) << 8;
-        if (i + 2 < in.size()) v |= std::uint8_t(in[i + 2]);
-        out += k[v >> 18 & 63];
-        out += k[v >> 12 & 63];
-        out += i + 1 < in.size() ? k[v >> 6 & 63] : '=';
-        out += i + 2 < in.size() ? k[v & 63] : '=';
-    }
-    return out;
-}
 
 enum ComponentType : int { kByte = 5120, kUByte = 5121, kShort = 5122, kUShort = 5123, kUInt = 5125, kFloat = 5126 };
 

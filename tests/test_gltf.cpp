@@ -11,53 +11,21 @@
 #include <gtest/gtest.h>
 
 #include "assets.h"
+#include "test_files.h"
 #include "brickvox/io.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-// A fresh folder under the system temp directory, removed with everything in it.
-class TempDir {
-public:
-    TempDir() {
-        std::random_device rd;
-        mPath = fs::temp_directory_path() / ("brickvox_gltf_" + std::to_string(rd()) + std::to_string(rd()));
-        fs::create_directories(mPath);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(mPath, ec);
-    }
-    std::string write(const std::string& name, const std::string& bytes) const {
-        std::string p = (mPath / name).string();
-        std::ofstream(p, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
-        return p;
-    }
-
-private:
-    fs::path mPath;
-};
+using bvxtest::TempDir;
 
 std::string readFile(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-std::string base64(const std::string& in) {
-    static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    for (std::size_t i = 0; i < in.size(); i += 3) {
-        std::uint32_t v = std::uint32_t(std::uint8_t(in[i])) << 16;
-        if (i + 1 < in.size()) v |= std::uint32_t(std::uint8_t(in[i + 1])) << 8;
-        if (i + 2 < in.size()) v |= std::uint8_t(in[i + 2]);
-        out += k[v >> 18 & 63];
-        out += k[v >> 12 & 63];
-        out += i + 1 < in.size() ? k[v >> 6 & 63] : '=';
-        out += i + 2 < in.size() ? k[v & 63] : '=';
-    }
-    return out;
-}
+using bvxtest::base64;
 
 // Builds a small .gltf with one embedded base64 buffer. JSON fragments are written by hand so
 // tests can also make them wrong on purpose.

@@ -9,33 +9,14 @@
 #include <gtest/gtest.h>
 
 #include "assets.h"
+#include "test_files.h"
 #include "brickvox/io.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-// A fresh folder under the system temp directory, removed with everything in it.
-class TempDir {
-public:
-    TempDir() {
-        std::random_device rd;
-        mPath = fs::temp_directory_path() / ("brickvox_obj_" + std::to_string(rd()) + std::to_string(rd()));
-        fs::create_directories(mPath);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(mPath, ec);
-    }
-    std::string write(const std::string& name, const std::string& text) const {
-        std::string p = (mPath / name).string();
-        std::ofstream(p, std::ios::binary) << text;
-        return p;
-    }
-
-private:
-    fs::path mPath;
-};
+using bvxtest::TempDir;
 
 struct ObjCase {
     const char* file;
