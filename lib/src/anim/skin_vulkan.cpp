@@ -30,13 +30,6 @@ constexpr std::uint32_t kBindings = 5;
 
 Status invalid(const std::string& s) { return Status(ErrorCode::InvalidArgument, "Skinner: " + s); }
 
-void barrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkAccessFlags srcAccess, VkPipelineStageFlags dst,
-             VkAccessFlags dstAccess) {
-    auto mb = vkStruct<VkMemoryBarrier>(VK_STRUCTURE_TYPE_MEMORY_BARRIER);
-    mb.srcAccessMask = srcAccess;
-    mb.dstAccessMask = dstAccess;
-    vkCmdPipelineBarrier(cmd, src, dst, 0, 1, &mb, 0, nullptr, 0, nullptr);
-}
 
 }  // namespace
 
@@ -124,7 +117,7 @@ Status Skinner::init(std::span<const glm::vec3> bind, std::span<const glm::uvec4
             }
             at += size;
         }
-        barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                 VK_ACCESS_SHADER_READ_BIT);
         Status st = mSubmitter->submitAndWait();
         destroyBuffer(c, *up);
@@ -191,10 +184,10 @@ Status Skinner::setJointMatrices(std::span<const glm::mat4> matrices) {
 void Skinner::record(VkCommandBuffer cmd) const {
     if (mInstances == 0) return;
     // The previous frame's dispatch may still read the matrices, and its consumers the output.
-    barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, VK_PIPELINE_STAGE_TRANSFER_BIT, 0);
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, VK_PIPELINE_STAGE_TRANSFER_BIT, 0);
     VkBufferCopy region{0, 0, VkDeviceSize(mInstances) * mJoints * sizeof(glm::mat4)};
     vkCmdCopyBuffer(cmd, mStaging.buffer, mMatrices.buffer, 1, &region);
-    barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
             VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
     if (mVertices > 0) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipeline.pipeline);
@@ -203,7 +196,7 @@ void Skinner::record(VkCommandBuffer cmd) const {
         vkCmdPushConstants(cmd, mPipeline.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
         vkCmdDispatch(cmd, (mVertices + kGroup - 1) / kGroup, mInstances, 1);
     }
-    barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
             VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
             VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT);
 }
@@ -239,7 +232,7 @@ Result<std::vector<glm::vec3>> Skinner::run(std::span<const glm::mat4> matrices)
     if (bytes > 0) {
         VkBufferCopy region{mOutput.offset, 0, bytes};
         vkCmdCopyBuffer(cmd, mOutput.buffer, mReadback.buffer, 1, &region);
-        barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
                 VK_ACCESS_HOST_READ_BIT);
     }
     if (Status s = mSubmitter->submitAndWait(); !s) return s;

@@ -196,11 +196,8 @@ public:
                     vkCmdPushConstants(cmd, mDeform.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, 4, &g.vertices);
                     dispatch(cmd, g.vertices);
                 }
-                VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-                mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-                mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
-                vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &mb, 0,
-                                     nullptr, 0, nullptr);
+                vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                                  VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
             }
             if (!dirty.empty()) {
                 vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mAssemble.pipeline);
@@ -219,11 +216,8 @@ public:
                     vkCmdPushConstants(cmd, mAssemble.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof p, &p);
                     dispatch(cmd, g.triangles);
                 }
-                VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-                mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-                mb.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
-                vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1, &mb, 0,
-                                     nullptr, 0, nullptr);
+                vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                                  VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
             }
             if (triangles) {
                 VkBufferCopy c{0, 0, VkDeviceSize(triangles) * 48};

@@ -29,13 +29,6 @@ constexpr std::uint32_t kGroupSize = 64;  // shaders/subdiv.comp local_size_x
 
 Status deviceError(std::string msg) { return Status(ErrorCode::DeviceError, "subdivision (Vulkan): " + std::move(msg)); }
 
-void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkAccessFlags srcAccess, VkPipelineStageFlags dst,
-                   VkAccessFlags dstAccess) {
-    auto b = vkStruct<VkMemoryBarrier>(VK_STRUCTURE_TYPE_MEMORY_BARRIER);
-    b.srcAccessMask = srcAccess;
-    b.dstAccessMask = dstAccess;
-    vkCmdPipelineBarrier(cmd, src, dst, 0, 1, &b, 0, nullptr, 0, nullptr);
-}
 
 }  // namespace
 

@@ -17,12 +17,12 @@ namespace {
 
 constexpr std::uint32_t kMaxGroups = 65535;
 
+// Between the frame's passes: every earlier write visible to every later read, write or indirect read.
 void computeBarrier(VkCommandBuffer cmd) {
-    VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-    mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
-    mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
-                       VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_INDIRECT_COMMAND_READ_BIT;
-    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_ALL_COMMANDS_BIT,
+                  VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
+                      VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_INDIRECT_COMMAND_READ_BIT);
 }
 
 // Dispatches `groups` workgroups split over x and y (the shaders linearize them).
@@ -173,10 +173,7 @@ private:
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipelines.bounds.layout, 0, 1, &f.frameSet, 0, nullptr);
         vkCmdPushConstants(cmd, mPipelines.bounds.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
         dispatchLinear(cmd, groupsFor(n, 64));
-        VkMemoryBarrier hb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-        hb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-        hb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &hb, 0, nullptr, 0, nullptr);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
         if (Status s = mSubmitter->submitAndWait(); !s) return s;
         const auto* c = static_cast<const std::uint32_t*>(f.buffers[kCounters].mapped) + kCntBounds;
         auto decode = [](std::uint32_t k) {  // inverse of the ordered-uint key in bounds.comp
@@ -347,10 +344,7 @@ private:
         else copyUnsorted(cmd, f, kBrickTrisUnsorted, kBrickTris, cap.subCap);
         stamp(cmd, 4);
         // The totals are in the counters buffer (scans wrote them): make them visible to the host.
-        VkMemoryBarrier hb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-        hb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-        hb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &hb, 0, nullptr, 0, nullptr);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
         return mSubmitter->submitAndWait();
     }
 
@@ -412,10 +406,7 @@ private:
             VkBufferCopy c{parts[i]->offset, offsets[i], parts[i]->size};
             vkCmdCopyBuffer(cmd, parts[i]->buffer, mStaging.buffer, 1, &c);
         }
-        VkMemoryBarrier hb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-        hb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-        hb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &hb, 0, nullptr, 0, nullptr);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
         if (Status s = mSubmitter->submitAndWait(); !s) return s;
         const auto* base = static_cast<const std::uint8_t*>(mStaging.mapped);
         auto take = [&](auto& vec, int i) {

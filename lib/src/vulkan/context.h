@@ -68,6 +68,10 @@ enum class MemoryKind { Device, HostVisible };
 Result<Buffer> createBuffer(const Context& ctx, VkDeviceSize size, MemoryKind kind, VkBufferUsageFlags extraUsage = 0);
 void destroyBuffer(const Context& ctx, Buffer& b);  // resets b; no-op on an empty buffer
 
+// One global memory barrier (no buffer or image barriers): what every pass here needs.
+void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkAccessFlags srcAccess, VkPipelineStageFlags dst,
+                   VkAccessFlags dstAccess);
+
 // A compute pipeline with one descriptor set of `bindings` storage buffers (binding 0..n-1) and a
 // push-constant block of `pushBytes` bytes.
 struct Pipeline {
