@@ -32,6 +32,20 @@ brickvox_test(test_vulkan_context ${test_spv})
 target_include_directories(test_vulkan_context PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/spv)
 brickvox_test(test_vulkan_build)
 
+# The GPU halves of the exact snap (fdivRn, ...) against the CPU, through tiny test shaders that
+# include the library's GLSL from shaders/.
+set(snap_test_spv "")
+foreach(shader test_fdiv)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/spv/${shader}_spv.h)
+  add_custom_command(OUTPUT ${out}
+    COMMAND ${GLSLANG_VALIDATOR} --target-env vulkan1.2 -V -I${PROJECT_SOURCE_DIR}/shaders --depfile ${out}.d
+            --vn ${shader}_spv -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${shader}.comp > /dev/null
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${shader}.comp DEPFILE ${out}.d VERBATIM)
+  list(APPEND snap_test_spv ${out})
+endforeach()
+brickvox_test(test_snap_vulkan ${snap_test_spv})
+target_include_directories(test_snap_vulkan PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/spv)
+
 # The installed package works for a consumer project (find_package(brickvox)).
 add_test(NAME Install.ConsumerFindsPackage
   COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
