@@ -16,6 +16,7 @@ add_library(brickvox
   src/vulkan/builder_vulkan.cpp
   src/vulkan/frame.cpp
   src/vulkan/pipelines.cpp
+  src/vulkan/radix_sort.cpp
   src/scene/dynamic_scene.cpp
   src/scene/transform.cpp
   src/scene/scene_cpu.cpp

@@ -45,6 +45,7 @@ foreach(shader test_fdiv)
 endforeach()
 brickvox_test(test_snap_vulkan ${snap_test_spv})
 target_include_directories(test_snap_vulkan PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/spv)
+brickvox_test(test_radix_sort)
 
 # The installed package works for a consumer project (find_package(brickvox)).
 add_test(NAME Install.ConsumerFindsPackage

@@ -1,0 +1,96 @@
+// A deterministic, stable GPU radix sort of (uint32 key, uint32 value) pairs whose count lives on the GPU
+// (shaders/radix.comp). LSD, 4-bit digits, reduce-then-scan: per pass a tile histogram, a two-level scan of
+// the digit-major histograms and a scatter by stable in-tile rank; O(n * ceil(keyBits / 4)) whatever the
+// key distribution, no readback, no wait, no inter-workgroup forward-progress assumption. Everything is
+// recorded into the caller's command buffer; the dispatches are sized on the GPU (indirect) from the count.
+//
+// Pairs already in ascending value order come out ordered by (key, value).
+#pragma once
+#include <cstdint>
+
+#include "vulkan/context.h"
+
+namespace bvx::vk {
+
+// How the scatter pass writes a tile: Reordered stages it in shared memory, sorted by digit, so that
+// neighbouring invocations write neighbouring addresses (coalesced: GPUs; 26.2 KiB of shared memory);
+// Direct writes each pair from its rank (fewer memory operations: CPU implementations such as lavapipe;
+// 10.1 KiB). Auto: Direct on a VK_PHYSICAL_DEVICE_TYPE_CPU device or one with less than 32 KiB of
+// shared memory, Reordered elsewhere. Both give the same result.
+enum class RadixScatter { Auto, Direct, Reordered };
+
+// Pipelines shared by every sorter of one device.
+struct RadixSortPipelines {
+    Pipeline args, hist, scanLocal, scanTop, scatter;
+    bool reordered = false;  // the scatter variant in use
+    Status create(const Context& ctx, RadixScatter scatterKind = RadixScatter::Auto);
+    void destroy(const Context& ctx);
+};
+
+// Push constants of shaders/radix.comp.
+struct RadixPush {
+    std::uint32_t shift, bits, flags, capacity, countIndex, maxGroupsX;
+};
+static_assert(sizeof(RadixPush) == 24);
+
+// One sort site: scratch buffers and descriptor sets bound to the caller's buffers.
+class RadixSorter {
+public:
+    static constexpr std::uint32_t kTileSize = 4096;  // pairs per workgroup (RADIX_TILE)
+    static constexpr std::uint32_t kDigitBits = 4;    // bits per pass
+
+    RadixSorter() = default;
+    RadixSorter(const RadixSorter&) = delete;
+    RadixSorter& operator=(const RadixSorter&) = delete;
+    // Holds Vulkan objects: call destroy() before the sorter (or the device) goes away.
+
+    // (Re)binds to the caller's buffers; allocates scratch for `capacity` pairs (only grows; no allocation
+    // when capacity and buffers are unchanged). keysIn/valuesIn are read (and may be used as ping-pong
+    // scratch, i.e. clobbered); the sorted result ends in keysOut/valuesOut (distinct from the inputs).
+    // The pair count is the uint32 at byte offset countOffset (a multiple of 4) of countBuffer, clamped to
+    // capacity. The four pair buffers must each hold at least max(capacity, 1) uint32 from offset 0, and
+    // capacity * 4 bytes must fit maxStorageBufferRange. Rebinding updates the descriptor sets: no command
+    // buffer recorded with this sorter may be pending then (and older recordings must not be resubmitted).
+    // `pipelines` must stay alive while the sorter is bound.
+    Status bind(const Context& ctx, const RadixSortPipelines& pipelines, VkBuffer keysIn, VkBuffer valuesIn,
+                VkBuffer keysOut, VkBuffer valuesOut, VkBuffer countBuffer, VkDeviceSize countOffset,
+                std::uint64_t capacity);
+
+    // Records the sort of the low `keyBits` (1..32, clamped) bits of each key: ceil(keyBits / 4) passes.
+    // Expects the inputs and the count written before it and made visible by the caller (a compute ->
+    // compute barrier, or transfer -> compute for copies/fills); ends with a compute-write ->
+    // compute-read|write + indirect-read barrier so later passes may read keysOut/valuesOut. Keys must be
+    // < 2^keyBits. Only [0, n) of keysOut/valuesOut is written; keysIn/valuesIn [0, n) are clobbered when
+    // keyBits > 4. Several sorts (of one or several sorters) may follow one another in one command buffer.
+    // Recordings of one sorter share its scratch: they must not run concurrently. A no-op while unbound.
+    void record(VkCommandBuffer cmd, std::uint32_t keyBits) const;
+
+    void destroy(const Context& ctx);
+
+    // Caps the x extent of the indirect dispatches below the device limit (0: no cap), so that tests can
+    // exercise the x/y split without 65535 tiles. Takes effect at the next record().
+    void capGroupsX(std::uint32_t cap) { mGroupsXCap = cap; }
+
+    bool bound() const { return mPipelines != nullptr; }
+    std::uint64_t capacity() const { return mCapacity; }
+    // Device memory of the scratch buffers: hist (16 uints per tile of the scratch capacity), partials
+    // (one uint per 4096 hist entries) and state (8 uints): about capacity / 64 bytes.
+    VkDeviceSize scratchBytes() const { return mHist.size + mPartials.size + mState.size; }
+
+private:
+    const RadixSortPipelines* mPipelines = nullptr;
+    void destroyScratch(const Context& ctx);
+
+    Buffer mHist, mPartials, mState;        // tile digit histograms; scan block totals; indirect args + n
+    std::uint64_t mScratchCapacity = 0;     // pairs the scratch is sized for (only grows)
+    std::uint64_t mCapacity = 0;            // pairs of the current binding
+    VkDescriptorPool mPool = VK_NULL_HANDLE;
+    VkDescriptorSet mSets[2] = {};          // [0]: src = in, dst = out; [1]: src = out, dst = in
+    VkBuffer mBound[5] = {};                // keysIn, valuesIn, keysOut, valuesOut, countBuffer
+    VkDeviceSize mCountOffset = 0;
+    std::uint32_t mCountIndex = 0;          // uint index of the count inside its bound range
+    std::uint32_t mMaxGroupsX = 65535;     // maxComputeWorkGroupCount[0]
+    std::uint32_t mGroupsXCap = 0;
+};
+
+}  // namespace bvx::vk

@@ -1,0 +1,396 @@
+#version 450
+// Stable LSD radix sort of (uint key, uint value) pairs, RADIX_DIGIT_BITS per pass, reduce-then-scan: no
+// workgroup waits for another (no look-back, no spin), so it needs no forward-progress guarantee. The pair
+// count n lives on the GPU; every dispatch but scanTop is sized by an indirect dispatch from it, and every
+// pass costs O(n) whatever the keys are. One source, five variants (RADIX_MODE):
+//   0 args      one invocation: n = min(count, capacity), tiles, and the two indirect dispatch sizes.
+//   1 hist      per tile (RADIX_TILE pairs): digit histogram, stored digit-major hist[d * tiles + tile].
+//               With RADIX_FLAG_COPY it also copies the tile's pairs src -> dst (an even pass count then
+//               starts from dst and still ends in the caller's output).
+//   2 scanLocal exclusive scan of each RADIX_SCAN_BLOCK entries of hist, in place; block totals to partials.
+//   3 scanTop   one workgroup: exclusive scan of the block totals, in place.
+//   4 scatter   each pair goes to (scanned hist + block partial) of its (digit, tile) plus its stable rank
+//               among the tile's pairs of that digit: rank = pairs of the digit in earlier invocations
+//               (a shared-memory scan of 16-bit counters packed in pairs) + earlier ones in its own run.
+//               RADIX_REORDER=1 first reorders the tile by digit in shared memory so that neighbouring
+//               invocations write neighbouring addresses (coalesced: for GPUs); RADIX_REORDER=0 writes each
+//               pair straight from its rank (fewest memory operations: for CPU devices such as lavapipe).
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#include "radix_layout.h"
+
+#ifndef RADIX_MODE
+#error "RADIX_MODE must be defined"
+#endif
+#ifndef RADIX_REORDER
+#define RADIX_REORDER 0
+#endif
+
+// Must come before anything that depends on the workgroup size.
+#if RADIX_MODE == 0
+layout(local_size_x = 1) in;
+#else
+layout(local_size_x = RADIX_THREADS) in;
+#endif
+
+const uint THREADS = uint(RADIX_THREADS);
+const uint K = uint(RADIX_PER_THREAD);
+const uint TILE = uint(RADIX_TILE);
+const uint SCAN_K = uint(RADIX_SCAN_PER_THREAD);
+const uint SCAN_BLOCK = uint(RADIX_SCAN_BLOCK);
+const uint MAX_BINS = uint(RADIX_MAX_BINS);
+
+// Whole tiles are read four pairs at a time through the uvec4 views (same bindings); the last, partial
+// tile element by element, so nothing past the bound range is touched.
+layout(std430, binding = RADIX_BIND_KEYS_SRC) readonly buffer KeysSrc { uint keysSrc[]; };
+layout(std430, binding = RADIX_BIND_KEYS_SRC) readonly buffer KeysSrc4 { uvec4 keysSrc4[]; };
+layout(std430, binding = RADIX_BIND_VALUES_SRC) readonly buffer ValuesSrc { uint valuesSrc[]; };
+layout(std430, binding = RADIX_BIND_VALUES_SRC) readonly buffer ValuesSrc4 { uvec4 valuesSrc4[]; };
+layout(std430, binding = RADIX_BIND_KEYS_DST) writeonly buffer KeysDst { uint keysDst[]; };
+layout(std430, binding = RADIX_BIND_KEYS_DST) writeonly buffer KeysDst4 { uvec4 keysDst4[]; };
+layout(std430, binding = RADIX_BIND_VALUES_DST) writeonly buffer ValuesDst { uint valuesDst[]; };
+layout(std430, binding = RADIX_BIND_VALUES_DST) writeonly buffer ValuesDst4 { uvec4 valuesDst4[]; };
+layout(std430, binding = RADIX_BIND_HIST) buffer Hist { uint hist[]; };
+layout(std430, binding = RADIX_BIND_STATE) buffer State { uint state[]; };
+layout(std430, binding = RADIX_BIND_COUNT) readonly buffer Count { uint countBuf[]; };
+layout(std430, binding = RADIX_BIND_PARTIALS) buffer Partials { uint partials[]; };
+
+layout(push_constant) uniform Push {
+    uint shift;       // lowest bit of this pass's digit
+    uint bits;        // digit width, 1..RADIX_DIGIT_BITS
+    uint flags;       // RADIX_FLAG_COPY
+    uint capacity;    // pairs the buffers hold: the count is clamped to it
+    uint countIndex;  // uint index of the count in countBuf
+    uint maxGroupsX;  // maxComputeWorkGroupCount[0]
+} pc;
+
+uint groupIndex() { return gl_WorkGroupID.x + gl_WorkGroupID.y * gl_NumWorkGroups.x; }
+
+#if RADIX_MODE == 0
+// ---- args
+
+uvec3 dispatchSize(uint groups) {
+    if (groups <= pc.maxGroupsX) return uvec3(groups, 1u, 1u);
+    uint y = (groups + pc.maxGroupsX - 1u) / pc.maxGroupsX;
+    return uvec3((groups + y - 1u) / y, y, 1u);
+}
+
+void main() {
+    uint n = min(countBuf[pc.countIndex], pc.capacity);
+    uint tiles = n / TILE + (n % TILE != 0u ? 1u : 0u);
+    uint blocks = (tiles * MAX_BINS + SCAN_BLOCK - 1u) / SCAN_BLOCK;
+    uvec3 t = dispatchSize(tiles), s = dispatchSize(blocks);
+    state[RADIX_STATE_TILE_ARGS + 0] = t.x;
+    state[RADIX_STATE_TILE_ARGS + 1] = t.y;
+    state[RADIX_STATE_TILE_ARGS + 2] = t.z;
+    state[RADIX_STATE_SCAN_ARGS + 0] = s.x;
+    state[RADIX_STATE_SCAN_ARGS + 1] = s.y;
+    state[RADIX_STATE_SCAN_ARGS + 2] = s.z;
+    state[RADIX_STATE_N] = n;
+    state[RADIX_STATE_TILES] = tiles;
+}
+
+#else
+// ---- workgroup scan by raking: rows of one uint per invocation, 8 invocations per segment.
+
+const uint SEG = 8u;
+const uint SEGS = THREADS / SEG;
+const uint ROW = THREADS + SEGS;  // one pad word per segment: raking reads are bank-conflict free
+const uint ROWS = MAX_BINS / 2u;  // 16 bins as 16-bit counters packed in pairs
+shared uint sScan[ROWS * ROW];
+shared uint sRake[ROWS * (SEGS + 1u)];
+shared uint sTotal[ROWS];
+
+uint sIdx(uint row, uint t) { return row * ROW + t + t / SEG; }
+
+// Scans rows [0, rows) of sScan (one value per invocation, written by the caller before the call) over the
+// invocations: with `exclusive`, sScan[sIdx(r, t)] becomes the sum over invocations < t; sTotal[r] the row
+// total either way. rows <= ROWS; call from uniform control flow.
+void rakeScan(uint rows, bool exclusive) {
+    uint t = gl_LocalInvocationID.x;
+    barrier();
+    if (t < rows * SEGS) {
+        uint row = t / SEGS, seg = t % SEGS;
+        uint sum = 0u;
+        for (uint k = 0u; k < SEG; ++k) {
+            uint i = sIdx(row, seg * SEG + k);
+            uint v = sScan[i];
+            if (exclusive) sScan[i] = sum;
+            sum += v;
+        }
+        sRake[row * (SEGS + 1u) + seg] = sum;
+    }
+    barrier();
+    if (t < rows) {
+        uint sum = 0u;
+        for (uint s = 0u; s < SEGS; ++s) {
+            uint i = t * (SEGS + 1u) + s;
+            uint v = sRake[i];
+            sRake[i] = sum;
+            sum += v;
+        }
+        sTotal[t] = sum;
+    }
+    barrier();
+    if (exclusive && t < rows * SEGS) {
+        uint row = t / SEGS, seg = t % SEGS;
+        uint add = sRake[row * (SEGS + 1u) + seg];
+        for (uint k = 0u; k < SEG; ++k) sScan[sIdx(row, seg * SEG + k)] += add;
+    }
+    barrier();
+}
+
+#if RADIX_MODE == 1 || RADIX_MODE == 4
+// ---- per-tile digit counting, shared by hist and scatter. Invocation t owns the run of K consecutive pairs
+// at tile * TILE + t * K; a whole tile is read as uvec4s, the last one pair by pair up to n.
+
+uint digitOf(uint key) { return (key >> pc.shift) & ((1u << pc.bits) - 1u); }
+
+// Loads the run's keys; returns how many of them are below n (keys past it read as 0 and are never used).
+uint loadRun(uint tile, uint n, out uint keys[K]) {
+    uint first = tile * TILE + gl_LocalInvocationID.x * K;
+    if (n - tile * TILE >= TILE) {
+        for (uint q = 0u; q < K / 4u; ++q) {
+            uvec4 k = keysSrc4[first / 4u + q];
+            for (uint c = 0u; c < 4u; ++c) keys[4u * q + c] = k[c];
+        }
+        return K;
+    }
+    for (uint j = 0u; j < K; ++j) keys[j] = first + j < n ? keysSrc[first + j] : 0u;
+    return first < n ? min(n - first, K) : 0u;
+}
+
+// Counts the run's digits into 16 4-bit fields: the first min(K, 15) valid pairs (so no field overflows);
+// a 16th valid pair's digit is returned in `last` (MAX_BINS when there is none) for scanCounts to add.
+// before[j / 8] field j % 8: pairs of the run before pair j with its digit (its stable rank in the run).
+uint64_t countRun(uint keys[K], uint valid, out uint before[(K + 7u) / 8u], out uint last) {
+    uint64_t counts = 0ul;
+    last = MAX_BINS;
+    for (uint w = 0u; w < (K + 7u) / 8u; ++w) before[w] = 0u;
+    for (uint j = 0u; j < K; ++j) {
+        if (j < valid) {
+            uint d = digitOf(keys[j]);
+            uint sh = 4u * d;
+            before[j / 8u] |= (uint(counts >> sh) & 0xFu) << (4u * (j % 8u));
+            if (j < 15u) counts += uint64_t(1u) << sh;
+            else last = d;
+        }
+    }
+    return counts;
+}
+
+// Writes the invocation's 16 digit counts as 8 words of two 16-bit counters into sScan rows 0..7 and scans
+// (exclusive) or reduces them over the workgroup.
+void scanCounts(uint64_t counts, uint last, bool exclusive) {
+    uint t = gl_LocalInvocationID.x;
+    for (uint r = 0u; r < ROWS; ++r) {
+        uint b = uint(counts >> (8u * r));
+        uint w = (b & 0xFu) | ((b & 0xF0u) << 12u);
+        if ((last >> 1u) == r) w += 1u << ((last & 1u) * 16u);
+        sScan[sIdx(r, t)] = w;
+    }
+    rakeScan(ROWS, exclusive);
+}
+
+uint packedCount(uint word, uint d) { return (word >> ((d & 1u) * 16u)) & 0xFFFFu; }
+#endif
+
+#if RADIX_MODE == 1
+// ---- hist
+
+void main() {
+    uint n = state[RADIX_STATE_N], tiles = state[RADIX_STATE_TILES];
+    uint tile = groupIndex();
+    if (tile >= tiles) return;  // whole workgroup
+    uint t = gl_LocalInvocationID.x;
+    uint keys[K];
+    uint valid = loadRun(tile, n, keys);
+    uint before[(K + 7u) / 8u], last;
+    uint64_t counts = countRun(keys, valid, before, last);
+    if ((pc.flags & RADIX_FLAG_COPY) != 0u) {
+        uint first = tile * TILE + t * K;
+        if (valid == K) {
+            for (uint q = 0u; q < K / 4u; ++q) {
+                uint i4 = first / 4u + q;
+                keysDst4[i4] = uvec4(keys[4u * q], keys[4u * q + 1u], keys[4u * q + 2u], keys[4u * q + 3u]);
+                valuesDst4[i4] = valuesSrc4[i4];
+            }
+        } else {
+            for (uint j = 0u; j < valid; ++j) {
+                keysDst[first + j] = keys[j];
+                valuesDst[first + j] = valuesSrc[first + j];
+            }
+        }
+    }
+    scanCounts(counts, last, false);
+    if (t < (1u << pc.bits)) hist[t * tiles + tile] = packedCount(sTotal[t >> 1u], t);
+}
+
+#elif RADIX_MODE == 2
+// ---- scanLocal
+
+void main() {
+    uint tiles = state[RADIX_STATE_TILES];
+    uint entries = (1u << pc.bits) * tiles;
+    uint b = groupIndex();
+    if (b * SCAN_BLOCK >= entries) return;  // whole workgroup (the dispatch is sized for 16 bins)
+    uint t = gl_LocalInvocationID.x;
+    uint first = b * SCAN_BLOCK + t * SCAN_K;
+    uint v[SCAN_K];
+    uint sum = 0u;
+    for (uint j = 0u; j < SCAN_K; ++j) {
+        uint i = first + j;
+        uint x = i < entries ? hist[i] : 0u;
+        v[j] = sum;
+        sum += x;
+    }
+    sScan[sIdx(0u, t)] = sum;
+    rakeScan(1u, true);
+    uint base = sScan[sIdx(0u, t)];
+    for (uint j = 0u; j < SCAN_K; ++j) {
+        uint i = first + j;
+        if (i < entries) hist[i] = base + v[j];
+    }
+    if (t == 0u) partials[b] = sTotal[0];
+}
+
+#elif RADIX_MODE == 3
+// ---- scanTop (one workgroup, any number of blocks)
+
+void main() {
+    uint tiles = state[RADIX_STATE_TILES];
+    uint entries = (1u << pc.bits) * tiles;
+    uint blocks = (entries + SCAN_BLOCK - 1u) / SCAN_BLOCK;
+    uint t = gl_LocalInvocationID.x;
+    uint carry = 0u;
+    for (uint base = 0u; base < blocks; base += SCAN_BLOCK) {
+        uint first = base + t * SCAN_K;
+        uint v[SCAN_K];
+        uint sum = 0u;
+        for (uint j = 0u; j < SCAN_K; ++j) {
+            uint i = first + j;
+            uint x = i < blocks ? partials[i] : 0u;
+            v[j] = sum;
+            sum += x;
+        }
+        sScan[sIdx(0u, t)] = sum;
+        rakeScan(1u, true);
+        uint off = carry + sScan[sIdx(0u, t)];
+        for (uint j = 0u; j < SCAN_K; ++j) {
+            uint i = first + j;
+            if (i < blocks) partials[i] = off + v[j];
+        }
+        carry += sTotal[0];
+    }
+}
+
+#elif RADIX_MODE == 4 && !RADIX_REORDER
+// ---- scatter, direct: each pair straight to its place (fewest memory operations: the choice on CPU devices).
+
+shared uint sDigitBase[MAX_BINS];
+
+void main() {
+    uint n = state[RADIX_STATE_N], tiles = state[RADIX_STATE_TILES];
+    uint tile = groupIndex();
+    if (tile >= tiles) return;  // whole workgroup
+    uint t = gl_LocalInvocationID.x;
+    if (t < (1u << pc.bits)) {
+        uint e = t * tiles + tile;
+        sDigitBase[t] = hist[e] + partials[e / SCAN_BLOCK];
+    }
+    uint keys[K];
+    uint valid = loadRun(tile, n, keys);
+    uint before[(K + 7u) / 8u], last;
+    uint64_t counts = countRun(keys, valid, before, last);
+    scanCounts(counts, last, true);  // its barriers also publish sDigitBase
+    uint dst[K];
+    for (uint j = 0u; j < K; ++j) {
+        uint d = digitOf(keys[j]);
+        dst[j] = sDigitBase[d] + packedCount(sScan[sIdx(d >> 1u, t)], d) + ((before[j / 8u] >> (4u * (j % 8u))) & 0xFu);
+    }
+    uint first = tile * TILE + t * K;
+    if (valid == K) {
+        for (uint q = 0u; q < K / 4u; ++q) {
+            uvec4 v = valuesSrc4[first / 4u + q];
+            for (uint c = 0u; c < 4u; ++c) {
+                uint j = 4u * q + c;
+                keysDst[dst[j]] = keys[j];
+                valuesDst[dst[j]] = v[c];
+            }
+        }
+    } else {
+        for (uint j = 0u; j < valid; ++j) {
+            keysDst[dst[j]] = keys[j];
+            valuesDst[dst[j]] = valuesSrc[first + j];
+        }
+    }
+}
+
+#elif RADIX_MODE == 4
+// ---- scatter: ranks the tile's pairs by digit (stable), reorders them through shared memory and writes
+// them out in that order, so neighbouring invocations write neighbouring addresses (one run per digit).
+
+shared uint sDigitBase[MAX_BINS];  // global position of the tile's first pair of each digit, minus its tile rank
+shared uint sTileStart[MAX_BINS];  // tile rank of the first pair of each digit
+shared uint sReorder[TILE];        // the tile's keys, then its values, in (digit, run order)
+
+void main() {
+    uint n = state[RADIX_STATE_N], tiles = state[RADIX_STATE_TILES];
+    uint tile = groupIndex();
+    if (tile >= tiles) return;  // whole workgroup
+    uint t = gl_LocalInvocationID.x;
+    uint bins = 1u << pc.bits;
+    if (t < bins) {
+        uint e = t * tiles + tile;
+        sDigitBase[t] = hist[e] + partials[e / SCAN_BLOCK];
+    }
+    uint keys[K];
+    uint valid = loadRun(tile, n, keys);
+    uint first = tile * TILE + t * K;
+    uint values[K];
+    if (valid == K) {
+        for (uint q = 0u; q < K / 4u; ++q) {
+            uvec4 v = valuesSrc4[first / 4u + q];
+            for (uint c = 0u; c < 4u; ++c) values[4u * q + c] = v[c];
+        }
+    } else {
+        for (uint j = 0u; j < K; ++j) values[j] = j < valid ? valuesSrc[first + j] : 0u;
+    }
+    uint before[(K + 7u) / 8u], last;
+    uint64_t counts = countRun(keys, valid, before, last);
+    scanCounts(counts, last, true);  // its barriers also publish sDigitBase
+    if (t < bins) {
+        uint start = 0u;
+        for (uint d = 0u; d < t; ++d) start += packedCount(sTotal[d >> 1u], d);
+        sTileStart[t] = start;
+        sDigitBase[t] -= start;
+    }
+    barrier();
+    uint rank[K];
+    for (uint j = 0u; j < K; ++j) {
+        uint d = digitOf(keys[j]);
+        rank[j] = sTileStart[d] + packedCount(sScan[sIdx(d >> 1u, t)], d) + ((before[j / 8u] >> (4u * (j % 8u))) & 0xFu);
+        if (j < valid) sReorder[rank[j]] = keys[j];
+    }
+    barrier();
+    uint inTile = min(n - tile * TILE, TILE);
+    uint dst[K];
+    for (uint j = 0u; j < K; ++j) {
+        uint p = j * THREADS + t;
+        if (p < inTile) {
+            uint key = sReorder[p];
+            dst[j] = sDigitBase[digitOf(key)] + p;
+            keysDst[dst[j]] = key;
+        }
+    }
+    barrier();
+    for (uint j = 0u; j < K; ++j)
+        if (j < valid) sReorder[rank[j]] = values[j];
+    barrier();
+    for (uint j = 0u; j < K; ++j) {
+        uint p = j * THREADS + t;
+        if (p < inTile) valuesDst[dst[j]] = sReorder[p];
+    }
+}
+#endif
+#endif

@@ -1,0 +1,35 @@
+// Constants shared by shaders/radix.comp and lib/src/vulkan/radix_sort.cpp (GLSL and C++).
+#ifndef BVX_RADIX_LAYOUT_H
+#define BVX_RADIX_LAYOUT_H
+
+#define RADIX_THREADS 256        // invocations per workgroup (every variant but `args`)
+#define RADIX_PER_THREAD 16      // consecutive pairs per invocation in hist/scatter (multiple of 4, <= 16)
+#define RADIX_TILE (RADIX_THREADS * RADIX_PER_THREAD)  // pairs per hist/scatter workgroup
+#define RADIX_DIGIT_BITS 4       // bits per pass (<= 4: 16 packed 4-bit counters in a uint64)
+#define RADIX_MAX_BINS 16        // 1 << RADIX_DIGIT_BITS
+#define RADIX_SCAN_PER_THREAD 16
+#define RADIX_SCAN_BLOCK (RADIX_THREADS * RADIX_SCAN_PER_THREAD)  // histogram entries per scanLocal workgroup
+
+// The state buffer (8 uints, written only by `args`): two indirect dispatches, the clamped count, the tiles.
+// The block totals of the histogram scan live in their own buffer (partials), so no later pass writes the
+// buffer the indirect dispatches read.
+#define RADIX_STATE_TILE_ARGS 0      // VkDispatchIndirectCommand for hist/scatter (tiles, split over x and y)
+#define RADIX_STATE_SCAN_ARGS 3      // VkDispatchIndirectCommand for scanLocal (blocks of the 16-bin histogram)
+#define RADIX_STATE_N 6              // min(count, capacity)
+#define RADIX_STATE_TILES 7          // ceil(n / RADIX_TILE)
+#define RADIX_STATE_WORDS 8
+
+// Descriptor bindings (all storage buffers, one set).
+#define RADIX_BIND_KEYS_SRC 0
+#define RADIX_BIND_VALUES_SRC 1
+#define RADIX_BIND_KEYS_DST 2
+#define RADIX_BIND_VALUES_DST 3
+#define RADIX_BIND_HIST 4
+#define RADIX_BIND_STATE 5
+#define RADIX_BIND_COUNT 6
+#define RADIX_BIND_PARTIALS 7        // one total per scan block, scanned in place by scanTop
+#define RADIX_BINDINGS 8
+
+#define RADIX_FLAG_COPY 1u           // hist also copies the tile's pairs src -> dst
+
+#endif
