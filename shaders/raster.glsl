@@ -1,5 +1,5 @@
-// GLSL twin of lib/src/core/raster_impl.h and snap.cpp: same integer tests, same float and
-// double operation order (all `precise`), so the GPU marks exactly the cells the CPU marks.
+// GLSL twin of lib/src/core/raster_impl.h: the same exact integer (int64) tests, so the GPU marks
+// exactly the cells the CPU marks (the float snap that feeds it is snap.glsl).
 // The including shader defines `void emitCell(i64vec3 c)` after including this file.
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 

@@ -1,7 +1,12 @@
-// GLSL twin of lib/src/core/snap.cpp (snapTriangle): lattice snapping, and the double-precision
-// clip of triangles that reach past the clip box, with the same operation order as the CPU.
+// GLSL twin of lib/src/core/snap.cpp (snapTriangle): lattice snapping, and the clip of triangles
+// that reach past the clip box, with the same fp32 operations in the same order as the CPU (every
+// one `precise`, so nothing is contracted to an FMA). No double precision: the clip runs in
+// float-float built from correctly rounded add/sub/mul and fdivRn (fdiv.glsl); see snap.cpp for
+// the arithmetic, its denormal discipline and its error bound. Needs raster.glsl (SnappedTri) and
+// BVX_LATTICE (brickvox_layout.h) first.
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
-#extension GL_EXT_shader_explicit_arithmetic_types_float64 : require
+#extension GL_EXT_control_flow_attributes : require
+#include "fdiv.glsl"
 
 const uint SNAP_INSIDE = 0u, SNAP_CLIPPED = 1u, SNAP_OUTSIDE = 2u, SNAP_REJECTED = 3u;
 const int MAX_PIECES = 7;
@@ -22,38 +27,211 @@ SnapParams snapParams(vec3 origin, float cellSize, uvec3 dims, float scale) {
     return sp;
 }
 
-// Clips polygon `inp` (n vertices) by sign*(x[axis] - plane) <= 0 into `outp`; returns its size.
-int clipPlane(dvec3 inp[10], int n, out dvec3 outp[10], int axis, double plane, double sign) {
-    int o = 0;
+// ---- Float-float arithmetic (snap.cpp): every float is 0 or a multiple of 2^-123 -------------
+const float BVX_FF_FLUSH = 7.888609052210118e-31;           // 2^-100
+const float BVX_FF_EXACT_PRODUCT = 1.3234889800848443e-23;  // 2^-76
+const float BVX_FF_WORLD = 1.52587890625e-05;               // 2^-16
+const float BVX_FF_SCALE = 3.552713678800501e-15;           // 2^-48
+const float BVX_FF_TO_Y = 5.421010862427522e-20;            // 2^-64
+const float BVX_FF_FROM_Y = 18446744073709551616.0;         // 2^64
+
+struct FF {
+    float hi, lo;
+};
+
+float ffFtz(float x) { return abs(x) < BVX_FF_FLUSH ? 0.0 : x; }
+float ffDivF(float a, float b) { return ffFtz(fdivRn(a, b)); }
+
+FF twoSum(float a, float b) {
+    precise float s = a + b;
+    precise float bb = s - a;
+    precise float ea = a - (s - bb);
+    precise float eb = b - bb;
+    precise float e = ea + eb;
+    return FF(s, e);
+}
+FF fastTwoSum(float a, float b) {
+    precise float s = a + b;
+    precise float e = b - (s - a);
+    return FF(s, e);
+}
+void ffSplit(float a, out float h, out float l) {
+    precise float c = 4097.0 * a;
+    precise float d = c - a;
+    precise float hh = c - d;
+    precise float ll = a - hh;
+    h = hh;
+    l = ll;
+}
+FF twoProd(float a, float b) {
+    precise float p = a * b;
+    if (abs(p) < BVX_FF_EXACT_PRODUCT) return FF(ffFtz(p), 0.0);
+    float ah, al, bh, bl;
+    ffSplit(a, ah, al);
+    ffSplit(b, bh, bl);
+    precise float e1 = ah * bh - p;
+    precise float e2 = e1 + ah * bl;
+    precise float e3 = e2 + al * bh;
+    precise float e = e3 + al * bl;
+    return FF(p, ffFtz(e));
+}
+FF ffAdd(FF a, FF b) {
+    FF s = twoSum(a.hi, b.hi);
+    FF t = twoSum(a.lo, b.lo);
+    precise float e = s.lo + t.hi;
+    FF u = fastTwoSum(s.hi, e);
+    precise float e2 = u.lo + t.lo;
+    return fastTwoSum(u.hi, e2);
+}
+FF ffNeg(FF a) { return FF(-a.hi, -a.lo); }
+FF ffSub(FF a, FF b) { return ffAdd(a, ffNeg(b)); }
+FF ffMul(FF a, FF b) {
+    FF p = twoProd(a.hi, b.hi);
+    precise float m1 = a.hi * b.lo;
+    precise float m2 = a.lo * b.hi;
+    precise float c = ffFtz(m1) + ffFtz(m2);
+    precise float e = p.lo + c;
+    return fastTwoSum(p.hi, e);
+}
+FF ffMulF(FF a, float b) {
+    FF p = twoProd(a.hi, b);
+    precise float m = a.lo * b;
+    precise float e = p.lo + ffFtz(m);
+    return fastTwoSum(p.hi, e);
+}
+FF ffDiv(FF a, FF b) {  // b > 0
+    float q1 = ffDivF(a.hi, b.hi);
+    FF r = ffSub(a, ffMulF(b, q1));
+    float q2 = ffDivF(r.hi, b.hi);
+    return twoSum(q1, q2);
+}
+bool ffLess(FF a, FF b) { return a.hi < b.hi || (a.hi == b.hi && a.lo < b.lo); }
+
+// ---- The clip, in Y = lattice * 2^-64 units (snap.cpp) -----------------------------------------
+const int BVX_MAX_POLY = 9;
+struct FV {
+    FF x[3];
+};
+
+float ffMulPow2(float x, int k) {  // snap.cpp mulPow2: x * 2^k by its exponent bits, 0 below 2^-100
+    uint u = floatBitsToUint(x);
+    int e = int((u >> 23u) & 0xFFu) + k;
+    if ((u & 0x7FFFFFFFu) == 0u || e < 27) return 0.0;
+    return uintBitsToFloat((u & 0x807FFFFFu) | (uint(e) << 23u));
+}
+int ffBiasedExponent(float x) { return int((floatBitsToUint(x) >> 23u) & 0xFFu); }
+
+// The crossing of edge k -> f (dk <= 0 < df), interpolated from the end nearer to the plane with
+// t = t' * 2^-s (snap.cpp, cut).
+FV clipCut(FV k, FV f, FF dk, FF df, int axis, float plane) {
+    FF nk = ffNeg(dk);
+    bool fromK = !ffLess(df, nk);
+    FV a = fromK ? k : f;
+    FV b = fromK ? f : k;
+    FF num = fromK ? nk : df;
+    FF den = ffSub(df, dk);
+    FV x = a;
+    x.x[axis] = FF(plane, 0.0);
+    if (num.hi == 0.0) return x;
+    int s = ffBiasedExponent(den.hi) - ffBiasedExponent(num.hi);
+    FF t = ffDiv(FF(ffMulPow2(num.hi, s), ffMulPow2(num.lo, s)), den);
+    [[dont_unroll]] for (int j = 0; j < 3; ++j) {
+        if (j == axis) continue;
+        FF dj = ffSub(b.x[j], a.x[j]);
+        FF p = ffMul(t, dj);
+        x.x[j] = ffAdd(a.x[j], FF(ffMulPow2(p.hi, -s), ffMulPow2(p.lo, -s)));
+    }
+    return x;
+}
+
+// Keeps the deepest run of vertices with sign * (x[axis] - plane) <= 0 (snap.cpp, clipPlane).
+int clipPlane(FV inp[BVX_MAX_POLY], int n, out FV outp[BVX_MAX_POLY], int axis, float plane, bool upper) {
+    FF d[BVX_MAX_POLY];
+    bool inside[BVX_MAX_POLY];
+    int nin = 0;
     for (int i = 0; i < n; ++i) {
-        dvec3 a = inp[i];
-        dvec3 b = inp[(i + 1) % n];
-        precise double da = sign * (a[axis] - plane);
-        precise double db = sign * (b[axis] - plane);
-        bool ina = da <= 0.0, inb = db <= 0.0;
-        if (ina) outp[o++] = a;
-        if (ina != inb) {
-            dvec3 k = ina ? a : b;
-            dvec3 f = ina ? b : a;
-            double dk = ina ? da : db, df = ina ? db : da;
-            precise double t = dk / (dk - df);
-            dvec3 x;
-            for (int j = 0; j < 3; ++j) {
-                precise double dj = f[j] - k[j];
-                precise double sj = t * dj;
-                precise double xj = k[j] + sj;
-                x[j] = xj;
-            }
-            x[axis] = plane;
-            outp[o++] = x;
+        FF v = ffAdd(inp[i].x[axis], FF(-plane, 0.0));
+        d[i] = upper ? v : ffNeg(v);
+        inside[i] = d[i].hi <= 0.0;
+        nin += inside[i] ? 1 : 0;
+    }
+    if (nin == n) {
+        for (int i = 0; i < n; ++i) outp[i] = inp[i];
+        return n;
+    }
+    if (nin == 0) return 0;
+    int best = -1;
+    FF bestDepth = FF(0.0, 0.0);
+    for (int i = 0; i < n; ++i) {
+        if (!inside[i] || inside[(i + n - 1) % n]) continue;
+        FF depth = d[i];
+        for (int j = (i + 1) % n; inside[j]; j = (j + 1) % n)
+            if (ffLess(d[j], depth)) depth = d[j];
+        if (best < 0 || ffLess(depth, bestDepth)) {
+            best = i;
+            bestDepth = depth;
         }
     }
+    int last = best;
+    while (inside[(last + 1) % n]) last = (last + 1) % n;
+    // The entry cut (before the run) and the exit cut (after it), from one call site: the clip is
+    // the rare path, keep its code small.
+    FV cuts[2];
+    bool has[2];
+    [[dont_unroll]] for (int c = 0; c < 2; ++c) {
+        int v = c == 0 ? best : last;
+        int w = c == 0 ? (best + n - 1) % n : (last + 1) % n;
+        has[c] = d[v].hi < 0.0;
+        if (has[c]) cuts[c] = clipCut(inp[v], inp[w], d[v], d[w], axis, plane);
+    }
+    int o = 0;
+    if (has[0]) outp[o++] = cuts[0];
+    for (int j = best;; j = (j + 1) % n) {
+        outp[o++] = inp[j];
+        if (j == last) break;
+    }
+    if (has[1]) outp[o++] = cuts[1];
     return o;
 }
 
-i64vec3 snapD(dvec3 x, SnapParams sp) {
+int clipFF(SnapParams sp, vec3 p[3], out FV poly[BVX_MAX_POLY]) {
+    precise float sigma = ffFtz(sp.scale * BVX_FF_SCALE);
+    [[dont_unroll]] for (int k = 0; k < 3; ++k)
+        [[dont_unroll]] for (int i = 0; i < 3; ++i) {
+            precise float pa = p[k][i] * BVX_FF_WORLD;
+            precise float pb = sp.origin[i] * BVX_FF_WORLD;
+            float a = ffFtz(pa);
+            float b = ffFtz(pb);
+            FF d = twoSum(a, -b);
+            poly[k].x[i] = ffMulF(d, sigma);
+        }
+    FV tmp[BVX_MAX_POLY];
+    int n = 3;
+    [[dont_unroll]] for (int q = 0; q < 6 && n >= 3; ++q) {  // x lo, x hi, y lo, y hi, z lo, z hi
+        int axis = q >> 1;
+        bool upper = (q & 1) != 0;
+        precise float plane = float(upper ? sp.clipHi[axis] : sp.clipLo) * BVX_FF_TO_Y;
+        n = clipPlane(poly, n, tmp, axis, plane, upper);
+        for (int k = 0; k < n; ++k) poly[k] = tmp[k];
+    }
+    return n >= 3 ? n : 0;
+}
+
+int64_t roundFF(FF y, int64_t lo, int64_t hi) {
+    precise float h = y.hi * BVX_FF_FROM_Y;
+    precise float l = y.lo * BVX_FF_FROM_Y;
+    if (!(abs(h) < 1073741824.0)) return lo;
+    precise float n = roundEven(h);
+    precise float r = (h - n) + l;
+    int64_t k = int64_t(n);
+    if (r > 0.5) k += 1;
+    if (r < -0.5) k -= 1;
+    return clamp(k, lo, hi);
+}
+
+i64vec3 snapFV(FV x, SnapParams sp) {
     i64vec3 r;
-    for (int i = 0; i < 3; ++i) r[i] = clamp(int64_t(roundEven(x[i])), sp.clipLo, sp.clipHi[i]);
+    for (int i = 0; i < 3; ++i) r[i] = roundFF(x.x[i], sp.clipLo, sp.clipHi[i]);
     return r;
 }
 
@@ -82,24 +260,17 @@ uint snapTriangle(SnapParams sp, vec3 p[3], out SnappedTri pieces[MAX_PIECES], o
     const float halfCell = 0.5 * float(BVX_LATTICE);
     for (int i = 0; i < 3; ++i)
         if (fmax[i] < -halfCell || fmin[i] > float(sp.clipHi[i] - int64_t(BVX_LATTICE)) + halfCell) return SNAP_OUTSIDE;
-    dvec3 poly[10], tmp[10];
-    for (int k = 0; k < 3; ++k)
-        for (int i = 0; i < 3; ++i) {
-            precise double d = double(p[k][i]) - double(sp.origin[i]);
-            precise double x = d * double(sp.scale);
-            poly[k][i] = x;
-        }
-    int n = 3;
-    for (int i = 0; i < 3 && n > 0; ++i) {
-        n = clipPlane(poly, n, tmp, i, double(sp.clipLo), -1.0);
-        n = clipPlane(tmp, n, poly, i, double(sp.clipHi[i]), 1.0);
-    }
+    FV poly[BVX_MAX_POLY];
+    int n = clipFF(sp, p, poly);
     if (n < 3) return SNAP_OUTSIDE;
-    i64vec3 a = snapD(poly[0], sp);
-    for (int k = 1; k + 1 < n; ++k) {
+    i64vec3 a = snapFV(poly[0], sp);
+    i64vec3 b = snapFV(poly[1], sp);
+    for (int k = 2; k < n; ++k) {
+        i64vec3 c = snapFV(poly[k], sp);
         pieces[count].v[0] = a;
-        pieces[count].v[1] = snapD(poly[k], sp);
-        pieces[count].v[2] = snapD(poly[k + 1], sp);
+        pieces[count].v[1] = b;
+        pieces[count].v[2] = c;
+        b = c;
         ++count;
     }
     return SNAP_CLIPPED;

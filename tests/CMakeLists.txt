@@ -35,7 +35,7 @@ brickvox_test(test_vulkan_build)
 # The GPU halves of the exact snap (fdivRn, ...) against the CPU, through tiny test shaders that
 # include the library's GLSL from shaders/.
 set(snap_test_spv "")
-foreach(shader test_fdiv)
+foreach(shader test_fdiv test_snap)
   set(out ${CMAKE_CURRENT_BINARY_DIR}/spv/${shader}_spv.h)
   add_custom_command(OUTPUT ${out}
     COMMAND ${GLSLANG_VALIDATOR} --target-env vulkan1.2 -V -I${PROJECT_SOURCE_DIR}/shaders --depfile ${out}.d
@@ -43,8 +43,9 @@ foreach(shader test_fdiv)
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${shader}.comp DEPFILE ${out}.d VERBATIM)
   list(APPEND snap_test_spv ${out})
 endforeach()
+brickvox_test(test_snap)
 brickvox_test(test_snap_vulkan ${snap_test_spv})
-target_include_directories(test_snap_vulkan PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/spv)
+target_include_directories(test_snap_vulkan PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/spv ${BRICKVOX_SPV_DIR})
 brickvox_test(test_radix_sort)
 
 # The installed package works for a consumer project (find_package(brickvox)).

@@ -123,7 +123,8 @@ TEST(Rasterize, ConservativeForTheFloatTriangle) {
     EXPECT_GT(checked, 10000u);
 }
 
-// Triangles reaching far outside the grid are clipped (double precision) and stay conservative.
+// Triangles reaching far outside the grid are clipped (float-float, snap.cpp) and stay conservative
+// (far vertices out to the float range: Snap.FarVerticesStayConservative in test_snap.cpp).
 TEST(Rasterize, ClippedTrianglesStayConservative) {
     bvx::GridDesc g{};
     g.origin = {0, 0, 0};

@@ -1,6 +1,7 @@
 // The GPU halves of the exact snap, run as small compute shaders on whatever Vulkan device is
 // present (lavapipe in CI) with the validation layer on, and compared bit for bit with the CPU:
-// fdivRn (shaders/fdiv.glsl) against C++ float division.
+// fdivRn (shaders/fdiv.glsl) against C++ float division; snapTriangle (shaders/snap.glsl, its
+// float-float clip included) against detail::snapTriangle; and no shader needs shaderFloat64.
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -10,14 +11,25 @@
 #include <memory>
 #include <mutex>
 #include <random>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include <glm/vec3.hpp>
 #include <gtest/gtest.h>
 
+#include "core/snap.h"
+#include "snap_cases.h"
 #include "vulkan/context.h"
 // glslangValidator output; it does not include <cstdint> itself.
+#include "coarse_count_spv.h"
+#include "coarse_fill_spv.h"
+#include "fine_count_spv.h"
+#include "fine_fill_spv.h"
+#include "setup_spv.h"
 #include "test_fdiv_spv.h"
+#include "test_snap_spv.h"
 
 namespace {
 
@@ -46,7 +58,9 @@ protected:
         mCtx = *ctx;
     }
     void TearDown() override {
-        if (mCtx) EXPECT_EQ(mCtx->validationMessages(), 0u) << mLog->all;
+        if (mCtx) {
+            EXPECT_EQ(mCtx->validationMessages(), 0u) << mLog->all;
+        }
     }
 
     // Dispatches `spirv` over `count` items; `out` must be sized by the caller.
@@ -182,6 +196,106 @@ TEST_F(SnapVulkan, FdivRnEqualsIeeeDivision) {
     }
     EXPECT_EQ(mismatches, 0u) << "of " << n;
     std::printf("fdivRn: %u quotients equal C++ on %s\n", n, mCtx->deviceName().c_str());
+}
+
+// The scalar-layout records of tests/shaders/test_snap.comp.
+struct GpuSnapCase {
+    glm::vec3 p[3];
+    glm::vec3 origin;
+    float scale;
+    glm::uvec3 dims;
+    std::uint32_t pad;
+};
+static_assert(sizeof(GpuSnapCase) == 68);
+struct GpuSnapResult {
+    std::uint32_t flag;
+    std::int32_t count, polyN;
+    std::uint32_t pad;
+    std::int64_t v[7 * 9];
+    std::uint32_t polyHi[27], polyLo[27];
+};
+static_assert(sizeof(GpuSnapResult) == 736);
+
+// snap.glsl = snap.cpp bit for bit on 20000 triangles of every kind (tests/snap_cases.h): the
+// outcome, every lattice piece, and the float-float clipped polygon (hi and lo bits) before the
+// integer rounding, at the ends of the supported scale range.
+TEST_F(SnapVulkan, SnapTriangleEqualsCpu) {
+    using namespace bvx::detail;
+    bvxtest::SnapCaseGen gen(77);
+    const std::uint32_t n = 20000;  // ~7 s on lavapipe (2 cores): clipped triangles are its slow path
+    std::vector<bvxtest::SnapCase> cases(n);
+    std::vector<GpuSnapCase> in(n);
+    for (std::uint32_t i = 0; i < n; ++i) {
+        cases[i] = gen.next();
+        const SnapParams sp = cases[i].params();
+        GpuSnapCase& g = in[i];
+        for (int k = 0; k < 3; ++k) g.p[k] = cases[i].p[k];
+        g.origin = cases[i].grid.origin;
+        g.scale = sp.scale;
+        g.dims = cases[i].grid.dims;
+        g.pad = 0;
+    }
+    std::vector<GpuSnapResult> out(n);
+    run(std::span<const std::uint32_t>(test_snap_spv, sizeof(test_snap_spv) / 4), "test_snap", in.data(),
+        in.size() * sizeof(GpuSnapCase), out.data(), out.size() * sizeof(GpuSnapResult), n);
+    std::uint64_t outcomes[3] = {0, 0, 0}, pieces = 0, mismatches = 0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+        const SnapParams sp = cases[i].params();
+        std::vector<SnappedTri> cpu;
+        const SnapOutcome o = snapTriangle(sp, cases[i].p, cpu);
+        ++outcomes[int(o)];
+        pieces += cpu.size();
+        const GpuSnapResult& r = out[i];
+        bool same = r.flag == std::uint32_t(o) && r.count == int(cpu.size());
+        for (size_t k = 0; same && k < cpu.size(); ++k)
+            for (int j = 0; j < 3; ++j)
+                for (int a = 0; a < 3; ++a) same = same && r.v[9 * k + 3 * j + a] == cpu[k].v[j][a];
+        if (o != SnapOutcome::Inside) {
+            float hi[9][3], lo[9][3];
+            const int m = clipTriangleToLattice(sp, cases[i].p, hi, lo);
+            same = same && r.polyN == m;
+            for (int k = 0; same && k < m; ++k)
+                for (int a = 0; a < 3; ++a)
+                    same = same && r.polyHi[3 * k + a] == bitsOf(hi[k][a]) && r.polyLo[3 * k + a] == bitsOf(lo[k][a]);
+        }
+        if (!same && ++mismatches <= 5) {
+            std::string msg = "case " + std::to_string(i) + ": CPU outcome " + std::to_string(int(o)) + " with " +
+                              std::to_string(cpu.size()) + " pieces, GPU " + std::to_string(r.flag) + " with " +
+                              std::to_string(r.count) + "; vertices";
+            for (const auto& v : cases[i].p)
+                for (int a = 0; a < 3; ++a) msg += " " + std::to_string(v[a]);
+            ADD_FAILURE() << msg;
+        }
+    }
+    EXPECT_EQ(mismatches, 0u) << "of " << n;
+    EXPECT_GT(outcomes[int(SnapOutcome::Clipped)], 8000u);
+    EXPECT_GT(outcomes[int(SnapOutcome::Inside)], 3000u);
+    std::printf("snapTriangle: %u triangles (%llu inside, %llu clipped, %llu outside; %llu pieces) equal the CPU on %s\n", n,
+                (unsigned long long)outcomes[0], (unsigned long long)outcomes[1], (unsigned long long)outcomes[2],
+                (unsigned long long)pieces, mCtx->deviceName().c_str());
+}
+
+// No shader that snaps or clips declares the Float64 capability (the device need not have
+// shaderFloat64): scan the embedded SPIR-V for OpCapability Float64.
+bool declaresFloat64(std::span<const std::uint32_t> words) {
+    constexpr std::uint32_t kOpCapability = 17, kFloat64 = 10;
+    for (size_t i = 5; i < words.size();) {
+        const std::uint32_t count = words[i] >> 16, op = words[i] & 0xFFFFu;
+        if (count == 0) return true;  // malformed: fail loudly
+        if (op == kOpCapability && i + 1 < words.size() && words[i + 1] == kFloat64) return true;
+        i += count;
+    }
+    return false;
+}
+TEST(SnapSpirv, NoShaderNeedsFloat64) {
+#define BVX_SPV(name) std::pair<const char*, std::span<const std::uint32_t>>(#name, std::span<const std::uint32_t>(name, sizeof(name) / 4))
+    for (const auto& [name, words] : {BVX_SPV(setup_spv), BVX_SPV(coarse_count_spv), BVX_SPV(coarse_fill_spv), BVX_SPV(fine_count_spv),
+                                      BVX_SPV(fine_fill_spv), BVX_SPV(test_snap_spv), BVX_SPV(test_fdiv_spv)}) {
+        ASSERT_GT(words.size(), 5u) << name;
+        EXPECT_EQ(words[0], 0x07230203u) << name;
+        EXPECT_FALSE(declaresFloat64(words)) << name << " declares OpCapability Float64";
+    }
+#undef BVX_SPV
 }
 
 }  // namespace

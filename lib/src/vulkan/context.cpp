@@ -107,7 +107,6 @@ Candidate inspect(VkPhysicalDevice pd) {
         auto f2 = vkStruct<VkPhysicalDeviceFeatures2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12);
         vkGetPhysicalDeviceFeatures2(pd, &f2);
         if (!f2.features.shaderInt64) problems.push_back("no shaderInt64");
-        if (!f2.features.shaderFloat64) problems.push_back("no shaderFloat64");
         if (!f12.scalarBlockLayout) problems.push_back("no scalarBlockLayout");
         if (!f12.hostQueryReset) problems.push_back("no hostQueryReset");
     }
@@ -417,7 +416,6 @@ Result<std::shared_ptr<Context>> Context::create(const VulkanDeviceDesc& desc) {
     auto f11 = vkStruct<VkPhysicalDeviceVulkan11Features>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_1_FEATURES, &f12);
     auto f2 = vkStruct<VkPhysicalDeviceFeatures2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f11);
     f2.features.shaderInt64 = VK_TRUE;
-    f2.features.shaderFloat64 = VK_TRUE;
 
     std::vector<const char*> devExts;
     if (chosen.portabilitySubset) devExts.push_back("VK_KHR_portability_subset");
