@@ -11,20 +11,33 @@
 const uint SNAP_INSIDE = 0u, SNAP_CLIPPED = 1u, SNAP_OUTSIDE = 2u, SNAP_REJECTED = 3u;
 const int MAX_PIECES = 7;
 
+// A vertex p snaps to roundEven(fl(fl(p - anchor) * scale)) - offset (grid lattice coordinates);
+// the clip box is [clipLo, clipHi] per axis in grid lattice coordinates.
 struct SnapParams {
-    vec3 origin;
-    float scale;
-    int64_t clipLo;
-    i64vec3 clipHi;
+    vec3 anchor;       // world point at grid lattice coordinate -offset (the grid origin unless anchored)
+    float scale;       // lattice units per world unit, float(4 * BVX_LATTICE / double(cellSize))
+    i64vec3 offset;    // 4 * BVX_LATTICE * (whole cells from the anchor to the grid origin)
+    int64_t clipLo;    // -BVX_LATTICE
+    i64vec3 clipHi;    // 4 * dims * BVX_LATTICE + BVX_LATTICE
 };
 
-SnapParams snapParams(vec3 origin, float cellSize, uvec3 dims, float scale) {
+// World-anchored snap (the twin of detail::snapParamsAnchored): the grid origin is
+// anchor + cellsFromAnchor * cellSize; a static vertex snaps to the same lattice point every frame
+// up to the whole-cell shift, whatever the frame's grid. Keep the grid within 1024 coarse cells of
+// the anchor (snap.h: the float snap's precision).
+SnapParams snapParamsAnchored(vec3 anchor, ivec3 cellsFromAnchor, float cellSize, uvec3 dims, float scale) {
     SnapParams sp;
-    sp.origin = origin;
-    sp.scale = scale;  // float(4 * BVX_LATTICE / double(cellSize)), computed by the host
+    sp.anchor = anchor;
+    sp.scale = scale;  // float(4 * BVX_LATTICE / double(cellSize)), computed by the host or grid.comp
+    sp.offset = i64vec3(cellsFromAnchor) * int64_t(4 * BVX_LATTICE);
     sp.clipLo = -int64_t(BVX_LATTICE);
     sp.clipHi = i64vec3(dims) * int64_t(4 * BVX_LATTICE) + int64_t(BVX_LATTICE);
     return sp;
+}
+
+// Grid-relative snap: anchored at the grid origin.
+SnapParams snapParams(vec3 origin, float cellSize, uvec3 dims, float scale) {
+    return snapParamsAnchored(origin, ivec3(0), cellSize, dims, scale);
 }
 
 // ---- Float-float arithmetic (snap.cpp): every float is 0 or a multiple of 2^-123 -------------
@@ -196,14 +209,22 @@ int clipPlane(FV inp[BVX_MAX_POLY], int n, out FV outp[BVX_MAX_POLY], int axis, 
 
 int clipFF(SnapParams sp, vec3 p[3], out FV poly[BVX_MAX_POLY]) {
     precise float sigma = ffFtz(sp.scale * BVX_FF_SCALE);
+    FF off[3];
+    for (int i = 0; i < 3; ++i) {
+        float h = float(sp.offset[i]);
+        float l = float(sp.offset[i] - int64_t(h));
+        precise float hy = h * BVX_FF_TO_Y;
+        precise float ly = l * BVX_FF_TO_Y;
+        off[i] = FF(hy, ly);
+    }
     [[dont_unroll]] for (int k = 0; k < 3; ++k)
         [[dont_unroll]] for (int i = 0; i < 3; ++i) {
             precise float pa = p[k][i] * BVX_FF_WORLD;
-            precise float pb = sp.origin[i] * BVX_FF_WORLD;
+            precise float pb = sp.anchor[i] * BVX_FF_WORLD;
             float a = ffFtz(pa);
             float b = ffFtz(pb);
             FF d = twoSum(a, -b);
-            poly[k].x[i] = ffMulF(d, sigma);
+            poly[k].x[i] = ffSub(ffMulF(d, sigma), off[i]);
         }
     FV tmp[BVX_MAX_POLY];
     int n = 3;
@@ -241,25 +262,32 @@ uint snapTriangle(SnapParams sp, vec3 p[3], out SnappedTri pieces[MAX_PIECES], o
     float f[3][3];
     bool inside = true;
     vec3 fmin = vec3(1e38), fmax = vec3(-1e38);
+    vec3 boxLo, boxHi, farLo, farHi;
+    const int64_t halfCell = int64_t(BVX_LATTICE / 2);
+    for (int i = 0; i < 3; ++i) {
+        boxLo[i] = float(sp.clipLo + sp.offset[i]);
+        boxHi[i] = float(sp.clipHi[i] + sp.offset[i]);
+        farLo[i] = float(sp.offset[i] - halfCell);
+        farHi[i] = float(sp.clipHi[i] - int64_t(BVX_LATTICE) + halfCell + sp.offset[i]);
+    }
     for (int k = 0; k < 3; ++k) {
         for (int i = 0; i < 3; ++i) {
-            precise float d = p[k][i] - sp.origin[i];
+            precise float d = p[k][i] - sp.anchor[i];
             precise float fi = d * sp.scale;
             f[k][i] = fi;
-            inside = inside && fi >= float(sp.clipLo) && fi <= float(sp.clipHi[i]);
+            inside = inside && fi >= boxLo[i] && fi <= boxHi[i];
             fmin[i] = min(fmin[i], fi);
             fmax[i] = max(fmax[i], fi);
         }
     }
     if (inside) {
         for (int k = 0; k < 3; ++k)
-            for (int i = 0; i < 3; ++i) pieces[0].v[k][i] = int64_t(roundEven(f[k][i]));
+            for (int i = 0; i < 3; ++i) pieces[0].v[k][i] = int64_t(roundEven(f[k][i])) - sp.offset[i];
         count = 1;
         return SNAP_INSIDE;
     }
-    const float halfCell = 0.5 * float(BVX_LATTICE);
     for (int i = 0; i < 3; ++i)
-        if (fmax[i] < -halfCell || fmin[i] > float(sp.clipHi[i] - int64_t(BVX_LATTICE)) + halfCell) return SNAP_OUTSIDE;
+        if (fmax[i] < farLo[i] || fmin[i] > farHi[i]) return SNAP_OUTSIDE;
     FV poly[BVX_MAX_POLY];
     int n = clipFF(sp, p, poly);
     if (n < 3) return SNAP_OUTSIDE;

@@ -1,7 +1,7 @@
 // Random triangles + snap parameters that exercise every path of the lattice snap: inside the
 // clip box, clipped with far vertices (up to the float range), straddling the box, vertices and
 // edges exactly on the clip planes, tiny and subnormal coordinates, huge triangles whose interior
-// crosses the grid, degenerate ones; extreme scales.
+// crosses the grid, degenerate ones; grid-relative and world-anchored parameters, extreme scales.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -18,7 +18,9 @@ namespace bvxtest {
 struct SnapCase {
     glm::vec3 p[3];
     bvx::GridDesc grid;
-    bvx::detail::SnapParams params() const { return bvx::detail::snapParams(grid); }
+    glm::vec3 anchor;
+    glm::ivec3 cells;  // whole cells from the anchor to the grid origin (0: grid-relative)
+    bvx::detail::SnapParams params() const { return bvx::detail::snapParamsAnchored(grid, anchor, cells); }
 };
 
 class SnapCaseGen {
@@ -88,6 +90,12 @@ private:
             g.cellSize = uni(0.01f, 2.0f);
             g.dims = {1u + pick(512), 1u + pick(16), 1u + pick(512)};
         }
+        c.anchor = g.origin;
+        c.cells = {0, 0, 0};
+        if (pick(2)) {  // anchored: the grid origin lies whole cells from a fixed anchor
+            c.cells = {pick(601) - 300, pick(601) - 300, pick(601) - 300};
+            for (int i = 0; i < 3; ++i) c.anchor[i] = g.origin[i] - float(c.cells[i]) * g.cellSize;
+        }
         const glm::vec3 ext = glm::vec3(g.dims) * g.cellSize;
         auto inGrid = [&](float slack) {  // a point in the grid grown by `slack` cells
             glm::vec3 q;
@@ -125,6 +133,7 @@ private:
             }
             case 5: {  // tiny and subnormal coordinates around a grid at the world origin
                 g.origin = {-2 * sub, -2 * sub, -2 * sub};
+                for (int i = 0; i < 3; ++i) c.anchor[i] = g.origin[i] - float(c.cells[i]) * g.cellSize;
                 const float tiny[] = {0.0f, 1e-30f, -1e-30f, 1e-38f, 1e-40f, -1e-41f, 1e-45f, std::numeric_limits<float>::min()};
                 for (auto& v : c.p)
                     for (int i = 0; i < 3; ++i) v[i] = pick(3) ? tiny[pick(8)] : uni(-1, 1) * sub * 8;

@@ -1,6 +1,6 @@
 // The lattice snap (core/snap.cpp) on the CPU: its float-float clip against an exact rational
 // clip, conservativeness with vertices out to the float range, results that do not depend on
-// whether denormals are flushed. The GPU twin is compared bit
+// whether denormals are flushed, and the world-anchored parameters. The GPU twin is compared bit
 // for bit in test_snap_vulkan.cpp.
 #include <algorithm>
 #include <array>
@@ -31,7 +31,7 @@ using Q = boost::multiprecision::cpp_rational;  // exact: a float converts to it
 using QV = std::array<Q, 3>;
 constexpr i64 L = bvx::layout::BVX_LATTICE;
 
-// The float triangle in grid lattice units, exactly: (p - origin) * scale, with the
+// The float triangle in grid lattice units, exactly: (p - anchor) * scale - offset, with the
 // snap's own float scale, or (p - origin) * 4L / cellSize (the grid the tracer sees) when `exactScale`.
 std::vector<QV> exactTriangle(const SnapParams& sp, const glm::vec3 p[3], const GridDesc* exactScale = nullptr) {
     std::vector<QV> t(3);
@@ -40,7 +40,7 @@ std::vector<QV> exactTriangle(const SnapParams& sp, const glm::vec3 p[3], const 
             if (exactScale)
                 t[k][i] = (Q(p[k][i]) - Q(exactScale->origin[i])) * Q(4 * L) / Q(exactScale->cellSize);
             else
-                t[k][i] = (Q(p[k][i]) - Q(sp.origin[i])) * Q(sp.scale);
+                t[k][i] = (Q(p[k][i]) - Q(sp.anchor[i])) * Q(sp.scale) - Q(sp.offset[i]);
         }
     return t;
 }
@@ -139,7 +139,7 @@ double polygonDistance(const std::vector<P3>& a, const std::vector<P3>& b) {
 
 // The snap's clipped polygon (float-float hi + lo, exact in Q) and the exact clip of the float
 // triangle are within 2^-20 lattice units of each other (Hausdorff distance), for every kind of triangle the error bound of snap.h
-// covers: far vertices out to the float range, extreme scales, vertices on
+// covers: far vertices out to the float range, extreme scales, anchored parameters, vertices on
 // the planes, tiny and subnormal coordinates, huge axis-aligned triangles.
 TEST(Snap, ClipMatchesExactRationalClip) {
     bvxtest::SnapCaseGen gen(5);
@@ -204,7 +204,10 @@ TEST(Snap, FarVerticesStayConservative) {
         g.dims = {4, 3, 5};
         g.origin = gk == 0 ? glm::vec3(0) : gk == 1 ? glm::vec3(-1.3f, 0.2f, 5.0f) : glm::vec3(2.0f, -0.75f, 0.5f);
         g.cellSize = gk == 0 ? 1.0f : gk == 1 ? 0.37f : 0.25f;
-        const SnapParams sp = snapParams(g);
+        // Grid-relative, or anchored (exactly: a power-of-two cell and an anchor on its lattice).
+        const glm::ivec3 cells = gk == 2 ? glm::ivec3(-7, 3, 12) : glm::ivec3(0);
+        const glm::vec3 anchor = g.origin - glm::vec3(cells) * g.cellSize;
+        const SnapParams sp = snapParamsAnchored(g, anchor, cells);
         const glm::vec3 ext = glm::vec3(g.dims) * g.cellSize;
         glm::vec3 p[3];
         for (int i = 0; i < 3; ++i) p[0][i] = g.origin[i] + u(rng) * ext[i];
@@ -295,7 +298,9 @@ TEST(Snap, InsideIsThePlainFloatSnap) {
     bvxtest::SnapCaseGen gen(3);
     int inside = 0;
     for (int n = 0; n < 20000; ++n) {
-        const bvxtest::SnapCase c = gen.next();
+        bvxtest::SnapCase c = gen.next();
+        c.anchor = c.grid.origin;
+        c.cells = glm::ivec3(0);
         const SnapParams sp = snapParams(c.grid);
         std::vector<SnappedTri> pieces;
         if (snapTriangle(sp, c.p, pieces) != SnapOutcome::Inside) continue;
@@ -309,6 +314,76 @@ TEST(Snap, InsideIsThePlainFloatSnap) {
             }
     }
     EXPECT_GT(inside, 2000);
+}
+
+// World-anchored snap: the same static triangles snapped for grids at several whole-cell shifts k
+// from a fixed anchor (origin = anchor + k * cellSize) give lattice coordinates that differ exactly
+// by the offsets 4 * L * k, so they occupy exactly the same world sub-cells whatever the grid.
+TEST(Snap, AnchoredLatticeMovesByWholeCells) {
+    std::mt19937 rng(41);
+    std::uniform_real_distribution<float> u(0, 1);
+    const glm::vec3 anchor(0.3f, -2.1f, 7.6f);
+    const float cell = 0.37f;
+    std::vector<std::array<glm::vec3, 3>> tris;  // static triangles 8..56 cells from the anchor
+    for (int n = 0; n < 400; ++n) {
+        std::array<glm::vec3, 3> t;
+        for (int i = 0; i < 3; ++i) t[0][i] = anchor[i] + (8 + 48 * u(rng)) * cell;
+        for (int k = 1; k < 3; ++k)
+            for (int i = 0; i < 3; ++i) t[k][i] = t[0][i] + (u(rng) - 0.5f) * (n % 4 == 0 ? 6.0f : 0.8f) * cell;
+        tris.push_back(t);
+    }
+    GridDesc g{};
+    g.cellSize = cell;
+    g.dims = {128, 128, 128};
+    const IVec3 lo{0, 0, 0}, hi{4 * 128 - 1, 4 * 128 - 1, 4 * 128 - 1};
+    std::vector<SnappedTri> ref;                  // k = 0: the anchor's own lattice
+    std::vector<std::set<std::tuple<i64, i64, i64>>> refCells(tris.size());  // world sub-cells from the anchor
+    const glm::ivec3 shifts[] = {{0, 0, 0}, {1, 2, 3}, {-5, 7, 0}, {-20, -20, -20}, {-70, 5, -33}};
+    for (const glm::ivec3& k : shifts) {
+        g.origin = anchor + glm::vec3(k) * cell;  // not read by the snap: the lattice follows the anchor
+        const SnapParams sp = snapParamsAnchored(g, anchor, k);
+        for (int i = 0; i < 3; ++i) ASSERT_EQ(sp.offset[i], 4 * L * k[i]);
+        for (size_t n = 0; n < tris.size(); ++n) {
+            std::vector<SnappedTri> pieces;
+            ASSERT_EQ(snapTriangle(sp, tris[n].data(), pieces), SnapOutcome::Inside);
+            std::set<std::tuple<i64, i64, i64>> cells;
+            rasterize(pieces[0], L, lo, hi, [&](i64 x, i64 y, i64 z) { cells.insert({x + 4 * k.x, y + 4 * k.y, z + 4 * k.z}); });
+            if (k == glm::ivec3(0)) {
+                ref.push_back(pieces[0]);
+                refCells[n] = cells;
+                continue;
+            }
+            for (int v = 0; v < 3; ++v)
+                for (int i = 0; i < 3; ++i)
+                    ASSERT_EQ(pieces[0].v[v][i] + sp.offset[i], ref[n].v[v][i]) << "triangle " << n << ", k " << k.x << " " << k.y << " " << k.z;
+            ASSERT_EQ(cells, refCells[n]) << "triangle " << n;
+        }
+    }
+}
+
+// Anchored at the grid origin (k = 0), the anchored snap is the grid-relative one: the same
+// outcome, pieces and occupied cells for every kind of triangle.
+TEST(Snap, AnchoredAtTheOriginIsGridRelative) {
+    bvxtest::SnapCaseGen gen(8);
+    int clipped = 0;
+    for (int n = 0; n < 4000; ++n) {
+        const bvxtest::SnapCase c = gen.next();
+        const SnapParams a = snapParams(c.grid), b = snapParamsAnchored(c.grid, c.grid.origin, glm::ivec3(0));
+        std::vector<SnappedTri> pa, pb;
+        const SnapOutcome oa = snapTriangle(a, c.p, pa), ob = snapTriangle(b, c.p, pb);
+        ASSERT_EQ(oa, ob);
+        clipped += oa == SnapOutcome::Clipped;
+        ASSERT_EQ(pa.size(), pb.size());
+        for (size_t k = 0; k < pa.size(); ++k)
+            for (int j = 0; j < 3; ++j) ASSERT_EQ(pa[k].v[j], pb[k].v[j]);
+        if (c.grid.dims.x * c.grid.dims.y * c.grid.dims.z > 4096) continue;  // overlap sets on the small grids
+        std::set<std::tuple<i64, i64, i64>> ca, cb;
+        const IVec3 lo{0, 0, 0}, hi{i64(c.grid.dims.x) - 1, i64(c.grid.dims.y) - 1, i64(c.grid.dims.z) - 1};
+        for (const auto& t : pa) rasterize(t, 4 * L, lo, hi, [&](i64 x, i64 y, i64 z) { ca.insert({x, y, z}); });
+        for (const auto& t : pb) rasterize(t, 4 * L, lo, hi, [&](i64 x, i64 y, i64 z) { cb.insert({x, y, z}); });
+        ASSERT_EQ(ca, cb);
+    }
+    EXPECT_GT(clipped, 500);
 }
 
 }  // namespace

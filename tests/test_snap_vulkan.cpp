@@ -201,12 +201,13 @@ TEST_F(SnapVulkan, FdivRnEqualsIeeeDivision) {
 // The scalar-layout records of tests/shaders/test_snap.comp.
 struct GpuSnapCase {
     glm::vec3 p[3];
-    glm::vec3 origin;
+    glm::vec3 anchor;
     float scale;
+    glm::ivec3 cells;
     glm::uvec3 dims;
     std::uint32_t pad;
 };
-static_assert(sizeof(GpuSnapCase) == 68);
+static_assert(sizeof(GpuSnapCase) == 80);
 struct GpuSnapResult {
     std::uint32_t flag;
     std::int32_t count, polyN;
@@ -218,7 +219,7 @@ static_assert(sizeof(GpuSnapResult) == 736);
 
 // snap.glsl = snap.cpp bit for bit on 20000 triangles of every kind (tests/snap_cases.h): the
 // outcome, every lattice piece, and the float-float clipped polygon (hi and lo bits) before the
-// integer rounding, at the ends of the supported scale range.
+// integer rounding, grid-relative and anchored, at the ends of the supported scale range.
 TEST_F(SnapVulkan, SnapTriangleEqualsCpu) {
     using namespace bvx::detail;
     bvxtest::SnapCaseGen gen(77);
@@ -230,8 +231,9 @@ TEST_F(SnapVulkan, SnapTriangleEqualsCpu) {
         const SnapParams sp = cases[i].params();
         GpuSnapCase& g = in[i];
         for (int k = 0; k < 3; ++k) g.p[k] = cases[i].p[k];
-        g.origin = cases[i].grid.origin;
+        g.anchor = cases[i].anchor;
         g.scale = sp.scale;
+        g.cells = cases[i].cells;
         g.dims = cases[i].grid.dims;
         g.pad = 0;
     }

@@ -12,8 +12,9 @@ void emitCell(i64vec3 c) {}  // raster.glsl declares it; nothing here rasterizes
 layout(local_size_x = 64) in;
 struct SnapCase {
     vec3 p[3];
-    vec3 origin;
+    vec3 anchor;
     float scale;
+    ivec3 cells;  // whole cells from the anchor to the grid origin
     uvec3 dims;
     uint pad;
 };
@@ -34,7 +35,7 @@ void main() {
     uint i = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * 64u;
     if (i >= pc.count) return;
     SnapCase c = cases[i];
-    SnapParams sp = snapParams(c.origin, 0.0, c.dims, c.scale);
+    SnapParams sp = snapParamsAnchored(c.anchor, c.cells, 0.0, c.dims, c.scale);
     SnappedTri pieces[MAX_PIECES];
     int count;
     uint flag = snapTriangle(sp, c.p, pieces, count);

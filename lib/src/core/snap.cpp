@@ -10,12 +10,17 @@
 
 namespace bvx::detail {
 
-SnapParams snapParams(const GridDesc& g) {
+SnapParams snapParams(const GridDesc& g) { return snapParamsAnchored(g, g.origin, glm::ivec3(0)); }
+
+SnapParams snapParamsAnchored(const GridDesc& g, glm::vec3 anchor, glm::ivec3 cellsFromAnchor) {
     SnapParams sp;
-    sp.origin = g.origin;
+    sp.anchor = anchor;
     sp.scale = float(double(4 * layout::BVX_LATTICE) / double(g.cellSize));
     sp.clipLo = -layout::BVX_LATTICE;
-    for (int i = 0; i < 3; ++i) sp.clipHi[i] = i64(4) * g.dims[i] * layout::BVX_LATTICE + layout::BVX_LATTICE;
+    for (int i = 0; i < 3; ++i) {
+        sp.offset[i] = i64(4 * layout::BVX_LATTICE) * cellsFromAnchor[i];
+        sp.clipHi[i] = i64(4) * g.dims[i] * layout::BVX_LATTICE + layout::BVX_LATTICE;
+    }
     return sp;
 }
 
@@ -34,8 +39,8 @@ namespace {
 // >= 2^-76, where all of Dekker's partial products are >= 2^-124 (normal) and exact.
 //
 // Units: the clip works on Y = lattice * 2^-64, computed as
-//     (p * 2^-16 - origin * 2^-16) * (scale * 2^-48)
-// (the difference exact by twoSum). The pre-scaling keeps p - origin below 2^113 for any finite
+//     (p * 2^-16 - anchor * 2^-16) * (scale * 2^-48) - offset * 2^-64
+// (the difference exact by twoSum). The pre-scaling keeps p - anchor below 2^113 for any finite
 // input, so with scale <= 2^48 every Y is below 2^114 and every difference below 2^115: Dekker's
 // splitter (x 4097) never overflows. Near the grid |Y| <= 2^-44, and the flush threshold 2^-100 is
 // 2^-36 lattice units, far below anything that matters. Interpolation parameters, which are
@@ -207,12 +212,18 @@ int clipPlane(const FV* in, int n, FV* out, int axis, float plane, bool upper) {
 // The triangle in Y units (float-float), clipped to the clip box; returns the polygon size.
 int clipFF(const SnapParams& sp, const glm::vec3 p[3], FV poly[kMaxPoly]) {
     const float sigma = ftz(sp.scale * kScale);
+    FF off[3];
+    for (int i = 0; i < 3; ++i) {  // offset * 2^-64 as float-float (exact for |offset| < 2^48)
+        const float h = float(sp.offset[i]);
+        const float l = float(sp.offset[i] - i64(h));
+        off[i] = {h * kToY, l * kToY};
+    }
     for (int k = 0; k < 3; ++k)
         for (int i = 0; i < 3; ++i) {
             const float a = ftz(p[k][i] * kWorld);
-            const float b = ftz(sp.origin[i] * kWorld);
-            const FF d = twoSum(a, -b);  // exact (p - origin) * 2^-16
-            poly[k].x[i] = ffMulF(d, sigma);
+            const float b = ftz(sp.anchor[i] * kWorld);
+            const FF d = twoSum(a, -b);  // exact (p - anchor) * 2^-16
+            poly[k].x[i] = ffSub(ffMulF(d, sigma), off[i]);
         }
     FV tmp[kMaxPoly];
     int n = 3;
@@ -249,11 +260,20 @@ SnapOutcome snapTriangle(const SnapParams& sp, const glm::vec3 p[3], std::vector
         fmin[i] = 1e38f;
         fmax[i] = -1e38f;
     }
+    // The clip box and the far-outside bounds in anchor-relative lattice units (exact floats).
+    float boxLo[3], boxHi[3], farLo[3], farHi[3];
+    const i64 half = layout::BVX_LATTICE / 2;
+    for (int i = 0; i < 3; ++i) {
+        boxLo[i] = float(sp.clipLo + sp.offset[i]);
+        boxHi[i] = float(sp.clipHi[i] + sp.offset[i]);
+        farLo[i] = float(sp.offset[i] - half);
+        farHi[i] = float(sp.clipHi[i] - layout::BVX_LATTICE + half + sp.offset[i]);
+    }
     for (int k = 0; k < 3; ++k) {
         for (int i = 0; i < 3; ++i) {
-            float d = p[k][i] - sp.origin[i];
+            float d = p[k][i] - sp.anchor[i];
             f[k][i] = d * sp.scale;
-            inside = inside && f[k][i] >= float(sp.clipLo) && f[k][i] <= float(sp.clipHi[i]);
+            inside = inside && f[k][i] >= boxLo[i] && f[k][i] <= boxHi[i];
             fmin[i] = std::min(fmin[i], f[k][i]);
             fmax[i] = std::max(fmax[i], f[k][i]);
         }
@@ -261,15 +281,13 @@ SnapOutcome snapTriangle(const SnapParams& sp, const glm::vec3 p[3], std::vector
     if (inside) {
         SnappedTri t;
         for (int k = 0; k < 3; ++k)
-            for (int i = 0; i < 3; ++i) t.v[k][i] = i64(std::nearbyint(f[k][i]));
+            for (int i = 0; i < 3; ++i) t.v[k][i] = i64(std::nearbyint(f[k][i])) - sp.offset[i];
         pieces.push_back(t);
         return SnapOutcome::Inside;
     }
     // Far outside the grid on some axis (the bound has half a sub-cell of slack for float error).
-    const float half = 0.5f * layout::BVX_LATTICE;
     for (int i = 0; i < 3; ++i)
-        if (fmax[i] < -half || fmin[i] > float(sp.clipHi[i] - layout::BVX_LATTICE) + half)
-            return SnapOutcome::Outside;
+        if (fmax[i] < farLo[i] || fmin[i] > farHi[i]) return SnapOutcome::Outside;
 
     FV poly[kMaxPoly];
     const int n = clipFF(sp, p, poly);

@@ -12,16 +12,40 @@
 
 namespace bvx::detail {
 
-// Per-grid constants. The float path below is what a shader reproduces bit for bit: one
-// subtraction and one multiplication per coordinate, both correctly rounded, no contraction
-// (this file is compiled with -ffp-contract=off), then round-half-even.
+// Per-grid constants. A vertex p snaps to the lattice coordinate
+//     roundEven(fl(fl(p - anchor) * scale)) - offset
+// (one float subtraction, one float multiplication, both correctly rounded, no contraction: this
+// file is compiled with -ffp-contract=off), the twin of snap.glsl.
+//
+// The anchor is a fixed world point; `offset` = 4 * BVX_LATTICE * k is the grid origin's coordinate
+// on the anchor's lattice, origin = anchor + k * cellSize (k whole coarse cells). The clip box keeps
+// its meaning in grid lattice coordinates: [clipLo, clipHi] = [-L, 4 * L * dims + L] per axis. With
+// anchor = origin and offset = 0 (snapParams) this is the plain grid-relative snap. With a fixed
+// anchor (snapParamsAnchored) a static vertex gets the same lattice coordinates every frame up to
+// the whole-cell shift offset, whatever the frame's origin, so a static mesh keeps its voxels.
+//
+// Precision of the anchored snap, in lattice units, for a vertex with X = (p - anchor) * scale:
+// the subtraction and the multiplication round by at most 2^-24 * |X| each, and the float scale
+// differs from 4 * L / cellSize by at most 2^-24 relative, another 2^-24 * |X|; the integer rounding
+// adds 0.5. BVX_MARGIN = 1 covers this while |X| <= 2^20 for the geometry inside the grid, i.e. the
+// grid lies within 4096 sub-cells (1024 coarse cells) of the anchor on each axis: then the snap
+// error is <= 0.5 + 3 * 2^-4 = 0.6875. Move the anchor by whole cells when the scene travels
+// farther (that changes only k). One more term when GridDesc::origin (which the tracer uses) is a
+// float-rounded anchor + k * cellSize: the lattice sits at the exact anchor + k * cellSize, so the
+// rounding of the origin (<= ulp(origin) / 2 world units, times scale) adds to the error; it is 0
+// when that sum is exact in float, e.g. a power-of-two cellSize and an anchor on the cell lattice.
 struct SnapParams {
-    glm::vec3 origin;
-    float scale;      // lattice units per world unit = 4 * BVX_LATTICE / cellSize
-    i64 clipLo;       // -BVX_LATTICE
-    IVec3 clipHi;     // 4 * dims * BVX_LATTICE + BVX_LATTICE
+    glm::vec3 anchor;  // world point at grid lattice coordinate -offset (the grid origin unless anchored)
+    float scale;       // lattice units per world unit = 4 * BVX_LATTICE / cellSize, rounded to float
+    IVec3 offset;      // 4 * BVX_LATTICE * (whole cells from the anchor to the grid origin)
+    i64 clipLo;        // -BVX_LATTICE
+    IVec3 clipHi;      // 4 * dims * BVX_LATTICE + BVX_LATTICE
 };
-SnapParams snapParams(const GridDesc& grid);
+// Grid-relative snap: anchor = g.origin, offset = 0.
+SnapParams snapParams(const GridDesc& g);
+// World-anchored snap for a grid whose origin is anchor + cellsFromAnchor * g.cellSize (g.origin is
+// not read: the lattice follows the anchor, the clip box follows g.dims).
+SnapParams snapParamsAnchored(const GridDesc& g, glm::vec3 anchor, glm::ivec3 cellsFromAnchor);
 
 enum class SnapOutcome { Inside, Clipped, Outside };
 
