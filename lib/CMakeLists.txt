@@ -15,6 +15,7 @@ add_library(brickvox
   src/io/builtin_scene.cpp
   src/vulkan/builder_vulkan.cpp
   src/vulkan/frame.cpp
+  src/vulkan/frame_record.cpp
   src/vulkan/pipelines.cpp
   src/vulkan/radix_sort.cpp
   src/scene/dynamic_scene.cpp
@@ -36,13 +37,13 @@ include(src/vulkan/vulkan.cmake)
 add_dependencies(brickvox brickvox_shaders)
 target_include_directories(brickvox PRIVATE ${BRICKVOX_SPV_DIR})
 # Vulkan structs are value-initialized from their sType only ({VK_STRUCTURE_TYPE_...}), on purpose.
-set_source_files_properties(src/vulkan/builder_vulkan.cpp src/vulkan/frame.cpp src/vulkan/pipelines.cpp src/vulkan/context.cpp src/scene/scene_vulkan.cpp
+set_source_files_properties(src/vulkan/builder_vulkan.cpp src/vulkan/frame.cpp src/vulkan/frame_record.cpp src/vulkan/pipelines.cpp src/vulkan/context.cpp src/scene/scene_vulkan.cpp
   PROPERTIES COMPILE_OPTIONS "-Wno-missing-field-initializers")
 add_library(brickvox::brickvox ALIAS brickvox)
 set(BRICKVOX_WARNINGS -Wall -Wextra)
 target_compile_options(brickvox PRIVATE ${BRICKVOX_WARNINGS})
 # The lattice snap must round identically on CPU and GPU: no FMA contraction.
-set_source_files_properties(src/core/snap.cpp src/scene/transform.cpp src/subdiv/subdivision.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+set_source_files_properties(src/core/snap.cpp src/core/grid.cpp src/scene/transform.cpp src/subdiv/subdivision.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 # The tracer takes the same float decisions as shaders/trace.comp (precise): no contraction either.
 set_source_files_properties(src/trace/trace_cpu.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 target_include_directories(brickvox
@@ -80,7 +81,7 @@ install(TARGETS ${BRICKVOX_EXPORTED} EXPORT brickvoxTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/brickvox DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES ${PROJECT_SOURCE_DIR}/shaders/brickvox_layout.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/shaders/brickvox_layout.h ${PROJECT_SOURCE_DIR}/shaders/brickvox_frame.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT brickvoxTargets NAMESPACE brickvox:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brickvox)
 set(BRICKVOX_CONFIG_WITH_OPENVDB ${BRICKVOX_WITH_OPENVDB})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/brickvoxConfig.cmake.in

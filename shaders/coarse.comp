@@ -1,10 +1,14 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Stage `coarse`: dominant-axis conservative rasterization of triangles into coarse cells.
-// Compiled twice: BVX_FILL=0 counts cells per cell (cellCount), BVX_FILL=1 fills the CSR lists
-// (cellTris, entryCell) through cellCursor. mode 0: one thread per triangle, triangles with many
-// footprint columns are deferred to bigList; mode 1 (indirect): one workgroup per big triangle,
-// its columns spread over the workgroup's threads.
+// Compiled twice: BVX_FILL=0 counts entries per cell (cellCount) and per triangle (triEntries);
+// BVX_FILL=1 writes each triangle's (cell, triangle) pairs at triEntryBegin[t], so the pairs are
+// in triangle order and a stable sort by cell makes the CSR lists (sorted by triangle, as on the
+// CPU). mode 0: one thread per triangle, triangles with many footprint columns are deferred to
+// bigList; BVX_BIG=1 (indirect): one workgroup per big triangle, its columns spread over the threads
+// (compiled apart: a shader with barrier() runs far slower per invocation on some drivers, lavapipe).
+// The count keeps up to BVX_TRI_CELL_CACHE cells of each triangle (triCells), so the fill copies
+// them instead of rasterizing the triangle again.
 // The workgroup size comes first: frame.glsl reads gl_WorkGroupSize.
 layout(local_size_x = 64) in;
 #include "frame.glsl"
@@ -16,6 +20,9 @@ uint gTri;
 int gPiece;
 uint gEmitted;
 SnappedTri gPieces[MAX_PIECES];
+#if BVX_BIG
+shared uint sEmitted, sCursor;
+#endif
 
 void emitCell(i64vec3 c) {
     // Pieces of a clipped triangle may share a cell: only the first piece that touches it emits.
@@ -23,58 +30,94 @@ void emitCell(i64vec3 c) {
     cellBoxOf(c, int64_t(4 * BVX_LATTICE), blo, bhi);
     for (int j = 0; j < gPiece; ++j)
         if (overlapsExact(gPieces[j], blo, bhi)) return;
-    uint cell = uint(c.x) + pc.dims.x * (uint(c.y) + pc.dims.y * uint(c.z));
-    ++gEmitted;
+    uint cell = uint(c.x) + info.grid.dims.x * (uint(c.y) + info.grid.dims.y * uint(c.z));
 #if BVX_FILL
-    uint slot = atomicAdd(cellCursor[cell], 1u);
-    if (slot < pc.cellCap) {
-        cellTrisUnsorted[slot] = gTri;
-        entryCell[slot] = cell;
-    }
+    // one thread per triangle emits from slot 0 on; BVX_BIG takes slots from the workgroup's cursor.
+#if BVX_BIG
+    uint slot = triEntryBegin[gTri] + atomicAdd(sCursor, 1u);
 #else
+    uint slot = triEntryBegin[gTri] + gEmitted;
+#endif
+    if (slot < pc.cellCap) {
+        pairKeys[slot] = cell;
+        pairValues[slot] = gTri;
+    }
+    ++gEmitted;
+#else
+#if !BVX_BIG
+    if (gEmitted < BVX_TRI_CELL_CACHE) triCells[BVX_TRI_CELL_CACHE * gTri + gEmitted] = cell;
+#endif
+    ++gEmitted;
     atomicAdd(cellCount[cell], 1u);
 #endif
 }
 
-shared uint sEmitted;
 
 void main() {
     const int64_t C = int64_t(4 * BVX_LATTICE);
-    const i64vec3 rlo = i64vec3(0), rhi = i64vec3(pc.dims) - 1;
+    const i64vec3 rlo = i64vec3(0), rhi = i64vec3(info.grid.dims) - 1;
     gEmitted = 0u;
-    if (pc.mode == 0u) {
+#if !BVX_BIG
+    {
         uint t = linearThread();
         if (t >= pc.triCount) return;
+#if BVX_FILL
+        const uint first = triCells[BVX_TRI_CELL_CACHE * t];
+        if (first == BVX_TRI_CELLS_BIG) return;  // the BVX_BIG pass fills it
+        if (first != BVX_TRI_CELLS_MANY) {      // the count kept this triangle's cells
+            const uint base = triEntryBegin[t], n = triEntries[t];
+            for (uint i = 0u; i < n; ++i)
+                if (base + i < pc.cellCap) {
+                    pairKeys[base + i] = triCells[BVX_TRI_CELL_CACHE * t + i];
+                    pairValues[base + i] = t;
+                }
+            return;
+        }
+#endif
         int n = loadPieces(t, gPieces);
         gTri = t;
+        // Work estimate first (a raster set up per piece and dropped: no per-piece raster array,
+        // which costs much private memory per invocation), then the cells.
         int64_t columns = 0;
-        Raster r[MAX_PIECES];
-        bool live[MAX_PIECES];
         for (int k = 0; k < n; ++k) {
-            live[k] = rasterSetup(gPieces[k], C, rlo, rhi, r[k]);
-            if (live[k]) columns += rasterColumns(r[k]);
+            i64vec3 c;
+            Raster r;
+            if (!singleCandidate(gPieces[k], C, c) && rasterSetup(gPieces[k], C, rlo, rhi, r)) columns += rasterColumns(r);
         }
         if (columns > BIG_COLUMNS) {
 #if !BVX_FILL
-            uint i = atomicAdd(counters[CNT_BIG_GROUPS], 1u);
+            uint i = atomicAdd(info.bigTriangles, 1u);
             bigList[i] = t;
+            triCells[BVX_TRI_CELL_CACHE * t] = BVX_TRI_CELLS_BIG;
 #endif
             return;
         }
         for (int k = 0; k < n; ++k) {
             gPiece = k;
-            if (!live[k]) continue;
-            for (int64_t cu = r[k].lo[r[k].u]; cu <= r[k].hi[r[k].u]; ++cu)
-                for (int64_t cv = r[k].lo[r[k].v]; cv <= r[k].hi[r[k].v]; ++cv) rasterColumn(r[k], cu, cv);
+            i64vec3 c;
+            Raster r;
+            if (singleCandidate(gPieces[k], C, c)) {
+                if (inRange(c, rlo, rhi)) emitCell(c);
+            } else if (rasterSetup(gPieces[k], C, rlo, rhi, r)) {
+                for (int64_t cu = r.lo[r.u]; cu <= r.hi[r.u]; ++cu)
+                    for (int64_t cv = r.lo[r.v]; cv <= r.hi[r.v]; ++cv) rasterColumn(r, cu, cv);
+            }
         }
 #if !BVX_FILL
-        if (gEmitted == 0u && snapped[t].flag != SNAP_REJECTED) atomicAdd(counters[CNT_OUTSIDE], 1u);
+        triEntries[t] = gEmitted;
+        if (gEmitted == 0u) triCells[BVX_TRI_CELL_CACHE * t] = 0u;  // no sentinel: nothing to copy
+        if (gEmitted > BVX_TRI_CELL_CACHE) triCells[BVX_TRI_CELL_CACHE * t] = BVX_TRI_CELLS_MANY;
+        if (gEmitted == 0u && snapped[t].flag != SNAP_REJECTED) atomicAdd(info.outside, 1u);
 #endif
         return;
     }
-    // mode 1: this workgroup rasterizes one big triangle.
+#else
+    // BVX_BIG: this workgroup rasterizes one big triangle.
     uint t = bigList[linearGroup()];
-    if (gl_LocalInvocationID.x == 0u) sEmitted = 0u;
+    if (gl_LocalInvocationID.x == 0u) {
+        sEmitted = 0u;
+        sCursor = 0u;
+    }
     barrier();
     int n = loadPieces(t, gPieces);
     gTri = t;
@@ -90,6 +133,10 @@ void main() {
     atomicAdd(sEmitted, gEmitted);
     barrier();
 #if !BVX_FILL
-    if (gl_LocalInvocationID.x == 0u && sEmitted == 0u) atomicAdd(counters[CNT_OUTSIDE], 1u);
+    if (gl_LocalInvocationID.x == 0u) {
+        triEntries[t] = sEmitted;
+        if (sEmitted == 0u) atomicAdd(info.outside, 1u);
+    }
+#endif
 #endif
 }

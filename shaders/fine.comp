@@ -1,8 +1,9 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Stage `fine`: each (cell, triangle) entry rasterized into the cell's 4x4x4 sub-cells.
-// BVX_FILL=0: entryMask, brickMask (atomic OR) and per-sub-cell counts; BVX_FILL=1: fills
-// brickTris from the stored entry masks, counting subCount back down to zero for the slots.
+// Stage `fine`: each sorted (cell, triangle) entry rasterized into the cell's 4x4x4 sub-cells.
+// BVX_FILL=0: entryMask, brickMask (atomic OR), per-sub-cell counts and per-entry sub-cell counts;
+// BVX_FILL=1: writes each entry's (sub-cell, triangle) pairs at entrySubBegin[e], in entry order
+// (cell, then triangle), so a stable sort by sub-cell gives lists sorted by triangle.
 // The workgroup size comes first: frame.glsl reads gl_WorkGroupSize.
 layout(local_size_x = 64) in;
 #include "frame.glsl"
@@ -19,38 +20,49 @@ void emitCell(i64vec3 c) {
 
 void main() {
     uint e = linearThread();
-    uint entries = min(cellTriBegin[pc.cells], pc.cellCap);
-    if (e >= entries) return;
+    if (e >= entryCount()) return;
     uint cell = entryCell[e];
     uint b = cellBrick[cell];
-    if (b >= pc.brickCap) return;
 #if BVX_FILL
+    if (b >= pc.brickCap) return;
     uvec2 mask = entryMask[e];
+    uint slot = entrySubBegin[e], tri = cellTris[e];
+    for (uint s = 0u; s < 64u; ++s) {
+        bool set = s < 32u ? ((mask.x >> s) & 1u) != 0u : ((mask.y >> (s - 32u)) & 1u) != 0u;
+        if (!set) continue;
+        if (slot < pc.subCap) {
+            fineKeys[slot] = b * 64u + s;
+            fineValues[slot] = tri;
+        }
+        ++slot;
+    }
 #else
+    if (b >= pc.brickCap) {  // the brick did not fit: the frame is incomplete, this entry adds nothing
+        entrySubs[e] = 0u;
+        return;
+    }
     SnappedTri pieces[MAX_PIECES];
     int n = loadPieces(cellTris[e], pieces);
     gBase = cellCoord(cell) * 4;
     gMask = uvec2(0u);
-    for (int k = 0; k < n; ++k) rasterize(pieces[k], int64_t(BVX_LATTICE), gBase, gBase + 3);
+    for (int k = 0; k < n; ++k) {
+        i64vec3 c;
+        if (singleCandidate(pieces[k], int64_t(BVX_LATTICE), c)) {
+            if (inRange(c, gBase, gBase + 3)) emitCell(c);
+        } else {
+            rasterize(pieces[k], int64_t(BVX_LATTICE), gBase, gBase + 3);
+        }
+    }
     uvec2 mask = gMask;
     entryMask[e] = mask;
+    entrySubs[e] = bitCount(mask.x) + bitCount(mask.y);
     uint fresh = 0u;
     if (mask.x != 0u) fresh += bitCount(mask.x & ~atomicOr(brickMask[b].x, mask.x));
     if (mask.y != 0u) fresh += bitCount(mask.y & ~atomicOr(brickMask[b].y, mask.y));
-    if (fresh != 0u) atomicAdd(counters[CNT_SUBCELLS], fresh);
-#endif
+    if (fresh != 0u) atomicAdd(info.occupiedSubCells, fresh);
     for (uint s = 0u; s < 64u; ++s) {
         bool set = s < 32u ? ((mask.x >> s) & 1u) != 0u : ((mask.y >> (s - 32u)) & 1u) != 0u;
-        if (!set) continue;
-#if BVX_FILL
-        uint left = atomicAdd(subCount[b * 64u + s], 0xFFFFFFFFu);  // returns the count before -1
-        uint slot = brickTriBegin[b * 64u + s] + left - 1u;
-        if (slot < pc.subCap) {
-            brickTrisUnsorted[slot] = cellTris[e];
-            entrySub[slot] = b * 64u + s;
-        }
-#else
-        atomicAdd(subCount[b * 64u + s], 1u);
-#endif
+        if (set) atomicAdd(subCount[b * 64u + s], 1u);
     }
+#endif
 }

@@ -3,6 +3,12 @@
 #include "raster.glsl"
 #include "snap.glsl"
 
+// The snap of this frame: anchored to FrameInfo::anchor (the grid origin, or the anchored grid's
+// fixed anchor), so a static vertex snaps the same whatever the frame's origin.
+SnapParams frameSnapParams() {
+    return snapParamsAnchored(info.anchor, info.anchorCells, info.grid.cellSize, info.grid.dims, info.scale);
+}
+
 int loadPieces(uint t, out SnappedTri pieces[MAX_PIECES]) {
     SnapRec s = snapped[t];
     if (s.flag == SNAP_INSIDE) {
@@ -13,11 +19,28 @@ int loadPieces(uint t, out SnappedTri pieces[MAX_PIECES]) {
     InTri it = inTris[t];
     vec3 p[3] = vec3[3](it.p0, it.p1, it.p2);
     int count;
-    snapTriangle(snapParams(pc.origin, pc.cellSize, pc.dims, pc.scale), p, pieces, count);
+    snapTriangle(frameSnapParams(), p, pieces, count);
     return count;
 }
 
+// The one cell (edge C lattice units) a piece can touch, when its bounding box grown by the margin
+// reaches a single cell: the piece then lies inside that cell's grown box, so the rasterizer would
+// emit exactly it (if it is in range). Skips the raster setup for the many small triangles.
+bool singleCandidate(SnappedTri t, int64_t C, out i64vec3 c) {
+    const int64_t m = int64_t(BVX_MARGIN);
+    for (int i = 0; i < 3; ++i) {
+        int64_t tmin = min(t.v[0][i], min(t.v[1][i], t.v[2][i]));
+        int64_t tmax = max(t.v[0][i], max(t.v[1][i], t.v[2][i]));
+        int64_t lo = ceilDiv(tmin - m - C, C), hi = floorDiv(tmax + m, C);
+        if (lo != hi) return false;
+        c[i] = lo;
+    }
+    return true;
+}
+bool inRange(i64vec3 c, i64vec3 lo, i64vec3 hi) { return all(greaterThanEqual(c, lo)) && all(lessThanEqual(c, hi)); }
+
 // Coarse cell coordinate of linear cell index c.
 i64vec3 cellCoord(uint c) {
-    return i64vec3(c % pc.dims.x, (c / pc.dims.x) % pc.dims.y, c / (pc.dims.x * pc.dims.y));
+    const uvec3 d = info.grid.dims;
+    return i64vec3(c % d.x, (c / d.x) % d.y, c / (d.x * d.y));
 }

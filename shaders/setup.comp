@@ -4,8 +4,7 @@
 // The workgroup size comes first: frame.glsl reads gl_WorkGroupSize.
 layout(local_size_x = 64) in;
 #include "frame.glsl"
-#include "raster.glsl"
-#include "snap.glsl"
+#include "pieces.glsl"
 
 void main() {
     uint t = linearThread();
@@ -29,7 +28,7 @@ void main() {
         s.pad0 = 0u;
         s.pad1 = 0u;
         snapped[t] = s;
-        atomicAdd(counters[CNT_REJECTED], 1u);
+        atomicAdd(info.rejected, 1u);
         return;
     }
     TriRecord r;
@@ -43,7 +42,7 @@ void main() {
     vec3 p[3] = vec3[3](it.p0, it.p1, it.p2);
     SnappedTri pieces[MAX_PIECES];
     int count;
-    uint flag = snapTriangle(snapParams(pc.origin, pc.cellSize, pc.dims, pc.scale), p, pieces, count);
+    uint flag = snapTriangle(frameSnapParams(), p, pieces, count);
     SnapRec s;
     for (int k = 0; k < 3; ++k)
         for (int i = 0; i < 3; ++i) s.v[3 * k + i] = flag == SNAP_INSIDE ? int(pieces[0].v[k][i]) : 0;
@@ -51,5 +50,5 @@ void main() {
     s.pad0 = 0u;
     s.pad1 = 0u;
     snapped[t] = s;
-    if (flag == SNAP_CLIPPED) atomicAdd(counters[CNT_CLIPPED], 1u);
+    if (flag == SNAP_CLIPPED) atomicAdd(info.clipped, 1u);
 }

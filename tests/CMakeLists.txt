@@ -31,6 +31,7 @@ add_custom_command(OUTPUT ${test_spv}
 brickvox_test(test_vulkan_context ${test_spv})
 target_include_directories(test_vulkan_context PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/spv)
 brickvox_test(test_vulkan_build)
+brickvox_test(test_vulkan_record)
 
 # The GPU halves of the exact snap (fdivRn, ...) against the CPU, through tiny test shaders that
 # include the library's GLSL from shaders/.

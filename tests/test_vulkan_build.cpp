@@ -136,6 +136,24 @@ INSTANTIATE_TEST_SUITE_P(Assets, VulkanBuildAssets, ::testing::ValuesIn(kAllMode
     return n;
 });
 
+// Each capacity alone too small: the rebuilt frame equals the CPU.
+TEST_F(VulkanBuild, EachOverflowRebuildsToTheCpuResult) {
+    Soup s = randomSoup(9, 2000);
+    MeshView v = s.view();
+    ASSERT_TRUE(sCpu->build({&v, 1}, GridSpec::fit(96)).isOk());
+    for (int which = 0; which < 3; ++which) {
+        BuilderDesc d = bvxtest::vulkanDesc();
+        d.initialCellEntries = which == 0 ? 16 : 1000000;
+        d.initialBricks = which == 1 ? 4 : 100000;
+        d.initialSubCellEntries = which == 2 ? 16 : 1000000;
+        auto b = bvxtest::makeBuilder(d);
+        ASSERT_NE(b, nullptr);
+        ASSERT_TRUE(b->build({&v, 1}, GridSpec::fit(96)).isOk());
+        EXPECT_EQ(b->stats().capacityRebuilds, 1u) << which << ": " << b->stats().capacityNote;
+        EXPECT_EQ(firstDifference(sCpu->result(), b->result()), "") << which << ": " << b->stats().capacityNote;
+    }
+}
+
 TEST_F(VulkanBuild, OverflowGrowsAndRebuilds) {
     Soup s = randomSoup(5, 3000);
     MeshView v = s.view();
@@ -148,9 +166,8 @@ TEST_F(VulkanBuild, OverflowGrowsAndRebuilds) {
     ASSERT_TRUE(small->build({&v, 1}, GridSpec::fit(128)).isOk());
     EXPECT_GE(small->stats().capacityRebuilds, 1u);
     EXPECT_NE(small->stats().capacityNote.find("cellEntries 16 ->"), std::string::npos) << small->stats().capacityNote;
-    ASSERT_TRUE(sVk->build({&v, 1}, GridSpec::fit(128)).isOk());
-    EXPECT_EQ(sVk->stats().capacityRebuilds, 0u);
-    EXPECT_EQ(firstDifference(small->result(), sVk->result()), "");
+    ASSERT_TRUE(sCpu->build({&v, 1}, GridSpec::fit(128)).isOk());
+    EXPECT_EQ(firstDifference(sCpu->result(), small->result()), "") << small->stats().capacityNote;
     // The grown buffers serve the next frame without a rebuild.
     ASSERT_TRUE(small->build({&v, 1}, GridSpec::fit(128)).isOk());
     EXPECT_EQ(small->stats().capacityRebuilds, 0u);
@@ -174,7 +191,7 @@ TEST_F(VulkanBuild, OverflowGrowsAndRebuilds) {
     int failures = 1;
     while (!strict->build({&v, 1}, GridSpec::fit(128)).isOk() && failures < 3) ++failures;
     ASSERT_LT(failures, 3) << strict->stats().capacityNote;
-    EXPECT_EQ(firstDifference(strict->result(), sVk->result()), "");
+    EXPECT_EQ(firstDifference(strict->result(), sCpu->result()), "");
 }
 
 TEST_F(VulkanBuild, BadInputKeepsThePreviousResult) {

@@ -34,6 +34,8 @@ const char* kHelp =
     "  --repeat N         builds per scene and backend, after one warm-up (default 5)\n"
     "  --device N|NAME    Vulkan device\n"
     "  --no-animated      skip the animated crowd (skinned CesiumMan copies, deform + build per frame)\n"
+    "  --passes           Vulkan: also print the GPU time of every pass (always in --json: passes_ms)\n"
+    "  --no-dense         skip the dense-cell scene (20,000 triangles in one coarse cell vs spread)\n"
     "  --json             one JSON object\n"
     "  --help             this text\n";
 
@@ -63,38 +65,68 @@ double median(std::vector<double> v) {
 
 struct Timing {
     std::map<std::string, double> stages;
+    std::vector<std::pair<std::string, double>> passes;  // Vulkan: per pass, in pipeline order
     double host = 0, gpuTotal = 0;
     std::string device;
     std::string error;
 };
 
-Timing timeBuild(bvx::Builder& b, const bvx::Scene& s, unsigned res, unsigned repeat) {
+Timing timeBuild(bvx::Builder& b, const bvx::Scene& s, const bvx::GridSpec& spec, unsigned repeat) {
     Timing t;
     t.device = b.deviceName();
     const auto views = s.views();
-    std::map<std::string, std::vector<double>> stages;
+    std::map<std::string, std::vector<double>> stages, passes;
+    std::vector<std::string> passOrder;
     std::vector<double> host, total;
     for (unsigned r = 0; r <= repeat; ++r) {
-        bvx::Status st = b.build(views, bvx::GridSpec::fit(res));
+        bvx::Status st = b.build(views, spec);
         if (!st) {
             t.error = st.message();
             return t;
         }
         if (r == 0) continue;  // warm-up: pipeline caches, first-touch allocations
         for (const auto& x : b.stats().stages) stages[x.stage].push_back(x.ms);
+        for (const auto& x : b.stats().passes) {
+            if (passes.find(x.stage) == passes.end()) passOrder.push_back(x.stage);
+            passes[x.stage].push_back(x.ms);
+        }
         host.push_back(b.stats().hostMs);
         total.push_back(b.stats().totalMs);
     }
     for (auto& [k, v] : stages) t.stages[k] = median(v);
+    for (const auto& k : passOrder) t.passes.push_back({k, median(passes[k])});
     t.host = median(host);
     t.gpuTotal = median(total);
     return t;
 }
+// `n` small triangles (edge ~0.02) at random points of `lo + [0, size)^3`, reproducible.
+bvx::Scene smallTriangles(const std::string& name, unsigned n, glm::vec3 lo, float size) {
+    bvx::Scene s;
+    s.source = name;
+    bvx::Mesh m;
+    std::uint32_t seed = 12345;
+    auto rnd = [&]() {  // xorshift: the same scene on every machine
+        seed ^= seed << 13;
+        seed ^= seed >> 17;
+        seed ^= seed << 5;
+        return float(seed) / 4294967296.0f;
+    };
+    for (unsigned i = 0; i < n; ++i) {
+        const glm::vec3 a = lo + glm::vec3(0.04f + rnd() * (size - 0.08f), 0.04f + rnd() * (size - 0.08f), 0.04f + rnd() * (size - 0.08f));
+        for (int k = 0; k < 3; ++k) {
+            m.positions.push_back(k == 0 ? a : a + glm::vec3(rnd() - 0.5f, rnd() - 0.5f, rnd() - 0.5f) * 0.04f);
+            m.indices.push_back(std::uint32_t(m.positions.size() - 1));
+        }
+    }
+    s.meshes.push_back(std::move(m));
+    return s;
+}
+
 }  // namespace
 
 int runBench(int argc, char** argv) {
     Args args;
-    if (std::string e = args.parse(argc, argv, 2, {"assets", "backends", "resolution", "instances", "repeat", "device"}, {"json", "help", "no-animated"});
+    if (std::string e = args.parse(argc, argv, 2, {"assets", "backends", "resolution", "instances", "repeat", "device"}, {"json", "help", "no-animated", "no-dense", "passes"});
         !e.empty()) {
         std::fprintf(stderr, "brickvox bench: %s (see --help)\n", e.c_str());
         return 2;
@@ -173,12 +205,18 @@ int runBench(int argc, char** argv) {
         j.beginObject().value("scene", s.source).value("triangles", (unsigned long long)s.triangleCount()).beginArray("backends");
         std::vector<double> hosts;
         for (auto& b : builders) {
-            Timing t = timeBuild(*b, s, unsigned(*res), unsigned(*repeat));
+            Timing t = timeBuild(*b, s, bvx::GridSpec::fit(unsigned(*res)), unsigned(*repeat));
             j.beginObject().value("backend", bvx::toString(b->backend())).value("device", t.device);
             if (!t.error.empty()) j.value("error", t.error);
             j.beginObject("stages_ms");
             for (auto& [k, v] : t.stages) j.value(k.c_str(), v);
-            j.endObject().value("stages_total_ms", t.gpuTotal).value("host_ms", t.host).endObject();
+            j.endObject();
+            if (!t.passes.empty()) {
+                j.beginObject("passes_ms");
+                for (auto& [k, v] : t.passes) j.value(k.c_str(), v);
+                j.endObject();
+            }
+            j.value("stages_total_ms", t.gpuTotal).value("host_ms", t.host).endObject();
             hosts.push_back(t.host);
             if (!json) {
                 std::string name = std::filesystem::path(s.source).filename().string();
@@ -189,6 +227,11 @@ int runBench(int argc, char** argv) {
                 std::printf("%-44s %8zu  %-7s %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f\n", name.c_str(), s.triangleCount(),
                             bvx::toString(b->backend()), t.stages["setup"], t.stages["coarse"], t.stages["bricks"], t.stages["fine"],
                             t.gpuTotal, t.host);
+                if (args.has("passes") && !t.passes.empty()) {
+                    std::printf("%-44s   passes:", "");
+                    for (auto& [k, v] : t.passes) std::printf(" %s %.2f", k.c_str(), v);
+                    std::printf("\n");
+                }
             }
         }
         if (hosts.size() == 2 && hosts[0] > 0) {
@@ -198,6 +241,34 @@ int runBench(int argc, char** argv) {
         j.endArray().endObject();
     }
     j.endArray();
+
+    // A dense cell (20,000 triangles in one coarse cell of a fixed 16^3 grid) against the same
+    // number of triangles spread over the grid: sorted lists should cost about the same.
+    if (!args.has("no-dense") && args.positional().empty()) {
+        const bvx::GridSpec grid = bvx::GridSpec::fixed(bvx::GridDesc{{0, 0, 0}, 1.0f, {16, 16, 16}, 0});
+        const bvx::Scene dense = smallTriangles("dense cell", 20000, glm::vec3(8.0f), 1.0f);
+        const bvx::Scene spread = smallTriangles("spread", 20000, glm::vec3(0.0f), 16.0f);
+        if (!json)
+            std::printf("\ndense cell: 20,000 triangles in one coarse cell vs spread over a 16^3 grid (median of %llu builds)\n",
+                        (unsigned long long)*repeat);
+        j.beginArray("dense_cell");
+        for (auto& b : builders) {
+            const Timing td = timeBuild(*b, dense, grid, unsigned(*repeat));
+            const std::uint64_t denseEntries = b->stats().cellEntries;
+            const Timing ts = timeBuild(*b, spread, grid, unsigned(*repeat));
+            const std::uint64_t spreadEntries = b->stats().cellEntries;
+            const bool gpu = b->backend() == bvx::Backend::Vulkan;
+            const double d = gpu ? td.gpuTotal : td.host, sp = gpu ? ts.gpuTotal : ts.host;
+            j.beginObject().value("backend", bvx::toString(b->backend())).value("dense_ms", d).value("spread_ms", sp)
+                .value("dense_entries", (unsigned long long)denseEntries).value("spread_entries", (unsigned long long)spreadEntries)
+                .value("dense_over_spread", sp > 0 ? d / sp : 0.0).endObject();
+            if (!json)
+                std::printf("  %-7s dense %8.2f ms (%llu entries)  spread %8.2f ms (%llu entries)  dense/spread %.2fx%s\n",
+                            bvx::toString(b->backend()), d, (unsigned long long)denseEntries, sp, (unsigned long long)spreadEntries,
+                            sp > 0 ? d / sp : 0.0, gpu ? " (GPU time)" : "");
+        }
+        j.endArray();
+    }
 
     // The animated crowd: per frame, animation sampling + skinning + instancing + build.
     const std::string cesium = (std::filesystem::path(args.get("assets", "../shared/assets")) / "gltf/CesiumMan/CesiumMan.glb").string();

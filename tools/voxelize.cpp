@@ -32,6 +32,9 @@ const char* kHelp =
     "                     rounded up to a multiple of 4)\n"
     "  --grid X,Y,Z,S,NX,NY,NZ\n"
     "                     explicit grid instead: origin X,Y,Z, coarse cell size S, NX*NY*NZ cells\n"
+    "  --cell-size H      world-anchored grid instead: coarse cells of size H on a lattice through the\n"
+    "                     world origin, dims following the frame's bounds (static geometry keeps its\n"
+    "                     voxels from frame to frame; on Vulkan computed on the GPU)\n"
     "  --backend B        cpu (reference, multi-threaded) or vulkan (compute shaders; default cpu)\n"
     "  --device N|NAME    Vulkan device by index or name substring (also: env BRICKVOX_DEVICE)\n"
     "  --vk-validation    enable the Vulkan validation layer; exit status 1 on any message\n"
@@ -76,7 +79,7 @@ int fail(const std::string& msg) {
 
 int runVoxelize(int argc, char** argv) {
     Args args;
-    if (std::string e = args.parse(argc, argv, 2, {"resolution", "grid", "backend", "threads", "out", "device", "time", "animation", "instances", "subdiv", "frames"},
+    if (std::string e = args.parse(argc, argv, 2, {"resolution", "grid", "cell-size", "backend", "threads", "out", "device", "time", "animation", "instances", "subdiv", "frames"},
                                    {"validate", "json", "help", "cells", "vk-validation"});
         !e.empty())
         return fail(e + " (see --help)");
@@ -100,6 +103,14 @@ int runVoxelize(int argc, char** argv) {
         bvx::GridDesc g;
         if (!parseGrid(args.get("grid"), g)) return fail("--grid expects X,Y,Z,S,NX,NY,NZ with whole positive cell counts");
         spec = bvx::GridSpec::fixed(g);
+    }
+    if (args.has("cell-size")) {
+        if (args.has("grid")) return fail("--cell-size and --grid exclude each other");
+        char* end = nullptr;
+        const std::string v = args.get("cell-size");
+        const float h = std::strtof(v.c_str(), &end);
+        if (v.empty() || *end || !(h > 0) || !std::isfinite(h)) return fail("--cell-size expects a positive cell size, got '" + v + "'");
+        spec = bvx::GridSpec::anchoredAt(h);
     }
 
     using clock = std::chrono::steady_clock;
@@ -230,6 +241,7 @@ int runVoxelize(int argc, char** argv) {
             j.value("cell_size", double(g.cellSize));
             j.value("subcell_size", double(g.cellSize) / 4);
             j.beginArray("dims").value(nullptr, g.dims.x).value(nullptr, g.dims.y).value(nullptr, g.dims.z).endArray();
+            j.value("mode", spec.anchored() ? "anchored" : spec.fitted ? "fitted" : "fixed");
             j.endObject();
             j.value("occupied_cells", (unsigned long long)st.occupiedCells);
             j.value("bricks", (unsigned long long)st.bricks);

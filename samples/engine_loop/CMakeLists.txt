@@ -5,4 +5,8 @@ if(BRICKVOX_BUILD_TESTS)
   # The integration example runs 100 frames of a 57k-triangle animated scene on the Vulkan backend.
   add_test(NAME Sample.EngineLoop100Frames COMMAND engine_loop --backend vulkan --frames 100 --instances 9 --resolution 128 --assets ${BRICKVOX_ASSETS})
   set_tests_properties(Sample.EngineLoop100Frames PROPERTIES TIMEOUT 900 PASS_REGULAR_EXPRESSION "100 frames, mean")
+  # The record path, counted from outside the process (../shared/tools/vkcount.c).
+  add_test(NAME Sample.EngineLoopHostCalls
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vkcount_test.sh $<TARGET_FILE:engine_loop> ${BRICKVOX_ASSETS} ${BRICKVOX_ASSETS}/../tools/vkcount.c)
+  set_tests_properties(Sample.EngineLoopHostCalls PROPERTIES SKIP_RETURN_CODE 77)
 endif()

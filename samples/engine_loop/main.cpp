@@ -1,7 +1,10 @@
 // engine_loop: how an engine drives brickvox. Register meshes once, place instances, and every
-// frame move what moved, build, and read the stats (or bind builder().vulkanBuffers() in your own
+// frame move what moved, record the build into the frame's own command buffer (Vulkan), submit it
+// with the frame's fence, and read the stats (or bind builder().vulkanBuffers() in your own
 // shaders): skinned characters (glTF), a subdivision surface (OpenSubdiv), static meshes.
-// Run: engine_loop [--backend cpu|vulkan] [--frames N] [--instances N] [--resolution N] [--unsorted]
+// With N frames in flight the loop waits only for the fence of frame k - N.
+// Run: engine_loop [--backend cpu|vulkan] [--frames N] [--instances N] [--resolution N | --cell-size H]
+//                  [--frames-in-flight N] [--assets DIR]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +20,7 @@
 #include <brickvox/dynamic_scene.h>
 #include <brickvox/io.h>
 #include <brickvox/subdivision.h>
+#include <brickvox/vulkan_frame.h>
 
 namespace {
 
@@ -25,7 +29,8 @@ struct Options {
     int frames = 100;
     int instances = 8;
     unsigned resolution = 192;
-    bool sortLists = true;
+    float cellSize = 0;  // > 0: a world-anchored grid of this coarse cell size
+    unsigned framesInFlight = 2;
     std::string assets = "../shared/assets";
 };
 
@@ -34,10 +39,13 @@ bool parse(int argc, char** argv, Options& o) {
         const std::string a = argv[i];
         const bool more = i + 1 < argc;
         if (a == "--help") {
-            std::puts("usage: engine_loop [--backend cpu|vulkan] [--frames N] [--instances N] [--resolution N] [--unsorted]\n"
-                      "                   [--assets DIR]\n"
+            std::puts("usage: engine_loop [--backend cpu|vulkan] [--frames N] [--instances N] [--resolution N | --cell-size H]\n"
+                      "                   [--frames-in-flight N] [--assets DIR]\n"
                       "Animates a crowd of skinned CesiumMan characters and a waving subdivided pawn (models from\n"
-                      "DIR, default ../shared/assets) over the built-in scene and builds a brickmap per frame.");
+                      "DIR, default ../shared/assets) over the built-in scene and builds a brickmap per frame. On\n"
+                      "Vulkan each frame is recorded into the sample's own command buffer and submitted with its\n"
+                      "fence; with N frames in flight (default 2) it waits only for the fence of frame k - N.\n"
+                      "--cell-size H: a world-anchored grid of coarse cell size H (static voxels stay still).");
             std::exit(0);
         } else if (a == "--backend" && more) {
             const std::string b = argv[++i];
@@ -49,8 +57,12 @@ bool parse(int argc, char** argv, Options& o) {
             o.instances = std::atoi(argv[++i]);
         } else if (a == "--assets" && more) {
             o.assets = argv[++i];
-        } else if (a == "--unsorted") {
-            o.sortLists = false;
+        } else if (a == "--cell-size" && more) {
+            o.cellSize = std::strtof(argv[++i], nullptr);
+            if (!(o.cellSize > 0)) return false;
+        } else if (a == "--frames-in-flight" && more) {
+            o.framesInFlight = unsigned(std::atoi(argv[++i]));
+            if (o.framesInFlight < 2 || o.framesInFlight > 16) return false;
         } else if (a == "--resolution" && more) {
             o.resolution = unsigned(std::atoi(argv[++i]));
         } else {
@@ -89,6 +101,64 @@ struct WavingSurface {
     }
 };
 
+// The engine side of the record path: a command pool on brickvox's queue family, one command
+// buffer and fence per frame in flight. The only waits of the loop are here.
+struct FrameRing {
+    VkDevice device = VK_NULL_HANDLE;
+    VkQueue queue = VK_NULL_HANDLE;
+    VkCommandPool pool = VK_NULL_HANDLE;
+    std::vector<VkCommandBuffer> cmds;
+    std::vector<VkFence> fences;
+
+    bvx::Status create(const bvx::Builder& b, std::uint32_t n) {
+        device = bvx::builderDevice(b);
+        queue = bvx::builderQueue(b);
+        VkCommandPoolCreateInfo pi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+        pi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+        pi.queueFamilyIndex = bvx::builderQueueFamily(b);
+        if (vkCreateCommandPool(device, &pi, nullptr, &pool) != VK_SUCCESS)
+            return bvx::Status(bvx::ErrorCode::DeviceError, "vkCreateCommandPool failed");
+        cmds.resize(n);
+        VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+        ai.commandPool = pool;
+        ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+        ai.commandBufferCount = n;
+        if (vkAllocateCommandBuffers(device, &ai, cmds.data()) != VK_SUCCESS)
+            return bvx::Status(bvx::ErrorCode::DeviceError, "vkAllocateCommandBuffers failed");
+        fences.resize(n);
+        for (auto& f : fences) {
+            VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+            fi.flags = VK_FENCE_CREATE_SIGNALED_BIT;
+            if (vkCreateFence(device, &fi, nullptr, &f) != VK_SUCCESS) return bvx::Status(bvx::ErrorCode::DeviceError, "vkCreateFence failed");
+        }
+        return bvx::Status::ok();
+    }
+    VkCommandBuffer begin(std::uint32_t slot) {
+        if (vkWaitForFences(device, 1, &fences[slot], VK_TRUE, UINT64_MAX) != VK_SUCCESS) return VK_NULL_HANDLE;
+        vkResetCommandBuffer(cmds[slot], 0);
+        VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+        bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+        return vkBeginCommandBuffer(cmds[slot], &bi) == VK_SUCCESS ? cmds[slot] : VK_NULL_HANDLE;
+    }
+    bvx::Status submit(std::uint32_t slot) {
+        if (vkEndCommandBuffer(cmds[slot]) != VK_SUCCESS) return bvx::Status(bvx::ErrorCode::DeviceError, "vkEndCommandBuffer failed");
+        vkResetFences(device, 1, &fences[slot]);
+        VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+        si.commandBufferCount = 1;
+        si.pCommandBuffers = &cmds[slot];
+        if (vkQueueSubmit(queue, 1, &si, fences[slot]) != VK_SUCCESS) return bvx::Status(bvx::ErrorCode::DeviceError, "vkQueueSubmit failed");
+        return bvx::Status::ok();
+    }
+    bvx::Status finish() {  // the end of the loop: every frame done, then free
+        if (!device) return bvx::Status::ok();
+        VkResult r = vkWaitForFences(device, std::uint32_t(fences.size()), fences.data(), VK_TRUE, UINT64_MAX);
+        for (VkFence f : fences) vkDestroyFence(device, f, nullptr);
+        vkDestroyCommandPool(device, pool, nullptr);
+        device = VK_NULL_HANDLE;
+        return r == VK_SUCCESS ? bvx::Status::ok() : bvx::Status(bvx::ErrorCode::DeviceError, "vkWaitForFences failed");
+    }
+};
+
 int main(int argc, char** argv) {
     Options opt;
     if (!parse(argc, argv, opt)) {
@@ -98,7 +168,7 @@ int main(int argc, char** argv) {
     // 1. Once: the scene object, on the backend of choice.
     bvx::BuilderDesc desc;
     desc.backend = opt.backend;
-    desc.sortLists = opt.sortLists;
+    desc.framesInFlight = opt.framesInFlight;
     auto created = bvx::DynamicScene::create(desc);
     if (!created) {
         std::fprintf(stderr, "engine_loop: %s\n", created.status().message().c_str());
@@ -148,14 +218,25 @@ int main(int argc, char** argv) {
                 scene.builder().deviceName().c_str(), (unsigned long long)scene.triangleCount(), crowd.size(),
                 wave.surface ? ", a waving subdivision surface" : "");
 
-    // 3. Every frame: update what moved (transforms, joint matrices, cage), build, use the result.
-    const bvx::GridSpec grid = bvx::GridSpec::fit(opt.resolution);
+    // 3. Vulkan: the engine's own command buffers and fences, one per frame in flight.
+    FrameRing ring;
+    if (opt.backend == bvx::Backend::Vulkan)
+        if (bvx::Status s = ring.create(scene.builder(), opt.framesInFlight); !s) return fail(s);
+
+    // 4. Every frame: wait for the frame that used this slot, update what moved (transforms, joint
+    //    matrices, cage), record the build, submit; use the result.
+    const bvx::GridSpec grid = opt.cellSize > 0 ? bvx::GridSpec::anchoredAt(opt.cellSize) : bvx::GridSpec::fit(opt.resolution);
     bvx::Pose pose;
     std::vector<glm::mat4> joints;
     double total = 0;
     for (int f = 0; f < opt.frames; ++f) {
         const float t = float(f) / 30.0f;
         const auto t0 = std::chrono::steady_clock::now();
+        VkCommandBuffer cmd = VK_NULL_HANDLE;
+        if (opt.backend == bvx::Backend::Vulkan) {
+            cmd = ring.begin(std::uint32_t(f) % opt.framesInFlight);  // waits for frame f - N only
+            if (!cmd) return fail(bvx::Status(bvx::ErrorCode::DeviceError, "cannot begin the frame's command buffer"));
+        }
         for (int i = 0; i < int(crowd.size()); ++i) {
             bvx::evaluatePose(character, 0, t + 0.3 * i, bvx::TimeMode::Loop, pose);
             bvx::jointMatrices(character, character.primitives[0], pose, joints);
@@ -164,18 +245,31 @@ int main(int argc, char** argv) {
         }
         if (wave.surface)
             if (bvx::Status s = wave.update(scene, t); !s) return fail(s);
-        if (bvx::Status s = scene.build(grid); !s) {
-            std::fprintf(stderr, "engine_loop: frame %d: %s\n", f, s.message().c_str());
+        bvx::Status built;
+        if (cmd) {
+            auto rec = scene.record(cmd, grid);
+            // ... here an engine records its own passes that read builder().vulkanBuffers() ...
+            if (rec) built = ring.submit(std::uint32_t(f) % opt.framesInFlight);
+            else built = rec.status();
+        } else {
+            built = scene.build(grid);
+        }
+        if (!built) {
+            std::fprintf(stderr, "engine_loop: frame %d: %s\n", f, built.message().c_str());
             return 1;
         }
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         total += ms;
-        const bvx::BuildStats& st = scene.builder().stats();
+        const bvx::BuildStats& st = scene.builder().stats();  // Vulkan: of frame f - N (read without a wait)
         if (f % 10 == 0 || f + 1 == opt.frames)
-            std::printf("frame %3d: %7.2f ms, %u instances deformed, %llu bricks, %llu sub-cells, %llu list entries%s\n", f, ms,
-                        scene.deformedInstances(), (unsigned long long)st.bricks, (unsigned long long)st.occupiedSubCells,
-                        (unsigned long long)(st.cellEntries + st.subCellEntries), st.capacityRebuilds ? " (buffers grown)" : "");
+            std::printf("frame %3d: %7.2f ms host, %u instances deformed; stats of frame %llu: %llu bricks, %llu sub-cells, "
+                        "%llu list entries, GPU %.2f ms%s\n",
+                        f, ms, scene.deformedInstances(), (unsigned long long)st.frameIndex, (unsigned long long)st.bricks,
+                        (unsigned long long)st.occupiedSubCells, (unsigned long long)(st.cellEntries + st.subCellEntries), st.totalMs,
+                        st.complete ? (st.capacityRebuilds ? " (buffers grown)" : "") : " (incomplete: buffers grow)");
     }
-    std::printf("%d frames, mean %.2f ms per frame (animation + deform + build)\n", opt.frames, total / opt.frames);
+    if (bvx::Status s = ring.finish(); !s) return fail(s);
+    std::printf("%d frames, mean %.2f ms per frame on the host (animation + deform + %s)\n", opt.frames, total / opt.frames,
+                opt.backend == bvx::Backend::Vulkan ? "record + submit; the GPU runs behind" : "build");
     return 0;
 }

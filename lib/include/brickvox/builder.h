@@ -23,17 +23,19 @@ struct BuilderDesc {
     VulkanDeviceDesc vulkan;  // Vulkan backend: which device, validation
 
     // Vulkan backend capacities (0 = sized from the first frame). Lists and bricks are counted on
-    // the GPU; when a count exceeds its buffer, the buffer grows and the frame is built again
-    // (rebuildOnOverflow) or build() fails with the previous result intact and the next frame
-    // uses the grown buffers. BuildStats::capacityRebuilds says how often.
+    // the GPU and checked against their buffers there: an overflowing frame is marked incomplete
+    // (BuildStats::complete), never written out of bounds, and the buffers grow for a later frame.
+    // build() then grows and builds the frame again (rebuildOnOverflow) or fails with the previous
+    // result intact; BuildStats::capacityRebuilds says how often. On the record path
+    // (vulkan_frame.h) the growth happens when the overflowing frame's statistics arrive.
     std::uint32_t initialCellEntries = 0;
     std::uint32_t initialBricks = 0;
     std::uint32_t initialSubCellEntries = 0;
     bool rebuildOnOverflow = true;
-    // Vulkan backend: order every cell and sub-cell list by triangle index, so the result equals
-    // the CPU reference buffer for buffer and is the same on every run. Without it the lists hold
-    // the same sets in the order the GPU's atomics produced; the sort costs O(length^2) per list.
-    bool sortLists = true;
+    // Vulkan backend: the ring of frame sets (at least 2). An engine may have this many recorded
+    // frames in flight; the result of frame k stays valid until frame k + framesInFlight is
+    // recorded. build() alternates between them, so a failed build keeps the previous result.
+    std::uint32_t framesInFlight = 2;
 };
 
 // Builds one brickmap per frame.

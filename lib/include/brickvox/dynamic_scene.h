@@ -12,6 +12,7 @@
 
 #include "brickvox/builder.h"
 #include "brickvox/subdivision.h"
+#include "brickvox/vulkan_frame.h"
 
 namespace bvx {
 
@@ -56,8 +57,16 @@ public:
     // The joint matrices (jointCount of them) of a skinned mesh's instance for this frame.
     virtual Status setJointMatrices(InstanceHandle instance, std::span<const glm::mat4> matrices) = 0;
 
-    // Deforms what changed and builds the frame's brickmap. A failed build keeps the previous result.
+    // Deforms what changed and builds the frame's brickmap (submitted and waited for on Vulkan).
+    // A failed build keeps the previous result.
     virtual Status build(const GridSpec& spec) = 0;
+    // Vulkan: records the frame — refinement of moved cages, skinning, instancing, and the build
+    // reading the deformed triangles in place — into the engine's `cmd`, with no submit and no
+    // wait (the record path: see vulkan_frame.h for what the engine must do, frames in flight
+    // included). Call the setters of a frame after waiting for the frame framesInFlight earlier:
+    // joint matrices and cage points go to a ring of that many host-visible copies. Adding
+    // instances that grow the scene waits for the device once. Fails on the CPU backend.
+    virtual Result<VulkanRecordedFrame> record(VkCommandBuffer cmd, const GridSpec& spec) = 0;
 
     virtual Builder& builder() = 0;
     virtual std::uint64_t triangleCount() const = 0;

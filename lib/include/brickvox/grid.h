@@ -4,6 +4,7 @@
 #include <span>
 
 #include <glm/vec3.hpp>
+#include <glm/ext/vector_int3.hpp>
 
 #include "brickvox/layout.h"
 #include "brickvox/mesh.h"
@@ -21,15 +22,29 @@ struct Bounds {
 // World bounds of the finite vertices referenced by the meshes' triangles.
 Bounds computeBounds(std::span<const MeshView> meshes);
 
-// How the builder gets its grid each frame: an explicit GridDesc, or one fitted to the frame's
-// bounds with `resolution` sub-cells along the longest axis (rounded up to whole bricks, with
-// half a sub-cell of padding so that surfaces on the bounds stay inside).
+// How the builder gets its grid each frame:
+// - fixed: an explicit GridDesc;
+// - fitted: fitted to the frame's bounds with `resolution` sub-cells along the longest axis
+//   (rounded up to whole bricks, with half a sub-cell of padding so that surfaces on the bounds
+//   stay inside); origin and cell size follow the frame, so voxels move as the bounds change;
+// - anchored (world-anchored): coarse cells of the fixed size `cellSize` on a lattice through
+//   `anchor` (origin = anchor + k * cellSize, k integer), dims following the frame's bounds (with
+//   an eighth of a cell of padding). Static geometry keeps exactly the same voxels from frame to
+//   frame while other meshes move, because vertices are snapped relative to the anchor. Keep the
+//   anchor within about 4000 sub-cells of the scene (the float snap's precision).
+// On Vulkan the fitted and anchored grids are computed on the GPU from the frame's bounds.
 struct GridSpec {
     bool fitted = true;
     std::uint32_t resolution = 256;
     GridDesc explicitGrid{};
-    static GridSpec fit(std::uint32_t resolution) { return GridSpec{true, resolution, {}}; }
-    static GridSpec fixed(const GridDesc& g) { return GridSpec{false, 0, g}; }
+    float cellSize = 0;  // > 0: anchored
+    glm::vec3 anchor{0.0f};
+    bool anchored() const { return cellSize > 0; }
+    static GridSpec fit(std::uint32_t resolution) { return GridSpec{true, resolution, {}, 0, {}}; }
+    static GridSpec fixed(const GridDesc& g) { return GridSpec{false, 0, g, 0, {}}; }
+    static GridSpec anchoredAt(float cellSize, glm::vec3 anchor = glm::vec3(0.0f)) {
+        return GridSpec{false, 0, {}, cellSize, anchor};
+    }
 };
 
 // Checks a grid: finite origin, positive finite cell size, dims in 1..512 per axis
@@ -37,8 +52,24 @@ struct GridSpec {
 Status validateGrid(const GridDesc& grid);
 inline constexpr std::uint64_t kMaxCells = std::uint64_t(1) << 27;
 
-// Fits a grid to `bounds`. Empty bounds give a 1x1x1 grid at the origin.
+// Fits a grid to `bounds`. Empty bounds give a 1x1x1 grid at the origin. Computed in fp32 with
+// correctly rounded operations only, so the GPU's grid pass (shaders/grid.comp) gets the same grid.
 Result<GridDesc> fitGrid(const Bounds& bounds, std::uint32_t resolution);
+
+// A grid together with the anchor its vertices are snapped against: the grid origin itself for
+// fixed and fitted grids (anchorCells = 0); for anchored grids the spec's anchor, with
+// origin = anchor + anchorCells * cellSize.
+struct FrameGrid {
+    GridDesc grid{};
+    glm::vec3 anchor{0.0f};
+    glm::ivec3 anchorCells{0};
+};
+// The anchored grid of `spec` over `bounds` (the twin of shaders/grid.comp). Empty bounds give a
+// 1x1x1 grid at the anchor.
+Result<FrameGrid> anchorGrid(const Bounds& bounds, float cellSize, const glm::vec3& anchor);
+// Resolves any GridSpec against bounds / meshes.
+Result<FrameGrid> resolveFrameGrid(const GridSpec& spec, const Bounds& bounds);
+Result<FrameGrid> resolveFrameGrid(const GridSpec& spec, std::span<const MeshView> meshes);
 
 // Resolves a GridSpec against the frame's meshes.
 Result<GridDesc> resolveGrid(const GridSpec& spec, std::span<const MeshView> meshes);

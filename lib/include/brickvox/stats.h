@@ -24,10 +24,17 @@ struct BuildStats {
     std::uint64_t subCellEntries = 0;
     std::uint64_t bytes = 0;
     std::vector<StageTime> stages;  // CPU: wall time per stage; Vulkan: GPU timestamps per stage
+    std::vector<StageTime> passes;  // Vulkan: GPU time of each pass (grid, setup, coarse.count, ..., fine.sort)
     double totalMs = 0.0;           // sum of `stages`
     double hostMs = 0.0;            // wall time of the whole build() call
     std::uint32_t capacityRebuilds = 0;  // frames built again after growing a buffer
     std::string capacityNote;            // what grew, e.g. "cellEntries 1024 -> 7936"
+    // Vulkan: the builder frame these statistics are of. On the record path they arrive a ring's
+    // length later (the frame k statistics are read when frame k + framesInFlight is recorded).
+    std::uint64_t frameIndex = 0;
+    // false when the frame overflowed a capacity (see capacityNote): its result is safe to read
+    // but partial; the buffers grow for a later frame.
+    bool complete = true;
 };
 
 }  // namespace bvx

@@ -19,12 +19,13 @@ using VulkanMessageCallback = std::function<void(VulkanMessageSeverity, const ch
 // `deviceName` (case-insensitive substring) picks one instead; the environment variable
 // BRICKVOX_DEVICE (an index or a name substring) does the same when both are unset.
 // External device: set `instance`, `physicalDevice`, `device`, `queueFamily` and `queue`; brickvox
-// uses them and never destroys them. The device must be Vulkan 1.2 with the features shaderInt64,
-// shaderFloat64 and scalarBlockLayout enabled, and `queueFamily` must support compute.
+// uses them and never destroys them. The device must be Vulkan 1.2 with the features shaderInt64
+// and scalarBlockLayout enabled, and `queueFamily` must support compute.
 struct VulkanDeviceDesc {
     int deviceIndex = -1;
     std::string deviceName;
     bool validation = false;           // enable VK_LAYER_KHRONOS_validation (own device only)
+    bool synchronizationValidation = false;  // with validation: also its synchronization (hazard) checks
     VulkanMessageCallback onMessage;   // validation / debug-utils messages (own device only)
 
     VkInstance instance = VK_NULL_HANDLE;
@@ -47,15 +48,21 @@ struct VulkanBufferRange {
     VkDeviceSize size = 0;
 };
 
-// The brickmap on the device, valid until the next successful build() (which writes the other of
-// two buffer sets, so this one may still be read while the next frame builds) or the builder's
-// destruction. build() waits for its GPU work: when it returns, the buffers are complete and no
-// brickvox work is pending. The buffers are owned by brickvox's queue family (VK_SHARING_MODE_EXCLUSIVE);
-// an engine reading them from another family does a queue family ownership transfer.
+// The brickmap on the device. After build(): exact ranges, valid until the builder's ring comes
+// round to this slot again (framesInFlight - 1 more builds; a failed build writes another slot, so
+// this one stays intact) or the builder's destruction; build() waited for its GPU work. After
+// recordBuild() (vulkan_frame.h): this frame's buffers at their capacity (`exact` false, counts 0,
+// `grid` unset) — the exact counts and grid are in `frameInfo` (layout::FrameInfo, written on the
+// GPU), and the buffers hold the result once the engine's submission has executed. The buffers are
+// owned by brickvox's queue family (VK_SHARING_MODE_EXCLUSIVE); an engine reading them from another
+// family does a queue family ownership transfer.
 struct VulkanBrickmapBuffers {
     GridDesc grid{};
     std::uint32_t bricks = 0, cellEntries = 0, subCellEntries = 0, triangles = 0;
     VulkanBufferRange cellBrick, cellTriBegin, cellTris, brickCell, brickMask, brickTriBegin, brickTris, triangleRecords;
+    VulkanBufferRange frameInfo;   // layout::FrameInfo of the frame (brickvox_frame.h)
+    std::uint64_t frameIndex = 0;  // the builder frame these buffers hold
+    bool exact = false;            // ranges and counts are exact (the frame's statistics were read)
 };
 
 }  // namespace bvx

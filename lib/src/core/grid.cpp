@@ -55,6 +55,16 @@ Status validateGrid(const GridDesc& g) {
     return Status::ok();
 }
 
+namespace {
+// a / b for finite a and positive normal b (IEEE, correctly rounded: shaders' fdivRn); tiny |a| gives 0.
+float sdiv(float a, float b) {
+    if (std::fabs(a) < 1e-30f) return 0.0f;
+    const float q = std::fabs(a) / b;
+    return a < 0 ? -q : q;
+}
+}  // namespace
+
+// fp32 only, with the operation order of shaders/grid.comp (this file is built with -ffp-contract=off).
 Result<GridDesc> fitGrid(const Bounds& b, std::uint32_t resolution) {
     const std::uint32_t maxRes = layout::BVX_MAX_SUBCELLS_PER_AXIS;
     if (resolution < kBrickDim || resolution > maxRes)
@@ -69,29 +79,85 @@ Result<GridDesc> fitGrid(const Bounds& b, std::uint32_t resolution) {
         g.dims = glm::uvec3(1);
         return g;
     }
-    const glm::dvec3 lo(b.lo), hi(b.hi), ext = hi - lo;
-    double e = std::max({ext.x, ext.y, ext.z});
+    const glm::vec3 lo = b.lo, hi = b.hi, ext = hi - lo;
+    float e = std::max({ext.x, ext.y, ext.z});
     if (!std::isfinite(e)) return Status(ErrorCode::InvalidArgument, "scene bounds are not finite");
-    if (e <= 0) e = std::max({1e-3, std::abs(lo.x), std::abs(lo.y), std::abs(lo.z)}) * 1e-3;
+    if (!(e > 1e-30f)) e = std::max(1e-3f, std::max(std::fabs(lo.x), std::max(std::fabs(lo.y), std::fabs(lo.z)))) * 1e-3f;
     // resolution sub-cells cover the extent plus half a sub-cell of padding on each side.
-    const double h = e / double(resolution - 1);
-    const double cell = h * kBrickDim;
-    const glm::dvec3 center = 0.5 * (lo + hi);
+    const float h = e / float(resolution - 1);
+    const float cell = h * 4.0f;
     for (int i = 0; i < 3; ++i) {
-        g.dims[i] = std::max(1u, std::uint32_t(std::ceil((ext[i] + h) / cell - 1e-9)));
-        g.origin[i] = float(center[i] - 0.5 * g.dims[i] * cell);
+        const float span = ext[i] + h;
+        const float q = std::isinf(span) ? 1e30f : span / cell;
+        if (!(q < 1e6f)) return Status(ErrorCode::InvalidArgument, "scene bounds are too large for a fitted grid");
+        g.dims[i] = std::max(1u, std::uint32_t(std::ceil(q)));
+        const float center = (lo[i] + hi[i]) * 0.5f;
+        const float half = 0.5f * float(g.dims[i]);
+        const float off = half * cell;
+        g.origin[i] = center - off;
     }
-    g.cellSize = float(cell);
+    g.cellSize = cell;
     if (Status s = validateGrid(g); !s) return s;
     return g;
 }
 
-Result<GridDesc> resolveGrid(const GridSpec& spec, std::span<const MeshView> meshes) {
-    if (!spec.fitted) {
-        if (Status s = validateGrid(spec.explicitGrid); !s) return s;
-        return spec.explicitGrid;
+Result<FrameGrid> anchorGrid(const Bounds& b, float H, const glm::vec3& anchor) {
+    if (!(H > 1e-30f) || !std::isfinite(H)) return Status(ErrorCode::InvalidArgument, "grid: anchored cell size must be positive and finite");
+    if (!std::isfinite(anchor.x) || !std::isfinite(anchor.y) || !std::isfinite(anchor.z))
+        return Status(ErrorCode::InvalidArgument, "grid: anchor is not finite");
+    FrameGrid f;
+    f.anchor = anchor;
+    glm::ivec3 k(0), khi(0);
+    if (!b.empty()) {
+        const float pad = H * 0.125f;
+        for (int i = 0; i < 3; ++i) {
+            const float a = b.lo[i] - pad, da = a - anchor[i];
+            const float c = b.hi[i] + pad, dc = c - anchor[i];
+            const float qa = std::floor(sdiv(da, H)), qc = std::floor(sdiv(dc, H));
+            if (!(std::fabs(qa) < 1073741824.0f && std::fabs(qc) < 1073741824.0f))
+                return Status(ErrorCode::InvalidArgument, "grid: the scene is too far from the anchor for cell size " + std::to_string(H));
+            k[i] = int(qa);
+            khi[i] = int(qc);
+        }
     }
-    return fitGrid(computeBounds(meshes), spec.resolution);
+    const std::int64_t maxDim = layout::BVX_MAX_SUBCELLS_PER_AXIS / kBrickDim;
+    for (int i = 0; i < 3; ++i) {
+        const std::int64_t d = std::int64_t(khi[i]) - k[i] + 1;
+        if (d > maxDim)
+            return Status(ErrorCode::InvalidArgument, "grid: the anchored grid needs " + std::to_string(d) + " cells along axis " +
+                                                          std::to_string(i) + " (at most " + std::to_string(maxDim) +
+                                                          "): use a larger cell size");
+        f.grid.dims[i] = std::uint32_t(d);
+        const float off = float(k[i]) * H;
+        f.grid.origin[i] = anchor[i] + off;
+    }
+    f.grid.cellSize = H;
+    f.anchorCells = k;
+    if (Status s = validateGrid(f.grid); !s) return s;
+    return f;
+}
+
+Result<FrameGrid> resolveFrameGrid(const GridSpec& spec, const Bounds& b) {
+    if (spec.anchored()) return anchorGrid(b, spec.cellSize, spec.anchor);
+    Result<GridDesc> g = spec.fitted ? fitGrid(b, spec.resolution) : Result<GridDesc>(spec.explicitGrid);
+    if (!g) return g.status();
+    if (!spec.fitted)
+        if (Status s = validateGrid(*g); !s) return s;
+    FrameGrid f;
+    f.grid = *g;
+    f.anchor = g->origin;
+    return f;
+}
+
+Result<FrameGrid> resolveFrameGrid(const GridSpec& spec, std::span<const MeshView> meshes) {
+    if (!spec.fitted && !spec.anchored()) return resolveFrameGrid(spec, Bounds{});
+    return resolveFrameGrid(spec, computeBounds(meshes));
+}
+
+Result<GridDesc> resolveGrid(const GridSpec& spec, std::span<const MeshView> meshes) {
+    Result<FrameGrid> f = resolveFrameGrid(spec, meshes);
+    if (!f) return f.status();
+    return f->grid;
 }
 
 }  // namespace bvx

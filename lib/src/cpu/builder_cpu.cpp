@@ -22,12 +22,12 @@ public:
             st.stages.push_back({stage, std::chrono::duration<double, std::milli>(t1 - t0).count()});
             t0 = t1;
         };
-        Result<GridDesc> grid = resolveGrid(spec, meshes);
+        Result<FrameGrid> grid = resolveFrameGrid(spec, meshes);
         if (!grid) return grid.status();
         Brickmap map;
-        map.grid = *grid;
+        map.grid = grid->grid;
         FrameTriangles tris;
-        if (Status s = stageSetup(meshes, map.grid, mThreads, tris); !s) return s;
+        if (Status s = stageSetup(meshes, *grid, mThreads, tris); !s) return s;
         lap("setup");
         Result<std::uint64_t> outside = stageCoarse(tris, map.grid, mThreads, map);
         if (!outside) return outside.status();

@@ -43,14 +43,16 @@ TriRecord rejectedRecord(const MeshView& m, std::size_t t) {
 
 namespace bvx::cpu {
 
-Status stageSetup(std::span<const MeshView> meshes, const GridDesc& grid, unsigned threads, FrameTriangles& out) {
+Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& frame, unsigned threads, FrameTriangles& out) {
+    const GridDesc& grid = frame.grid;
     out = FrameTriangles{};
     if (Status s = detail::checkMeshViews(meshes, out.input); !s) return s;
     const std::uint64_t n = out.input;
     out.records.resize(n);
     out.rejectedFlag.assign(n, 0);
     std::vector<std::uint8_t> pieceCount(n, 0);
-    const detail::SnapParams sp = detail::snapParams(grid);
+    // Snapped against the frame's anchor (the origin itself unless the grid is world-anchored).
+    const detail::SnapParams sp = detail::snapParamsAnchored(grid, frame.anchor, frame.anchorCells);
     // Contiguous blocks of triangles in parallel; pieces are joined in block order, so the result
     // does not depend on the thread count. An index error reports the first bad triangle.
     const std::size_t blocks = std::max<std::size_t>(1, std::min<std::size_t>(n / 4096, 64));

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "brickvox/brickmap.h"
+#include "brickvox/grid.h"
 #include "brickvox/mesh.h"
 #include "brickvox/status.h"
 #include "core/raster.h"
@@ -27,7 +28,7 @@ struct FrameTriangles {
 
 // setup: reads the caller's meshes, rejects non-finite triangles, snaps the rest onto the grid's
 // lattice. Fails (naming mesh, triangle and index) on an index >= vertexCount or a bad view.
-Status stageSetup(std::span<const MeshView> meshes, const GridDesc& grid, unsigned threads, FrameTriangles& out);
+Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& grid, unsigned threads, FrameTriangles& out);
 
 // coarse: rasterizes every triangle into coarse cells: count -> exclusive scan -> fill, giving
 // cellTriBegin / cellTris sorted by triangle. Returns the number of accepted triangles in no cell.

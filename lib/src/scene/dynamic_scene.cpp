@@ -168,6 +168,16 @@ public:
         return s;
     }
 
+    Result<VulkanRecordedFrame> record(VkCommandBuffer cmd, const GridSpec& spec) override {
+        if (mTriangles >= 0xFFFFFFFFull) return Status(ErrorCode::InvalidArgument, "scene has too many triangles");
+        std::uint32_t deformed = 0;
+        Result<VulkanRecordedFrame> r = mBackend->record(cmd, mMeshes, mInstances, std::uint32_t(mTriangles), spec, deformed);
+        if (r)
+            for (auto& m : mMeshes) m.cageDirty = false;
+        mDeformed = deformed;
+        return r;
+    }
+
     Builder& builder() override { return mBackend->builder(); }
     std::uint64_t triangleCount() const override { return mTriangles; }
     std::uint32_t deformedInstances() const override { return mDeformed; }

@@ -8,6 +8,7 @@
 
 #include "brickvox/builder.h"
 #include "brickvox/subdivision.h"
+#include "brickvox/vulkan_frame.h"
 
 namespace bvx::detail {
 
@@ -48,6 +49,12 @@ public:
     // and builds; the scene clears cageDirty after a successful build.
     virtual Status build(std::vector<SceneMesh>& meshes, std::vector<SceneInstance>& instances, std::uint32_t triangles,
                          const GridSpec& spec, std::uint32_t& deformed) = 0;
+    // The same, recorded into `cmd` (Vulkan only).
+    virtual Result<VulkanRecordedFrame> record(VkCommandBuffer cmd, std::vector<SceneMesh>& meshes, std::vector<SceneInstance>& instances,
+                                               std::uint32_t triangles, const GridSpec& spec, std::uint32_t& deformed) {
+        (void)cmd, (void)meshes, (void)instances, (void)triangles, (void)spec, (void)deformed;
+        return Status(ErrorCode::InvalidArgument, "DynamicScene::record needs a scene created with Backend::Vulkan");
+    }
     virtual Builder& builder() = 0;
 };
 

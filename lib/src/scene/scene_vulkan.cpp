@@ -1,6 +1,7 @@
 // DynamicScene on Vulkan: meshes uploaded once; each frame the moved instances are re-assembled
-// (shaders/assemble.comp) into a persistent world-triangle buffer, which is copied into the
-// builder's input inside the build's own command buffer: no host round trip.
+// (shaders/assemble.comp) into a persistent world-triangle buffer, which the build reads as its
+// input, recorded into the same command buffer: no copy and no host round trip. Host-written
+// per-frame data (joint matrices, cage points) is kept in a ring of framesInFlight copies.
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
@@ -8,6 +9,7 @@
 #include "assemble_spv.h"
 #include "deform_spv.h"
 #include "brickvox/dynamic_scene.h"
+#include "brickvox/vulkan_frame.h"
 #include "scene/scene_backend.h"
 #include "subdiv/subdiv_vulkan.h"
 #include "vulkan/builder_context.h"
@@ -31,23 +33,26 @@ struct GpuMesh {
     std::uint32_t triangles = 0, vertices = 0;
 };
 
-// A skinned instance: its joint matrices (host-visible, written when they change) and its skinned
+// A skinned instance: its joint matrices (written by the host into a ring of host-visible copies,
+// one per frame in flight, and copied to a device-local buffer inside the frame) and its skinned
 // mesh-space positions, made by deform.comp and read by assemble.comp.
 struct GpuSkinned {
-    vk::Buffer matrices, skinned;
+    vk::Buffer staging, matrices, skinned;
     VkDescriptorSet deformSet = VK_NULL_HANDLE;    // (bind, joints, weights, matrices, skinned)
     VkDescriptorSet assembleSet = VK_NULL_HANDLE;  // (world, skinned, indices)
 };
 
 class VulkanSceneBackend final : public SceneBackend {
 public:
-    explicit VulkanSceneBackend(std::unique_ptr<Builder> b) : mBuilder(std::move(b)), mCtx(vk::builderContext(*mBuilder)) {}
+    explicit VulkanSceneBackend(std::unique_ptr<Builder> b)
+        : mBuilder(std::move(b)), mCtx(vk::builderContext(*mBuilder)), mRing(vk::framesInFlight(*mBuilder)) {}
     ~VulkanSceneBackend() override {
         if (!mCtx) return;
         vkDeviceWaitIdle(mCtx->device());
         for (auto& m : mMeshes)
             for (vk::Buffer* b : {&m.positions, &m.indices, &m.joints, &m.weights}) vk::destroyBuffer(*mCtx, *b);
         for (auto& s : mSkinned) {
+            vk::destroyBuffer(*mCtx, s.staging);
             vk::destroyBuffer(*mCtx, s.matrices);
             vk::destroyBuffer(*mCtx, s.skinned);
         }
@@ -108,14 +113,17 @@ public:
     Status addInstance(const SceneMesh& m, SceneInstance& in) override {
         if (!m.skinned()) return Status::ok();
         GpuSkinned s;
-        auto mats = vk::createBuffer(*mCtx, VkDeviceSize(m.jointCount) * 64, vk::MemoryKind::HostVisible);
-        if (!mats) return mats.status();
-        s.matrices = *mats;
+        const VkDeviceSize bytes = VkDeviceSize(m.jointCount) * 64;
+        auto staging = vk::createBuffer(*mCtx, bytes * mRing, vk::MemoryKind::HostVisible);
+        auto mats = vk::createBuffer(*mCtx, bytes, vk::MemoryKind::Device);
         auto out = vk::createBuffer(*mCtx, std::max<VkDeviceSize>(16, VkDeviceSize(m.positions.size()) * 12), vk::MemoryKind::Device);
-        if (!out) {
-            vk::destroyBuffer(*mCtx, s.matrices);
-            return out.status();
+        if (!staging || !mats || !out) {
+            for (auto* r : {&staging, &mats, &out})
+                if (*r) vk::destroyBuffer(*mCtx, **r);
+            return !staging ? staging.status() : !mats ? mats.status() : out.status();
         }
+        s.staging = *staging;
+        s.matrices = *mats;
         s.skinned = *out;
         in.gpu = std::uint32_t(mSkinned.size());
         mSkinned.push_back(s);
@@ -142,7 +150,7 @@ public:
             g.weights = *w;
         }
         if (m.subdiv) {
-            auto ev = vk::SubdivEvaluator::create(mCtx, *m.subdiv);
+            auto ev = vk::SubdivEvaluator::create(mCtx, *m.subdiv, mRing);
             if (!ev) return ev.status();
             g.subdiv = std::move(*ev);
         }
@@ -154,9 +162,25 @@ public:
 
     Status build(std::vector<SceneMesh>& meshes, std::vector<SceneInstance>& instances, std::uint32_t triangles,
                  const GridSpec& spec, std::uint32_t& deformed) override {
+        return frame(meshes, instances, triangles, spec, deformed, VK_NULL_HANDLE).status();
+    }
+
+    Result<VulkanRecordedFrame> record(VkCommandBuffer cmd, std::vector<SceneMesh>& meshes, std::vector<SceneInstance>& instances,
+                                       std::uint32_t triangles, const GridSpec& spec, std::uint32_t& deformed) override {
+        if (cmd == VK_NULL_HANDLE) return Status(ErrorCode::InvalidArgument, "DynamicScene::record: no command buffer");
+        return frame(meshes, instances, triangles, spec, deformed, cmd);
+    }
+
+    // One frame: deformation of what changed, recorded ahead of the build that reads mWorld; into
+    // `cmd` (record path) or the builder's own command buffer (submitted and waited for).
+    Result<VulkanRecordedFrame> frame(std::vector<SceneMesh>& meshes, std::vector<SceneInstance>& instances, std::uint32_t triangles,
+                                      const GridSpec& spec, std::uint32_t& deformed, VkCommandBuffer cmd) {
         deformed = 0;
+        const std::uint32_t slot = std::uint32_t(mFrame % mRing);
         const VkDeviceSize worldBytes = std::max<VkDeviceSize>(16, VkDeviceSize(triangles) * 48);
         if (!mWorld.buffer || mWorld.size < worldBytes) {
+            // The scene grew (instances added): frames in flight may still read the old buffer.
+            if (mWorld.buffer) vkDeviceWaitIdle(mCtx->device());
             vk::destroyBuffer(*mCtx, mWorld);
             auto w = vk::createBuffer(*mCtx, worldBytes + worldBytes / 2, vk::MemoryKind::Device);
             if (!w) return w.status();
@@ -180,14 +204,21 @@ public:
             dirty.push_back(i);
             if (!meshes[in.mesh].skinned()) continue;
             skin.push_back(i);
-            if (in.jointsDirty) {  // only changed data is uploaded
-                std::memcpy(mSkinned[in.gpu].matrices.mapped, in.jointMatrices.data(), in.jointMatrices.size() * 64);
-                in.jointsDirty = false;
-            }
+            // This frame's ring copy (a frame still in flight reads another one).
+            std::memcpy(static_cast<char*>(mSkinned[in.gpu].staging.mapped) + std::size_t(slot) * in.jointMatrices.size() * 64,
+                        in.jointMatrices.data(), in.jointMatrices.size() * 64);
+            in.jointsDirty = false;
         }
-        auto record = [&](VkCommandBuffer cmd, VkBuffer inTris) {
+        auto pre = [&](VkCommandBuffer cmd) {
             for (const GpuMesh* g : refine) g->subdiv->record(cmd);  // ends with a barrier for later reads
             if (!skin.empty()) {
+                for (std::size_t i : skin) {  // this frame's matrices to the device (the build's first barrier ordered earlier reads)
+                    const VkDeviceSize bytes = VkDeviceSize(meshes[instances[i].mesh].jointCount) * 64;
+                    const VkBufferCopy c{bytes * slot, 0, bytes};
+                    vkCmdCopyBuffer(cmd, mSkinned[instances[i].gpu].staging.buffer, mSkinned[instances[i].gpu].matrices.buffer, 1, &c);
+                }
+                vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                                  VK_ACCESS_SHADER_READ_BIT);
                 vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mDeform.pipeline);
                 for (std::size_t i : skin) {
                     const GpuMesh& g = mMeshes[meshes[instances[i].mesh].gpu];
@@ -216,20 +247,17 @@ public:
                     vkCmdPushConstants(cmd, mAssemble.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof p, &p);
                     dispatch(cmd, g.triangles);
                 }
-                vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                                  VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
-            }
-            if (triangles) {
-                VkBufferCopy c{0, 0, VkDeviceSize(triangles) * 48};
-                vkCmdCopyBuffer(cmd, mWorld.buffer, inTris, 1, &c);
-            }
+            }  // the build's first barrier makes mWorld visible to its passes
         };
-        Status s = vk::buildFromDevice(*mBuilder, triangles, record, spec);
-        if (s) {
+        Result<VulkanRecordedFrame> r = VulkanRecordedFrame{};
+        if (cmd) r = vk::recordFromBuffer(*mBuilder, cmd, triangles, mWorld.buffer, pre, spec);
+        else if (Status s = vk::buildFromBuffer(*mBuilder, triangles, mWorld.buffer, pre, spec); !s) r = s;
+        if (r) {
             for (std::size_t i : dirty) instances[i].dirty = false;
             deformed = std::uint32_t(dirty.size());
+            ++mFrame;
         }
-        return s;
+        return r;
     }
 
     Builder& builder() override { return *mBuilder; }
@@ -300,6 +328,8 @@ private:
     std::vector<GpuMesh> mMeshes;
     std::vector<GpuSkinned> mSkinned;
     vk::Buffer mWorld;
+    std::uint32_t mRing = 2;   // the builder's frames in flight
+    std::uint64_t mFrame = 0;  // frames deformed (selects the ring copy)
     std::vector<VkDescriptorPool> mPools;
     bool mSetsDirty = true;
 };

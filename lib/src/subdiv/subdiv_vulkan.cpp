@@ -32,7 +32,8 @@ Status deviceError(std::string msg) { return Status(ErrorCode::DeviceError, "sub
 
 }  // namespace
 
-Result<std::unique_ptr<SubdivEvaluator>> SubdivEvaluator::create(std::shared_ptr<Context> ctx, const SubdivSurface& surface) {
+Result<std::unique_ptr<SubdivEvaluator>> SubdivEvaluator::create(std::shared_ptr<Context> ctx, const SubdivSurface& surface,
+                                                                 std::uint32_t ring) {
     if (!ctx) return Status(ErrorCode::InvalidArgument, "subdivision (Vulkan): no context");
     if (surface.refinedPointCount() == 0 || surface.refinedPointCount() > 0xffffffffu ||
         surface.stencilIndices().size() > 0xffffffffu)
@@ -42,6 +43,7 @@ Result<std::unique_ptr<SubdivEvaluator>> SubdivEvaluator::create(std::shared_ptr
     ev->mCagePoints = std::uint32_t(surface.cagePointCount());
     ev->mStencils = std::uint32_t(surface.refinedPointCount());
     ev->mTriangleCount = std::uint32_t(surface.triangleCount());
+    ev->mRing = std::max<std::uint32_t>(1, ring);
 
     const VkPhysicalDeviceLimits& lim = ev->mCtx->limits();
     const std::uint32_t groups = (ev->mStencils + kGroupSize - 1) / kGroupSize;
@@ -128,7 +130,7 @@ Status SubdivEvaluator::upload(const SubdivSurface& surface) {
     auto cage = createBuffer(ctx, cageBytes, MemoryKind::Device);
     if (!cage) return cage.status();
     mCage = cage.value();
-    auto staging = createBuffer(ctx, cageBytes, MemoryKind::HostVisible);
+    auto staging = createBuffer(ctx, cageBytes * mRing, MemoryKind::HostVisible);
     if (!staging) return staging.status();
     mStaging = staging.value();
     // Storage for the builder's passes; vertex use for an engine drawing the surface.
@@ -178,7 +180,9 @@ Status SubdivEvaluator::setCagePoints(std::span<const glm::vec3> points) {
         return Status(ErrorCode::InvalidArgument, "subdivision (Vulkan): " + std::to_string(points.size()) +
                                                       " cage points given, the surface was created with " +
                                                       std::to_string(mCagePoints) + " (the cage topology is fixed)");
-    std::memcpy(mStaging.mapped, points.data(), points.size_bytes());
+    // A ring of staging copies: the copy of a frame still in flight reads another one.
+    mStagingSlot = (mStagingSlot + 1) % mRing;
+    std::memcpy(static_cast<char*>(mStaging.mapped) + std::size_t(mStagingSlot) * points.size_bytes(), points.data(), points.size_bytes());
     mHaveCage = true;
     return Status::ok();
 }
@@ -188,7 +192,8 @@ void SubdivEvaluator::record(VkCommandBuffer cmd) const {
     // transfer -> compute barrier below extends this execution dependency to the dispatch.
     vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
                          VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0, nullptr, 0, nullptr);
-    VkBufferCopy region{0, 0, VkDeviceSize(mCagePoints) * sizeof(glm::vec3)};
+    const VkDeviceSize bytes = VkDeviceSize(mCagePoints) * sizeof(glm::vec3);
+    VkBufferCopy region{bytes * mStagingSlot, 0, bytes};
     vkCmdCopyBuffer(cmd, mStaging.buffer, mCage.buffer, 1, &region);
     memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                   VK_ACCESS_SHADER_READ_BIT);

@@ -20,15 +20,17 @@ namespace bvx::vk {
 // Not thread-safe. Keeps `ctx` alive; destroy before the device is lost.
 class SubdivEvaluator {
 public:
-    // Waits for the one-time upload.
-    static Result<std::unique_ptr<SubdivEvaluator>> create(std::shared_ptr<Context> ctx, const SubdivSurface& surface);
+    // Waits for the one-time upload. `ring`: staging copies of the cage points, one per frame that
+    // may be in flight (setCagePoints writes the next one; record() copies from it).
+    static Result<std::unique_ptr<SubdivEvaluator>> create(std::shared_ptr<Context> ctx, const SubdivSurface& surface,
+                                                           std::uint32_t ring = 1);
     ~SubdivEvaluator();
     SubdivEvaluator(const SubdivEvaluator&) = delete;
     SubdivEvaluator& operator=(const SubdivEvaluator&) = delete;
 
-    // Copies this frame's cage points into the host-visible staging buffer.
+    // Copies this frame's cage points into the next of the `ring` host-visible staging copies.
     // Preconditions: points.size() == cagePointCount() (else InvalidArgument: the topology is
-    // fixed); no command buffer recorded by record() is still pending on the device.
+    // fixed); the command buffer recorded `ring` calls ago is no longer pending on the device.
     Status setCagePoints(std::span<const glm::vec3> points);
 
     // Records: staging -> cage copy, the stencil dispatch, and a barrier that makes the refined
@@ -62,6 +64,7 @@ private:
     std::uint32_t mCagePoints = 0, mStencils = 0, mTriangleCount = 0;
     std::uint32_t mGroupsX = 1, mGroupsY = 1;
     bool mHaveCage = false;
+    std::uint32_t mRing = 1, mStagingSlot = 0;
 };
 
 }  // namespace bvx::vk

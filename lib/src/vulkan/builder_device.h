@@ -1,5 +1,6 @@
 // Device-side input for a Vulkan builder: GPU work (deformation, instancing) writes the frame's
-// triangles straight into the builder's input buffer, with no round trip through the host.
+// triangles into a buffer of the caller's that the build reads directly, with no copy and no
+// round trip through the host.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -7,17 +8,26 @@
 #include <vulkan/vulkan.h>
 
 #include "brickvox/builder.h"
+#include "brickvox/vulkan_frame.h"
 
 namespace bvx::vk {
 
-// Records commands into `cmd` that write the frame's InTri records (shaders/frame.glsl: p0,
-// meshId, p1, primId, p2, instanceId; 48 bytes) into `inTris`, starting at offset 0.
-using RecordInput = std::function<void(VkCommandBuffer cmd, VkBuffer inTris)>;
+// Records `pre` (which writes `triCount` InTri records — shaders/frame.glsl: p0, meshId, p1,
+// primId, p2, instanceId; 48 bytes — into `input`, from offset 0) and the build reading `input`,
+// into the builder's command buffer; submits and waits (build() semantics: grows and rebuilds on
+// overflow). Fails for a builder that is not Backend::Vulkan.
+Status buildFromBuffer(Builder& builder, std::uint32_t triCount, VkBuffer input, const std::function<void(VkCommandBuffer)>& pre,
+                       const GridSpec& spec);
+// The same, recorded into the caller's `cmd` (the record path of vulkan_frame.h).
+Result<VulkanRecordedFrame> recordFromBuffer(Builder& builder, VkCommandBuffer cmd, std::uint32_t triCount, VkBuffer input,
+                                             const std::function<void(VkCommandBuffer)>& pre, const GridSpec& spec);
 
-// Builds a frame of `triCount` triangles produced by `record` on the builder's device and queue.
-// Fails for a builder that is not Backend::Vulkan. A fitted grid costs one extra submit (the
-// bounds are read back to fit it); a fixed grid builds in one submission.
-Status buildFromDevice(Builder& builder, std::uint32_t triCount, const RecordInput& record, const GridSpec& spec);
+// Tests: waits for the device and reads back every frame buffer's guard band (the kGuardBytes
+// past its capacity, which no pass may write); returns the names of those written, "" if none.
+Result<std::string> guardViolations(Builder& builder);
+
+// The ring length of a Vulkan builder (1 for others).
+std::uint32_t framesInFlight(const Builder& builder);
 
 // Runs `record` on the builder's queue and waits (uploads and one-off passes of its users).
 Status runOnBuilderQueue(Builder& builder, const std::function<void(VkCommandBuffer)>& record);

@@ -1,39 +1,39 @@
-// The Vulkan backend behind the Builder interface: records the frame's stages (setup, coarse,
-// bricks, fine) into one command buffer, submits, waits, and grows buffers when a count overflows.
+// The Vulkan backend behind the Builder interface: a ring of frame slots; each frame is recorded
+// (frame_record.cpp) into the engine's command buffer (record path) or into the builder's own,
+// submitted and waited for (build()). Capacities are checked on the GPU; the host grows buffers
+// from the counts a frame reports, read back without a wait.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 
 #include "brickvox/builder.h"
+#include "brickvox/vulkan_frame.h"
 #include "core/gather.h"
 #include "vulkan/builder_device.h"
 #include "vulkan/context.h"
 #include "vulkan/frame.h"
+#include "vulkan/frame_record.h"
 #include "vulkan/pipelines.h"
 
 namespace bvx::vk {
 
+using namespace layout;
+
 namespace {
 
-constexpr std::uint32_t kMaxGroups = 65535;
-
-// Between the frame's passes: every earlier write visible to every later read, write or indirect read.
-void computeBarrier(VkCommandBuffer cmd) {
-    memoryBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT,
-                  VK_PIPELINE_STAGE_ALL_COMMANDS_BIT,
-                  VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
-                      VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_INDIRECT_COMMAND_READ_BIT);
+std::string statusText(std::uint32_t status) {
+    std::string s;
+    auto add = [&](std::uint32_t bit, const char* what) {
+        if (status & bit) s += std::string(s.empty() ? "" : ", ") + what;
+    };
+    add(BVX_STATUS_CELLS, "grid cells");
+    add(BVX_STATUS_CELL_ENTRIES, "cell entries");
+    add(BVX_STATUS_BRICKS, "bricks");
+    add(BVX_STATUS_SUB_ENTRIES, "sub-cell entries");
+    add(BVX_STATUS_GRID, "invalid grid");
+    return s;
 }
-
-// Dispatches `groups` workgroups split over x and y (the shaders linearize them).
-void dispatchLinear(VkCommandBuffer cmd, std::uint64_t groups) {
-    if (groups == 0) return;
-    const std::uint32_t x = std::uint32_t(std::min<std::uint64_t>(groups, kMaxGroups));
-    const std::uint32_t y = std::uint32_t((groups + x - 1) / x);
-    vkCmdDispatch(cmd, x, y, 1);
-}
-
-std::uint64_t groupsFor(std::uint64_t items, std::uint64_t perGroup) { return (items + perGroup - 1) / perGroup; }
 
 class VulkanBuilder final : public Builder {
 public:
@@ -50,6 +50,8 @@ public:
 
     Status init(const BuilderDesc& d) {
         mDesc = d;
+        if (d.framesInFlight < 2 || d.framesInFlight > 16)
+            return Status(ErrorCode::InvalidArgument, "framesInFlight " + std::to_string(d.framesInFlight) + " is out of range 2..16");
         auto ctx = Context::create(d.vulkan);
         if (!ctx) return ctx.status();
         mCtx = *ctx;
@@ -57,9 +59,11 @@ public:
         if (!sub) return sub.status();
         mSubmitter = std::move(*sub);
         if (Status s = mPipelines.create(*mCtx); !s) return s;
-        VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * (kFrameBindings + 12)};  // frame set + 3 scan sets, 2 frames
+        mFrames = std::vector<FrameResources>(d.framesInFlight);
+        const std::uint32_t sets = d.framesInFlight * (1 + kScanSets);
+        VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, d.framesInFlight * (BVX_FRAME_BINDINGS + 4 * kScanSets)};
         VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-        pi.maxSets = 8;
+        pi.maxSets = sets;
         pi.poolSizeCount = 1;
         pi.pPoolSizes = &ps;
         if (VkResult r = vkCreateDescriptorPool(mCtx->device(), &pi, nullptr, &mPool); r != VK_SUCCESS)
@@ -68,66 +72,73 @@ public:
         vkGetPhysicalDeviceQueueFamilyProperties(mCtx->physicalDevice(), &families, nullptr);
         std::vector<VkQueueFamilyProperties> fp(families);
         vkGetPhysicalDeviceQueueFamilyProperties(mCtx->physicalDevice(), &families, fp.data());
-        if (mCtx->queueFamily() < families && fp[mCtx->queueFamily()].timestampValidBits > 0) {
-            VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
-            qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
-            qi.queryCount = kStamps;
-            if (vkCreateQueryPool(mCtx->device(), &qi, nullptr, &mQueries) != VK_SUCCESS) mQueries = VK_NULL_HANDLE;
+        mRecorder.consumerStages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
+        if (mCtx->queueFamily() < families) {
+            const VkQueueFamilyProperties& q = fp[mCtx->queueFamily()];
+            if (q.queueFlags & VK_QUEUE_GRAPHICS_BIT)
+                mRecorder.consumerStages |= VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
+            if (q.timestampValidBits > 0) {
+                VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+                qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
+                qi.queryCount = kStamps * d.framesInFlight;
+                if (vkCreateQueryPool(mCtx->device(), &qi, nullptr, &mQueries) != VK_SUCCESS) mQueries = VK_NULL_HANDLE;
+            }
         }
+        mRecorder.ctx = mCtx.get();
+        mRecorder.pipelines = &mPipelines;
+        mRecorder.queries = mQueries;
         return Status::ok();
     }
 
+    // ---- build(): record into the builder's own command buffer, submit, wait.
     Status build(std::span<const MeshView> meshes, const GridSpec& spec) override {
         const auto start = std::chrono::steady_clock::now();
-        Result<GridDesc> grid = resolveGrid(spec, meshes);
-        if (!grid) return grid.status();
+        if (Status s = checkSpec(spec); !s) return s;
         std::uint64_t total = 0;
         if (Status s = detail::checkMeshViews(meshes, total); !s) return s;
-        FrameResources* f = nullptr;
-        if (Status s = prepare(total, cellCount(*grid), f); !s) return s;
-        // Gather every triangle into the upload buffer; non-finite ones too: the setup shader
-        // rejects them, as it must for device-side input.
-        auto* in = static_cast<std::uint8_t*>(f->buffers[kInTris].mapped);
-        std::uint32_t n = 0;
-        Status gs = detail::forEachTriangle(meshes, [&](const glm::vec3 p[3], const MeshView& m, std::size_t t, bool) {
-            TriRecord r;  // same 48-byte shape as InTri: p0, meshId, p1, primId, p2, instanceId
-            r.v0 = p[0];
-            r.e1 = p[1];
-            r.e2 = p[2];
-            r.meshId = m.meshId;
-            r.primId = std::uint32_t(t);
-            r.instanceId = m.instanceId;
-            std::memcpy(in + std::size_t(n++) * sizeof r, &r, sizeof r);
-        });
-        if (!gs) return gs;
-        return run(*f, *grid, n, nullptr, start);
+        if (total > 0xFFFFFFFFull) return Status(ErrorCode::InvalidArgument, "more than 2^32 triangles in one frame");
+        FrameInput in;
+        in.triangles = std::uint32_t(total);
+        in.upload = true;
+        return buildSync(in, spec, start, &meshes);
     }
 
-    // Device-side input (DynamicScene): `record` writes `triCount` InTri records into the given
-    // buffer from GPU work recorded into the build's command buffer, before the setup stage; no
-    // host round trip, except one extra submit to read the bounds when the grid is fitted.
-    Status buildDevice(std::uint32_t triCount, const RecordInput& record, const GridSpec& spec) {
+    // Device-side input written by `pre` into `external` (DynamicScene), built and waited for.
+    Status buildExternal(std::uint32_t triCount, VkBuffer external, const std::function<void(VkCommandBuffer)>& pre,
+                         const GridSpec& spec) {
         const auto start = std::chrono::steady_clock::now();
-        GridDesc grid{};
-        FrameResources* f = nullptr;
-        if (!spec.fitted) {
-            if (Status s = validateGrid(spec.explicitGrid); !s) return s;
-            grid = spec.explicitGrid;
-            if (Status s = prepare(triCount, cellCount(grid), f); !s) return s;
-            return run(*f, grid, triCount, &record, start);
-        }
-        if (Status s = prepare(triCount, std::max<std::uint64_t>(mCaps.cells, 1), f); !s) return s;
-        Result<Bounds> b = deviceBounds(*f, triCount, record);
-        if (!b) return b.status();
-        Result<GridDesc> g = fitGrid(*b, spec.resolution);
-        if (!g) return g.status();
-        if (Status s = prepare(triCount, cellCount(*g), f); !s) return s;
-        return run(*f, *g, triCount, nullptr, start);  // the input is already in inTris
+        if (Status s = checkSpec(spec); !s) return s;
+        FrameInput in;
+        in.triangles = triCount;
+        in.external = external;
+        in.pre = pre;
+        return buildSync(in, spec, start, nullptr);
     }
 
-    const std::shared_ptr<Context>& contextRef() const { return mCtx; }
-    VkCommandBuffer beginCommands() { return mSubmitter->begin(); }
-    Status submitCommands() { return mSubmitter->submitAndWait(); }
+    // ---- the record path
+    Result<VulkanRecordedFrame> record(VkCommandBuffer cmd, FrameInput in, const GridSpec& spec, std::span<const MeshView>* host) {
+        const auto start = std::chrono::steady_clock::now();
+        if (cmd == VK_NULL_HANDLE) return Status(ErrorCode::InvalidArgument, "recordBuild: no command buffer");
+        if (Status s = checkSpec(spec); !s) return s;
+        const std::uint32_t slot = std::uint32_t(mFrameCounter % mFrames.size());
+        FrameResources& f = mFrames[slot];
+        if (f.pending) harvest(f, true);  // frame k - N: done, by the frames-in-flight contract
+        if (Status s = prepare(f, in.triangles, spec); !s) return s;
+        if (host)
+            if (Status s = gatherHost(f, *host); !s) return s;
+        if (Status s = mRecorder.record(cmd, f, slot, mFrameCounter, in, spec); !s) return s;
+        f.pending = true;
+        f.hostCounts = false;
+        f.frameIndex = mFrameCounter++;
+        f.triangles = in.triangles;
+        publish(slot);
+        mRecordHostMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        VulkanRecordedFrame r;
+        r.frameIndex = f.frameIndex;
+        r.slot = slot;
+        r.frameInfo = {f.buffers[BVX_B_INFO].buffer, 0, sizeof(FrameInfo)};
+        return r;
+    }
 
     const Brickmap& result() const override {
         if (!mDownloaded && mCurrent >= 0) {
@@ -140,253 +151,265 @@ public:
     Backend backend() const override { return Backend::Vulkan; }
     const VulkanBrickmapBuffers* vulkanBuffers() const override { return mCurrent >= 0 ? &mBuffers : nullptr; }
     std::string deviceName() const override { return mCtx ? mCtx->deviceName() : "none"; }
-    const std::shared_ptr<Context>& context() const { return mCtx; }  // for builderContext()
+    const std::shared_ptr<Context>& context() const { return mCtx; }
+    std::uint32_t framesInFlight() const { return std::uint32_t(mFrames.size()); }
+
+    // Reads every slot's guard bands back (waits for the device): the names of the buffers whose
+    // guard band was written, empty when all are intact.
+    Result<std::string> guardViolations() {
+        vkDeviceWaitIdle(mCtx->device());
+        std::string bad;
+        for (std::size_t slot = 0; slot < mFrames.size(); ++slot) {
+            FrameResources& f = mFrames[slot];
+            if (f.guardsPending) continue;  // never recorded since its buffers were made
+            for (std::uint32_t b = 0; b < BVX_FRAME_BINDINGS; ++b) {
+                const Buffer& buf = f.buffers[b];
+                if (!buf.buffer) continue;
+                const VkDeviceSize off = std::max<VkDeviceSize>(16, bindingBytes(b, f.capacity)), bytes = (buf.size - off) / 4 * 4;
+                if (!mStaging.buffer || mStaging.size < bytes) {
+                    destroyBuffer(*mCtx, mStaging);
+                    auto r = createBuffer(*mCtx, std::max<VkDeviceSize>(bytes, 4096), MemoryKind::HostVisible);
+                    if (!r) return r.status();
+                    mStaging = *r;
+                }
+                VkCommandBuffer cmd = mSubmitter->begin();
+                if (!cmd) return Status(ErrorCode::DeviceError, "the builder's command buffer is still in use");
+                VkBufferCopy c{off, 0, bytes};
+                vkCmdCopyBuffer(cmd, buf.buffer, mStaging.buffer, 1, &c);
+                memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
+                if (Status s = mSubmitter->submitAndWait(); !s) return s;
+                const auto* w = static_cast<const std::uint32_t*>(mStaging.mapped);
+                for (VkDeviceSize i = 0; i < bytes / 4; ++i)
+                    if (w[i] != kGuardWord) {
+                        bad += (bad.empty() ? "" : ", ") + std::string(bindingName(b)) + " (slot " + std::to_string(slot) + ")";
+                        break;
+                    }
+            }
+        }
+        return bad;
+    }
+
+    VkCommandBuffer beginCommands() { return mSubmitter->begin(); }
+    Status submitCommands() { return mSubmitter->submitAndWait(); }
 
 private:
-    // Sizes the frame that the next build writes for `triangles` input triangles and `cells`.
-    Status prepare(std::uint64_t triangles, std::uint64_t cells, FrameResources*& out) {
-        FrameResources& f = mFrames[mCurrent < 0 ? 0 : 1 - mCurrent];
-        // Capacities are the builder's (both frames grow together); sizes follow the frame.
-        FrameSizes& sizes = mCaps;
-        sizes.triangles = std::max<std::uint64_t>(triangles, 1);
-        sizes.cells = cells;
-        if (sizes.cellCap == 0) sizes.cellCap = mDesc.initialCellEntries ? mDesc.initialCellEntries : std::max<std::uint64_t>(4096, 8 * triangles);
-        if (sizes.brickCap == 0) sizes.brickCap = mDesc.initialBricks ? mDesc.initialBricks : std::max<std::uint64_t>(64, std::min<std::uint64_t>(cells, 2 * triangles + 64));
-        if (sizes.subCap == 0) sizes.subCap = mDesc.initialSubCellEntries ? mDesc.initialSubCellEntries : 4 * sizes.cellCap;
-        if (Status s = f.ensure(*mCtx, mPipelines, mPool, sizes); !s) return s;
-        out = &f;
+    Status checkSpec(const GridSpec& spec) const {
+        if (spec.anchored()) {
+            if (!(spec.cellSize > 1e-30f) || !std::isfinite(spec.cellSize))
+                return Status(ErrorCode::InvalidArgument, "grid: anchored cell size must be positive and finite");
+            if (!std::isfinite(spec.anchor.x) || !std::isfinite(spec.anchor.y) || !std::isfinite(spec.anchor.z))
+                return Status(ErrorCode::InvalidArgument, "grid: anchor is not finite");
+            return Status::ok();
+        }
+        if (!spec.fitted) return validateGrid(spec.explicitGrid);
+        return fitGrid(Bounds{}, spec.resolution).status();  // the resolution's range
+    }
+
+    // Cells a frame of `spec` can need: exact for fixed grids, the bound for fitted ones; anchored
+    // grids start from a guess and grow.
+    std::uint64_t cellsFor(const GridSpec& spec) const {
+        if (spec.anchored()) return std::max<std::uint64_t>(mCaps.cells, 1u << 15);
+        if (!spec.fitted) return cellCount(spec.explicitGrid);
+        const std::uint64_t d = (spec.resolution + kBrickDim - 1) / kBrickDim + 1;
+        return std::min<std::uint64_t>(d * d * d, kMaxCells);
+    }
+
+    // Sizes slot `f` for `triangles` and `spec` from the builder's capacities (which only grow).
+    Status prepare(FrameResources& f, std::uint64_t triangles, const GridSpec& spec) {
+        FrameSizes& c = mCaps;
+        c.triangles = std::max<std::uint64_t>({c.triangles, triangles, 1});
+        c.cells = std::max(c.cells, cellsFor(spec));
+        if (c.cellCap == 0) c.cellCap = mDesc.initialCellEntries ? mDesc.initialCellEntries : std::max<std::uint64_t>(4096, 8 * triangles);
+        if (c.brickCap == 0)
+            // A guess that grows: a smaller brick capacity also means fewer sort passes (keys are sub-cells).
+            c.brickCap = mDesc.initialBricks ? mDesc.initialBricks : std::max<std::uint64_t>(64, std::min<std::uint64_t>(c.cells, triangles / 8 + 1024));
+        if (c.subCap == 0) c.subCap = mDesc.initialSubCellEntries ? mDesc.initialSubCellEntries : 4 * c.cellCap;
+        if (Status s = f.ensure(*mCtx, mPipelines, mPool, c); !s) return s;
         return Status::ok();
     }
 
-    // Runs the device input and the bounds pass; returns the bounds of the finite triangles
-    // (the same set as computeBounds on the CPU).
-    Result<Bounds> deviceBounds(FrameResources& f, std::uint32_t n, const RecordInput& record) {
-        VkCommandBuffer cmd = mSubmitter->begin();
-        std::uint32_t init[6] = {0xFFFFFFFFu, 0xFFFFFFFFu, 0xFFFFFFFFu, 0, 0, 0};
-        vkCmdUpdateBuffer(cmd, f.buffers[kCounters].buffer, kCntBounds * 4, sizeof init, init);
-        computeBarrier(cmd);
-        record(cmd, f.buffers[kInTris].buffer);
-        computeBarrier(cmd);
-        FramePush push{};
-        push.triCount = n;
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipelines.bounds.pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipelines.bounds.layout, 0, 1, &f.frameSet, 0, nullptr);
-        vkCmdPushConstants(cmd, mPipelines.bounds.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-        dispatchLinear(cmd, groupsFor(n, 64));
-        memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
-        if (Status s = mSubmitter->submitAndWait(); !s) return s;
-        const auto* c = static_cast<const std::uint32_t*>(f.buffers[kCounters].mapped) + kCntBounds;
-        auto decode = [](std::uint32_t k) {  // inverse of the ordered-uint key in bounds.comp
-            std::uint32_t bits = (k & 0x80000000u) ? (k & 0x7FFFFFFFu) : ~k;
-            float x;
-            std::memcpy(&x, &bits, 4);
-            return x;
-        };
-        Bounds b;
-        if (c[0] == 0xFFFFFFFFu) return b;  // no finite triangle
-        b.lo = glm::vec3(decode(c[0]), decode(c[1]), decode(c[2]));
-        b.hi = glm::vec3(decode(c[3]), decode(c[4]), decode(c[5]));
-        return b;
+    // Host meshes into the slot's persistently mapped upload buffer (InTri records).
+    Status gatherHost(FrameResources& f, std::span<const MeshView> meshes) {
+        const VkDeviceSize need = std::max<VkDeviceSize>(16, f.capacity.triangles * 48);
+        if (!f.upload.buffer || f.upload.size < need) {
+            destroyBuffer(*mCtx, f.upload);
+            auto r = createBuffer(*mCtx, need, MemoryKind::HostVisible);
+            if (!r) return r.status();
+            f.upload = *r;
+        }
+        auto* out = static_cast<std::uint8_t*>(f.upload.mapped);
+        std::uint32_t n = 0;
+        // Non-finite triangles too: the setup shader rejects them, as it must for device-side input.
+        return detail::forEachTriangle(meshes, [&](const glm::vec3 p[3], const MeshView& m, std::size_t t, bool) {
+            TriRecord r;  // same 48-byte shape as InTri: p0, meshId, p1, primId, p2, instanceId
+            r.v0 = p[0];
+            r.e1 = p[1];
+            r.e2 = p[2];
+            r.meshId = m.meshId;
+            r.primId = std::uint32_t(t);
+            r.instanceId = m.instanceId;
+            std::memcpy(out + std::size_t(n++) * sizeof r, &r, sizeof r);
+        });
     }
 
-    // Runs the frame (with `pre` recorded ahead of setup when given), grows capacities and
-    // rebuilds on overflow, and publishes the result.
-    Status run(FrameResources& f, const GridDesc& grid, std::uint32_t n, const RecordInput* pre,
-               std::chrono::steady_clock::time_point start) {
-        BuildStats st;
-        st.inputTriangles = n;
+    Status buildSync(FrameInput in, const GridSpec& spec, std::chrono::steady_clock::time_point start, std::span<const MeshView>* host) {
+        // Any frame recorded through the record path must be complete before build() reuses a slot.
+        const std::uint32_t slot = std::uint32_t(mCurrent < 0 ? 0 : (mCurrent + 1) % int(mFrames.size()));
+        FrameResources& f = mFrames[slot];
+        if (f.pending) harvest(f, true);
+        std::uint32_t rebuilds = 0;
+        std::string note;
         for (int attempt = 0;; ++attempt) {
-            if (Status s = runFrame(f, grid, n, attempt == 0 ? pre : nullptr); !s) return s;
-            const auto* c = static_cast<const std::uint32_t*>(f.buffers[kCounters].mapped);
-            const std::uint64_t entries = c[kCntCellEntries], bricks = c[kCntBricks], subs = c[kCntSubEntries];
-            FrameSizes& grow = mCaps;
-            std::string note;
-            auto check = [&](std::uint64_t need, std::uint64_t& cap, const char* name) {
-                if (need <= cap) return;
-                const std::uint64_t next = need + need / 4 + 64;
-                note += std::string(note.empty() ? "" : ", ") + name + " " + std::to_string(cap) + " -> " + std::to_string(next);
-                cap = next;
-            };
-            const std::uint64_t oldCellCap = grow.cellCap;
-            check(entries, grow.cellCap, "cellEntries");
-            check(bricks, grow.brickCap, "bricks");
-            // Sub-cell counts are only complete when cells and bricks fitted; otherwise scale the
-            // sub-cell capacity with the entry capacity, so the next attempt likely fits.
-            if (note.empty()) check(subs, grow.subCap, "subCellEntries");
-            else if (grow.cellCap > oldCellCap) grow.subCap = std::max(grow.subCap, grow.subCap * grow.cellCap / oldCellCap);
-            if (note.empty()) {
-                f.grid = grid;
-                f.triangles = n;
-                f.cellEntries = std::uint32_t(entries);
-                f.bricks = std::uint32_t(bricks);
-                f.subEntries = std::uint32_t(subs);
-                st.clippedTriangles = c[kCntClipped];
-                st.outsideTriangles = c[kCntOutside];
-                st.occupiedSubCells = c[kCntSubCells];
-                st.rejectedTriangles = c[kCntRejected];
-                st.acceptedTriangles = n - c[kCntRejected];
-                break;
+            if (Status s = prepare(f, in.triangles, spec); !s) return s;
+            if (host && (attempt == 0 || f.upload.size < f.capacity.triangles * 48))
+                if (Status s = gatherHost(f, *host); !s) return s;
+            VkCommandBuffer cmd = mSubmitter->begin();
+            if (cmd == VK_NULL_HANDLE) return Status(ErrorCode::DeviceError, "the builder's command buffer is still in use");
+            if (Status s = mRecorder.record(cmd, f, slot, mFrameCounter, in, spec); !s) {
+                vkEndCommandBuffer(cmd);
+                return s;
             }
-            st.capacityRebuilds++;
-            st.capacityNote += (st.capacityNote.empty() ? "" : "; ") + note;
-            if (Status s = f.ensure(*mCtx, mPipelines, mPool, grow); !s) return s;
+            if (Status s = mSubmitter->submitAndWait(); !s) return s;
+            f.pending = true;
+            f.frameIndex = mFrameCounter++;
+            f.triangles = in.triangles;
+            const std::string grew = harvest(f, false);
+            const std::uint32_t status = f.info.status;
+            if (status & BVX_STATUS_GRID)
+                return Status(ErrorCode::InvalidArgument, "grid: the frame's " + std::string(spec.anchored() ? "anchored" : "fitted") +
+                                                              " grid is invalid (more than " +
+                                                              std::to_string(BVX_MAX_SUBCELLS_PER_AXIS / kBrickDim) +
+                                                              " cells along an axis, or bounds too far from the anchor)");
+            if (status == 0) break;
+            ++rebuilds;
+            note += (note.empty() ? "" : "; ") + grew;
             if (!mDesc.rebuildOnOverflow)
-                return Status(ErrorCode::OutOfMemory, "capacity exceeded (" + note + "); buffers grown for the next build");
+                return Status(ErrorCode::OutOfMemory, "capacity exceeded (" + grew + "); buffers grown for the next build");
             if (attempt >= 3) return Status(ErrorCode::DeviceError, "capacities did not converge: " + note);
+            // Grow this slot's buffers now and build the frame again.
         }
-        mCurrent = int(&f - mFrames);
-        mDownloaded = false;
-        fillStats(st, f);
-        st.hostMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-        mStats = std::move(st);
-        fillBuffers(f);
+        mStats.capacityRebuilds = rebuilds;
+        mStats.capacityNote = note;
+        mStats.hostMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        publish(slot);
         return Status::ok();
     }
 
-    static constexpr std::uint32_t kStamps = 5;
-
-    void stamp(VkCommandBuffer cmd, std::uint32_t i) {
-        if (mQueries) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, mQueries, i);
-    }
-
-    // Exclusive scan of up to n elements (fewer with countSlot: see shaders/scan.comp).
-    void scan(VkCommandBuffer cmd, VkDescriptorSet set, std::uint64_t n, std::uint32_t totalSlot,
-              std::uint32_t countSlot = kNoSlot, std::uint32_t countScale = 1) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipelines.scan.pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipelines.scan.layout, 0, 1, &set, 0, nullptr);
-        const std::uint64_t groups = groupsFor(n, 1024);
-        for (std::uint32_t mode = 0; mode < 3; ++mode) {
-            ScanPush p{std::uint32_t(n), mode, countSlot, countScale, totalSlot};
-            vkCmdPushConstants(cmd, mPipelines.scan.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof p, &p);
-            if (mode == 1) vkCmdDispatch(cmd, 1, 1, 1);
-            else dispatchLinear(cmd, groups);
-            computeBarrier(cmd);
-        }
-    }
-
-    // Without sorting the unsorted lists are the result (copied whole: their length is on the GPU).
-    void copyUnsorted(VkCommandBuffer cmd, FrameResources& f, FrameBinding from, FrameBinding to, std::uint64_t cap) {
-        VkBufferCopy c{0, 0, cap * 4};
-        vkCmdCopyBuffer(cmd, f.buffers[from].buffer, f.buffers[to].buffer, 1, &c);
-        computeBarrier(cmd);
-    }
-
-    Status runFrame(FrameResources& f, const GridDesc& g, std::uint32_t n, const RecordInput* pre) {
-        const FrameSizes& cap = f.capacity;
-        FramePush push{};
-        for (int i = 0; i < 3; ++i) {
-            push.origin[i] = g.origin[i];
-            push.dims[i] = g.dims[i];
-        }
-        push.cellSize = g.cellSize;
-        push.scale = float(double(4 * layout::BVX_LATTICE) / double(g.cellSize));  // = detail::snapParams
-        push.triCount = n;
-        push.cellCap = std::uint32_t(cap.cellCap);
-        push.brickCap = std::uint32_t(cap.brickCap);
-        push.subCap = std::uint32_t(cap.subCap);
-        push.cells = std::uint32_t(cap.cells);
-        auto& B = f.buffers;
-
-        VkCommandBuffer cmd = mSubmitter->begin();
-        if (mQueries) vkCmdResetQueryPool(cmd, mQueries, 0, kStamps);
-        std::uint32_t counters[kCounterSlots] = {};
-        counters[1] = counters[2] = 1;  // indirect y, z of the big-triangle passes
-        vkCmdUpdateBuffer(cmd, B[kCounters].buffer, 0, sizeof counters, counters);
-        vkCmdFillBuffer(cmd, B[kCellCount].buffer, 0, VK_WHOLE_SIZE, 0);
-        vkCmdFillBuffer(cmd, B[kBrickMask].buffer, 0, VK_WHOLE_SIZE, 0);
-        vkCmdFillBuffer(cmd, B[kSubCount].buffer, 0, VK_WHOLE_SIZE, 0);
-        computeBarrier(cmd);
-        if (pre) {
-            (*pre)(cmd, B[kInTris].buffer);
-            computeBarrier(cmd);
-        }
-        stamp(cmd, 0);
-
-        // indirect: byte offset of (x, y, z) in the counters buffer, or -1 for a direct dispatch.
-        auto run = [&](const Pipeline& p, std::uint32_t mode, std::uint64_t groups, long indirect = -1) {
-            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
-            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.layout, 0, 1, &f.frameSet, 0, nullptr);
-            push.mode = mode;
-            vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-            if (indirect >= 0) vkCmdDispatchIndirect(cmd, B[kCounters].buffer, VkDeviceSize(indirect));
-            else dispatchLinear(cmd, groups);
-            computeBarrier(cmd);
-        };
-        const std::uint64_t triGroups = groupsFor(n, 64), cellGroups = groupsFor(cap.cells, 64);
-        // setup
-        run(mPipelines.setup, 0, triGroups);
-        stamp(cmd, 1);
-        // coarse: count -> scan -> fill -> sort
-        run(mPipelines.coarseCount, 0, triGroups);
-        run(mPipelines.coarseCount, 1, 0, kCntBigGroups * 4);
-        scan(cmd, f.scanSets[0], cap.cells, kCntCellEntries);
-        run(mPipelines.bricks, 2, 1);  // dispatch size of the per-entry passes
-        VkBufferCopy cc{0, 0, cap.cells * 4};
-        vkCmdCopyBuffer(cmd, B[kCellTriBegin].buffer, B[kCellCursor].buffer, 1, &cc);
-        computeBarrier(cmd);
-        run(mPipelines.coarseFill, 0, triGroups);
-        run(mPipelines.coarseFill, 1, 0, kCntBigGroups * 4);
-        if (mDesc.sortLists) run(mPipelines.sort, 0, 0, kCntFineGroups * 4);
-        else copyUnsorted(cmd, f, kCellTrisUnsorted, kCellTris, cap.cellCap);
-        stamp(cmd, 2);
-        // bricks: occupied flags -> scan -> ids
-        run(mPipelines.bricks, 0, cellGroups);
-        scan(cmd, f.scanSets[1], cap.cells, kCntBricks);
-        run(mPipelines.bricks, 1, cellGroups);
-        stamp(cmd, 3);
-        // fine: count -> scan -> fill -> sort
-        const std::uint64_t subs = cap.brickCap * kBrickCells;
-        run(mPipelines.fineCount, 0, 0, kCntFineGroups * 4);
-        scan(cmd, f.scanSets[2], subs, kCntSubEntries, kCntBricks, kBrickCells);
-        run(mPipelines.bricks, 3, 1);
-        run(mPipelines.fineFill, 0, 0, kCntFineGroups * 4);
-        if (mDesc.sortLists) run(mPipelines.sort, 1, 0, kCntSortGroups * 4);
-        else copyUnsorted(cmd, f, kBrickTrisUnsorted, kBrickTris, cap.subCap);
-        stamp(cmd, 4);
-        // The totals are in the counters buffer (scans wrote them): make them visible to the host.
-        memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
-        return mSubmitter->submitAndWait();
-    }
-
-    void fillStats(BuildStats& st, const FrameResources& f) {
-        st.occupiedCells = st.bricks = f.bricks;
-        st.cellEntries = f.cellEntries;
-        st.subCellEntries = f.subEntries;
-        st.bytes = sizeof(GridDesc) + std::uint64_t(cellCount(f.grid)) * 8 + 4 + std::uint64_t(f.cellEntries) * 4 +
-                   std::uint64_t(f.bricks) * (4 + 8 + 64 * 4) + 4 + std::uint64_t(f.subEntries) * 4 + std::uint64_t(f.triangles) * 48;
+    // Reads slot `f`'s FrameInfo and timestamps (its frame has finished), makes them the stats
+    // (on the record path: the latest complete information), and grows the builder's capacities
+    // from what the frame needed. Returns what grew.
+    std::string harvest(FrameResources& f, bool lagged) {
+        f.pending = false;
+        std::memcpy(&f.info, f.readback.mapped, sizeof(FrameInfo));
+        f.hostCounts = true;
+        const FrameInfo& I = f.info;
+        BuildStats st;
+        st.frameIndex = f.frameIndex;
+        st.inputTriangles = f.triangles;
+        st.rejectedTriangles = I.rejected;
+        st.acceptedTriangles = f.triangles - std::min(f.triangles, I.rejected);
+        st.clippedTriangles = I.clipped;
+        st.outsideTriangles = I.outside;
+        st.occupiedCells = st.bricks = I.bricks;
+        st.cellEntries = I.cellEntries;
+        st.subCellEntries = I.subCellEntries;
+        st.occupiedSubCells = I.occupiedSubCells;
+        st.bytes = sizeof(GridDesc) + std::uint64_t(I.cells) * 8 + 4 + std::uint64_t(I.cellEntries) * 4 +
+                   std::uint64_t(I.bricks) * (4 + 8 + 64 * 4) + 4 + std::uint64_t(I.subCellEntries) * 4 + std::uint64_t(f.triangles) * 48;
+        st.complete = I.status == 0;
         if (mQueries) {
             std::uint64_t ts[kStamps];
-            if (vkGetQueryPoolResults(mCtx->device(), mQueries, 0, kStamps, sizeof ts, ts, sizeof ts[0],
-                                      VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT) == VK_SUCCESS) {
+            const std::uint32_t slot = std::uint32_t(&f - mFrames.data());
+            if (vkGetQueryPoolResults(mCtx->device(), mQueries, slot * kStamps, kStamps, sizeof ts, ts, sizeof ts[0], VK_QUERY_RESULT_64_BIT) ==
+                VK_SUCCESS) {
                 const double period = mCtx->limits().timestampPeriod * 1e-6;  // ns -> ms
-                const char* names[] = {"setup", "coarse", "bricks", "fine"};
-                for (int i = 0; i < 4; ++i) st.stages.push_back({names[i], double(ts[i + 1] - ts[i]) * period});
+                auto span = [&](std::uint32_t a, std::uint32_t b) { return double(ts[b] - ts[a]) * period; };
+                // The four stages (grid fitting counts to setup), then every pass.
+                st.stages = {{"setup", span(0, 2)}, {"coarse", span(2, 6)}, {"bricks", span(6, 7)}, {"fine", span(7, 11)}};
+                for (std::uint32_t i = 0; i + 1 < kStamps; ++i) st.passes.push_back({kPassNames[i], span(i, i + 1)});
             }
         }
         for (const auto& s : st.stages) st.totalMs += s.ms;
+        // Growth, from the counts the frame made (exact where the frame got that far).
+        std::string note;
+        FrameSizes& c = mCaps;
+        auto grow = [&](std::uint64_t need, std::uint64_t& cap, const char* name) {
+            if (need <= cap) return;
+            const std::uint64_t next = need + need / 4 + 64;
+            note += std::string(note.empty() ? "" : ", ") + name + " " + std::to_string(cap) + " -> " + std::to_string(next);
+            cap = next;
+        };
+        if (I.status & BVX_STATUS_CELLS) grow(I.cellsNeeded, c.cells, "cells");
+        const std::uint64_t oldCellCap = c.cellCap;
+        grow(I.cellEntries, c.cellCap, "cellEntries");
+        grow(I.bricks, c.brickCap, "bricks");
+        if (I.subEntriesValid) grow(I.subCellEntries, c.subCap, "subCellEntries");
+        else if (c.cellCap > oldCellCap || (I.status & (BVX_STATUS_CELLS | BVX_STATUS_BRICKS)))  // partial sub-cell counts
+            c.subCap = std::max(c.subCap, 4 * c.cellCap);
+        if (!st.complete) {
+            st.capacityNote = "frame " + std::to_string(f.frameIndex) + " incomplete (" + statusText(I.status) + ")" +
+                              (note.empty() ? "" : "; grown: " + note);
+        }
+        if (!mHaveStats || f.frameIndex >= mStats.frameIndex) {  // never older statistics than those shown
+            mStats = std::move(st);
+            mStats.hostMs = lagged ? mRecordHostMs : 0.0;
+            mHaveStats = true;
+        }
+        return note.empty() ? statusText(I.status) : note;
     }
 
-    void fillBuffers(const FrameResources& f) {
-        auto range = [&](FrameBinding b, VkDeviceSize bytes) { return VulkanBufferRange{f.buffers[b].buffer, 0, bytes}; };
-        const std::uint64_t cells = cellCount(f.grid);
-        mBuffers.grid = f.grid;
-        mBuffers.bricks = f.bricks;
-        mBuffers.cellEntries = f.cellEntries;
-        mBuffers.subCellEntries = f.subEntries;
+    // Makes slot the current result: exact ranges when its counts are known (build()), the
+    // buffers' capacities on the record path.
+    void publish(std::uint32_t slot) {
+        mCurrent = int(slot);
+        mDownloaded = false;
+        const FrameResources& f = mFrames[slot];
+        auto range = [&](std::uint32_t b, VkDeviceSize bytes) { return VulkanBufferRange{f.buffers[b].buffer, 0, bytes}; };
+        mBuffers = VulkanBrickmapBuffers{};
+        mBuffers.frameInfo = range(BVX_B_INFO, sizeof(FrameInfo));
+        mBuffers.frameIndex = f.frameIndex;
+        mBuffers.exact = f.hostCounts;
+        if (f.hostCounts) {
+            const FrameInfo& I = f.info;
+            const std::uint64_t cells = I.cells;
+            const std::uint64_t bricks = std::min<std::uint64_t>(I.bricks, f.capacity.brickCap);
+            const std::uint64_t entries = std::min<std::uint64_t>(I.cellEntries, f.capacity.cellCap);
+            const std::uint64_t subs = std::min<std::uint64_t>(I.subCellEntries, f.capacity.subCap);
+            mBuffers.grid = I.grid;
+            mBuffers.bricks = std::uint32_t(bricks);
+            mBuffers.cellEntries = std::uint32_t(entries);
+            mBuffers.subCellEntries = std::uint32_t(subs);
+            mBuffers.triangles = f.triangles;
+            mBuffers.cellBrick = range(BVX_B_CELL_BRICK, cells * 4);
+            mBuffers.cellTriBegin = range(BVX_B_CELL_TRI_BEGIN, (cells + 1) * 4);
+            mBuffers.cellTris = range(BVX_B_CELL_TRIS, entries * 4);
+            mBuffers.brickCell = range(BVX_B_BRICK_CELL, bricks * 4);
+            mBuffers.brickMask = range(BVX_B_BRICK_MASK, bricks * 8);
+            mBuffers.brickTriBegin = range(BVX_B_BRICK_TRI_BEGIN, (bricks * kBrickCells + 1) * 4);
+            mBuffers.brickTris = range(BVX_B_BRICK_TRIS, subs * 4);
+            mBuffers.triangleRecords = range(BVX_B_TRIANGLES, std::uint64_t(f.triangles) * 48);
+            return;
+        }
+        const FrameSizes& c = f.capacity;
         mBuffers.triangles = f.triangles;
-        mBuffers.cellBrick = range(kCellBrick, cells * 4);
-        mBuffers.cellTriBegin = range(kCellTriBegin, (cells + 1) * 4);
-        mBuffers.cellTris = range(kCellTris, std::uint64_t(f.cellEntries) * 4);
-        mBuffers.brickCell = range(kBrickCell, std::uint64_t(f.bricks) * 4);
-        mBuffers.brickMask = range(kBrickMask, std::uint64_t(f.bricks) * 8);
-        mBuffers.brickTriBegin = range(kBrickTriBegin, (std::uint64_t(f.bricks) * kBrickCells + 1) * 4);
-        mBuffers.brickTris = range(kBrickTris, std::uint64_t(f.subEntries) * 4);
-        mBuffers.triangleRecords = range(kTriangles, std::uint64_t(f.triangles) * 48);
+        mBuffers.cellBrick = range(BVX_B_CELL_BRICK, c.cells * 4);
+        mBuffers.cellTriBegin = range(BVX_B_CELL_TRI_BEGIN, (c.cells + 1) * 4);
+        mBuffers.cellTris = range(BVX_B_CELL_TRIS, c.cellCap * 4);
+        mBuffers.brickCell = range(BVX_B_BRICK_CELL, c.brickCap * 4);
+        mBuffers.brickMask = range(BVX_B_BRICK_MASK, c.brickCap * 8);
+        mBuffers.brickTriBegin = range(BVX_B_BRICK_TRI_BEGIN, (c.brickCap * kBrickCells + 1) * 4);
+        mBuffers.brickTris = range(BVX_B_BRICK_TRIS, c.subCap * 4);
+        mBuffers.triangleRecords = range(BVX_B_TRIANGLES, std::uint64_t(f.triangles) * 48);
     }
 
-    // Copies the current frame's result buffers to mResult through one staging buffer.
+    // Copies the current frame's result buffers to mResult through one staging buffer. On the
+    // record path the frame must have completed (the engine waited for it).
     Status download() {
-        const FrameResources& f = mFrames[mCurrent];
+        FrameResources& f = mFrames[mCurrent];
+        if (!f.hostCounts) {
+            harvest(f, true);
+            publish(std::uint32_t(mCurrent));
+        }
         const VulkanBufferRange* parts[] = {&mBuffers.cellBrick, &mBuffers.cellTriBegin, &mBuffers.cellTris, &mBuffers.brickCell,
                                             &mBuffers.brickMask, &mBuffers.brickTriBegin, &mBuffers.brickTris, &mBuffers.triangleRecords};
         VkDeviceSize total = 0, offsets[8];
@@ -401,6 +424,7 @@ private:
             mStaging = *r;
         }
         VkCommandBuffer cmd = mSubmitter->begin();
+        if (cmd == VK_NULL_HANDLE) return Status(ErrorCode::DeviceError, "the builder's command buffer is still in use");
         for (int i = 0; i < 8; ++i) {
             if (parts[i]->size == 0) continue;
             VkBufferCopy c{parts[i]->offset, offsets[i], parts[i]->size};
@@ -415,7 +439,7 @@ private:
             if (!vec.empty()) std::memcpy(vec.data(), base + offsets[i], vec.size() * sizeof(T));
         };
         Brickmap m;
-        m.grid = f.grid;
+        m.grid = f.info.grid;
         take(m.cellBrick, 0);
         take(m.cellTriBegin, 1);
         take(m.cellTris, 2);
@@ -433,17 +457,26 @@ private:
     std::shared_ptr<Context> mCtx;
     std::unique_ptr<Submitter> mSubmitter;
     Pipelines mPipelines;
+    FrameRecorder mRecorder;
     VkDescriptorPool mPool = VK_NULL_HANDLE;
     VkQueryPool mQueries = VK_NULL_HANDLE;
-    FrameResources mFrames[2];
-    FrameSizes mCaps;   // requested sizes: list and brick capacities only ever grow
-    int mCurrent = -1;  // frame holding the last good result; the next build writes the other
+    std::vector<FrameResources> mFrames;
+    FrameSizes mCaps;   // requested sizes: they only ever grow
+    int mCurrent = -1;  // slot of the latest frame (build(): the last good result)
+    std::uint64_t mFrameCounter = 0;
+    double mRecordHostMs = 0;
     Buffer mStaging;
     BuildStats mStats;
+    bool mHaveStats = false;
     VulkanBrickmapBuffers mBuffers;
     mutable Brickmap mResult;
     mutable bool mDownloaded = false;
 };
+
+VulkanBuilder* asVulkan(Builder& b) { return b.backend() == Backend::Vulkan ? static_cast<VulkanBuilder*>(&b) : nullptr; }
+const VulkanBuilder* asVulkan(const Builder& b) {
+    return b.backend() == Backend::Vulkan ? static_cast<const VulkanBuilder*>(&b) : nullptr;
+}
 
 }  // namespace
 
@@ -455,21 +488,41 @@ Result<std::unique_ptr<Builder>> createVulkanBuilder(const BuilderDesc& d) {
 
 std::shared_ptr<Context> builderContext(const Builder& b) {
     // VulkanBuilder is the only Backend::Vulkan implementation of Builder.
-    return b.backend() == Backend::Vulkan ? static_cast<const VulkanBuilder&>(b).context() : nullptr;
+    const VulkanBuilder* vb = asVulkan(b);
+    return vb ? vb->context() : nullptr;
 }
 
-}  // namespace bvx::vk
+Status buildFromBuffer(Builder& b, std::uint32_t triCount, VkBuffer input, const std::function<void(VkCommandBuffer)>& pre,
+                       const GridSpec& spec) {
+    VulkanBuilder* vb = asVulkan(b);
+    if (!vb) return Status(ErrorCode::InvalidArgument, "buildFromBuffer needs a builder created with Backend::Vulkan");
+    return vb->buildExternal(triCount, input, pre, spec);
+}
 
-namespace bvx::vk {
+Result<VulkanRecordedFrame> recordFromBuffer(Builder& b, VkCommandBuffer cmd, std::uint32_t triCount, VkBuffer input,
+                                             const std::function<void(VkCommandBuffer)>& pre, const GridSpec& spec) {
+    VulkanBuilder* vb = asVulkan(b);
+    if (!vb) return Status(ErrorCode::InvalidArgument, "recording a build needs a builder created with Backend::Vulkan");
+    FrameInput in;
+    in.triangles = triCount;
+    in.external = input;
+    in.pre = pre;
+    return vb->record(cmd, in, spec, nullptr);
+}
 
-Status buildFromDevice(Builder& b, std::uint32_t triCount, const RecordInput& record, const GridSpec& spec) {
-    auto* vb = dynamic_cast<VulkanBuilder*>(&b);
-    if (!vb) return Status(ErrorCode::InvalidArgument, "buildFromDevice needs a builder created with Backend::Vulkan");
-    return vb->buildDevice(triCount, record, spec);
+Result<std::string> guardViolations(Builder& b) {
+    VulkanBuilder* vb = asVulkan(b);
+    if (!vb) return Status(ErrorCode::InvalidArgument, "guardViolations needs a Vulkan builder");
+    return vb->guardViolations();
+}
+
+std::uint32_t framesInFlight(const Builder& b) {
+    const VulkanBuilder* vb = asVulkan(b);
+    return vb ? vb->framesInFlight() : 1;
 }
 
 Status runOnBuilderQueue(Builder& b, const std::function<void(VkCommandBuffer)>& record) {
-    auto* vb = dynamic_cast<VulkanBuilder*>(&b);
+    VulkanBuilder* vb = asVulkan(b);
     if (!vb) return Status(ErrorCode::InvalidArgument, "runOnBuilderQueue needs a builder created with Backend::Vulkan");
     VkCommandBuffer cmd = vb->beginCommands();
     if (cmd == VK_NULL_HANDLE) return Status(ErrorCode::DeviceError, "the builder's command buffer is still in use");
@@ -478,3 +531,58 @@ Status runOnBuilderQueue(Builder& b, const std::function<void(VkCommandBuffer)>&
 }
 
 }  // namespace bvx::vk
+
+namespace bvx {
+
+Result<VulkanRecordedFrame> recordBuild(Builder& b, VkCommandBuffer cmd, std::span<const VulkanMeshView> meshes, const GridSpec& spec) {
+    vk::VulkanBuilder* vb = vk::asVulkan(b);
+    if (!vb) return Status(ErrorCode::InvalidArgument, "recordBuild needs a builder created with Backend::Vulkan");
+    std::uint64_t total = 0;
+    for (std::size_t i = 0; i < meshes.size(); ++i) {
+        const VulkanMeshView& m = meshes[i];
+        auto bad = [&](const std::string& what) {
+            return Status(ErrorCode::InvalidArgument, "recordBuild: mesh " + std::to_string(i) + ": " + what);
+        };
+        if (m.triangleCount == 0) continue;
+        if (!m.vertexBuffer) return bad("no vertex buffer");
+        if (m.vertexOffset % 4 || m.vertexStride % 4 || m.indexOffset % 4) return bad("vertexOffset, vertexStride and indexOffset must be multiples of 4");
+        if (m.vertexStride < 12) return bad("vertexStride " + std::to_string(m.vertexStride) + " is less than 12 bytes");
+        if (m.indexBuffer && m.indexType != VK_INDEX_TYPE_UINT16 && m.indexType != VK_INDEX_TYPE_UINT32) return bad("indexType must be UINT16 or UINT32");
+        if (!m.indexBuffer && std::uint64_t(m.triangleCount) * 3 > m.vertexCount)
+            return bad("non-indexed, " + std::to_string(m.triangleCount) + " triangles need " + std::to_string(3ull * m.triangleCount) +
+                       " vertices, vertexCount is " + std::to_string(m.vertexCount));
+        total += m.triangleCount;
+    }
+    if (total > 0xFFFFFFFFull) return Status(ErrorCode::InvalidArgument, "recordBuild: more than 2^32 triangles in one frame");
+    vk::FrameInput in;
+    in.triangles = std::uint32_t(total);
+    in.deviceMeshes = meshes;
+    return vb->record(cmd, in, spec, nullptr);
+}
+
+Result<VulkanRecordedFrame> recordBuild(Builder& b, VkCommandBuffer cmd, std::span<const MeshView> meshes, const GridSpec& spec) {
+    vk::VulkanBuilder* vb = vk::asVulkan(b);
+    if (!vb) return Status(ErrorCode::InvalidArgument, "recordBuild needs a builder created with Backend::Vulkan");
+    std::uint64_t total = 0;
+    if (Status s = detail::checkMeshViews(meshes, total); !s) return s;
+    if (total > 0xFFFFFFFFull) return Status(ErrorCode::InvalidArgument, "recordBuild: more than 2^32 triangles in one frame");
+    vk::FrameInput in;
+    in.triangles = std::uint32_t(total);
+    in.upload = true;
+    return vb->record(cmd, in, spec, &meshes);
+}
+
+std::uint32_t builderQueueFamily(const Builder& b) {
+    auto ctx = vk::builderContext(b);
+    return ctx ? ctx->queueFamily() : 0xFFFFFFFFu;
+}
+VkDevice builderDevice(const Builder& b) {
+    auto ctx = vk::builderContext(b);
+    return ctx ? ctx->device() : VK_NULL_HANDLE;
+}
+VkQueue builderQueue(const Builder& b) {
+    auto ctx = vk::builderContext(b);
+    return ctx ? ctx->queue() : VK_NULL_HANDLE;
+}
+
+}  // namespace bvx

@@ -355,8 +355,17 @@ Result<std::shared_ptr<Context>> Context::create(const VulkanDeviceDesc& desc) {
     app.pApplicationName = "brickvox";
     app.pEngineName = "brickvox";
     app.apiVersion = VK_API_VERSION_1_2;
+    // Synchronization validation (hazards between passes and frames), on request.
+    const VkValidationFeatureEnableEXT syncEnable = VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;
+    auto features = vkStruct<VkValidationFeaturesEXT>(VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT);
+    features.enabledValidationFeatureCount = 1;
+    features.pEnabledValidationFeatures = &syncEnable;
     auto ici = vkStruct<VkInstanceCreateInfo>(VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO);
     ici.pNext = debugUtils ? &messengerInfo : nullptr;  // also catches vkCreateInstance/vkDestroyInstance messages
+    if (desc.validation && desc.synchronizationValidation) {  // (messengerInfo is reused alone later: chain ahead of it)
+        features.pNext = ici.pNext;
+        ici.pNext = &features;
+    }
     ici.flags = instFlags;
     ici.pApplicationInfo = &app;
     ici.enabledLayerCount = static_cast<std::uint32_t>(layers.size());

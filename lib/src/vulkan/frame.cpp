@@ -1,83 +1,112 @@
 #include "vulkan/frame.h"
 
 #include <string>
+#include <vector>
 
 namespace bvx::vk {
 
+using namespace layout;
+
 namespace {
-const char* kBindingNames[kFrameBindings] = {"inTris", "snapped", "triangles", "counters", "bigList", "cellCount",
-                                             "cellTriBegin", "cellCursor", "cellTris", "entryCell", "brickScan",
-                                             "cellBrick", "brickCell", "brickMask", "entryMask", "subCount",
-                                             "brickTriBegin", "brickTris", "cellTrisUnsorted",
-                                             "brickTrisUnsorted", "entrySub"};
+constexpr const char* kBindingNames[BVX_FRAME_BINDINGS] = {
+    "inTris", "snapped", "triangles", "frameInfo", "bigList", "cellCount", "cellTriBegin", "triEntries", "cellTris",
+    "entryCell", "brickScan", "cellBrick", "brickCell", "brickMask", "entryMask", "subCount", "brickTriBegin", "brickTris",
+    "pairKeys", "pairValues", "triEntryBegin", "entrySubs", "entrySubBegin", "fineKeys", "fineValues", "fineKeysSorted",
+    "cellFlags", "triCells"};
 constexpr VkDeviceSize kScanChunk = 1024;
+// (input, output) of the five scans: cells -> list offsets, triangles -> pair offsets, occupied
+// flags -> brick ids, sub-cells -> list offsets, entries -> fine pair offsets.
+constexpr std::uint32_t kScanIo[kScanSets][2] = {{BVX_B_CELL_COUNT, BVX_B_CELL_TRI_BEGIN},
+                                                 {BVX_B_TRI_ENTRIES, BVX_B_TRI_ENTRY_BEGIN},
+                                                 {BVX_B_CELL_FLAGS, BVX_B_BRICK_SCAN},
+                                                 {BVX_B_SUB_COUNT, BVX_B_BRICK_TRI_BEGIN},
+                                                 {BVX_B_ENTRY_SUBS, BVX_B_ENTRY_SUB_BEGIN}};
 }  // namespace
 
-VkDeviceSize bindingBytes(FrameBinding b, const FrameSizes& s) {
+const char* bindingName(std::uint32_t b) { return b < BVX_FRAME_BINDINGS ? kBindingNames[b] : "?"; }
+
+VkDeviceSize bindingBytes(std::uint32_t b, const FrameSizes& s) {
     const VkDeviceSize u = 4, subs = s.brickCap * kBrickCells;
     switch (b) {
-        case kInTris: case kSnapped: case kTriangles: return s.triangles * 48;
-        case kCounters: return kCounterSlots * u;
-        case kBigList: return s.triangles * u;
-        case kCellCount: case kCellCursor: case kCellBrick: return s.cells * u;
-        case kCellTriBegin: case kBrickScan: return (s.cells + 1) * u;
-        case kCellTris: case kEntryCell: case kCellTrisUnsorted: return s.cellCap * u;
-        case kEntryMask: return s.cellCap * 8;
-        case kBrickCell: return s.brickCap * u;
-        case kBrickMask: return s.brickCap * 8;
-        case kSubCount: return subs * u;
-        case kBrickTriBegin: return (subs + 1) * u;
-        case kBrickTris: case kBrickTrisUnsorted: case kEntrySub: return s.subCap * u;
+        case BVX_B_IN_TRIS: case BVX_B_SNAPPED: case BVX_B_TRIANGLES: return s.triangles * 48;
+        case BVX_B_INFO: return sizeof(FrameInfo);
+        case BVX_B_BIG_LIST: case BVX_B_TRI_ENTRIES: return s.triangles * u;
+        case BVX_B_TRI_ENTRY_BEGIN: return (s.triangles + 1) * u;
+        case BVX_B_TRI_CELLS: return s.triangles * BVX_TRI_CELL_CACHE * u;
+        case BVX_B_CELL_COUNT: case BVX_B_CELL_BRICK: case BVX_B_CELL_FLAGS: return s.cells * u;
+        case BVX_B_CELL_TRI_BEGIN: case BVX_B_BRICK_SCAN: return (s.cells + 1) * u;
+        case BVX_B_CELL_TRIS: case BVX_B_ENTRY_CELL: case BVX_B_PAIR_KEYS: case BVX_B_PAIR_VALUES: case BVX_B_ENTRY_SUBS:
+            return s.cellCap * u;
+        case BVX_B_ENTRY_SUB_BEGIN: return (s.cellCap + 1) * u;
+        case BVX_B_ENTRY_MASK: return s.cellCap * 8;
+        case BVX_B_BRICK_CELL: return s.brickCap * u;
+        case BVX_B_BRICK_MASK: return s.brickCap * 8;
+        case BVX_B_SUB_COUNT: return subs * u;
+        case BVX_B_BRICK_TRI_BEGIN: return (subs + 1) * u;
+        case BVX_B_BRICK_TRIS: case BVX_B_FINE_KEYS: case BVX_B_FINE_VALUES: case BVX_B_FINE_KEYS_SORTED: return s.subCap * u;
         default: return 0;
     }
 }
 
-Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescriptorPool pool, const FrameSizes& s) {
+Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescriptorPool pool, const FrameSizes& want) {
     const VkDeviceSize maxRange = ctx.limits().maxStorageBufferRange;
-    if (frameSet == VK_NULL_HANDLE) setsDirty = true;
-    for (std::uint32_t b = 0; b < kFrameBindings; ++b) {
-        const VkDeviceSize need = std::max<VkDeviceSize>(16, bindingBytes(FrameBinding(b), s));
+    // Only grow: a slot keeps what it has.
+    FrameSizes s = want;
+    s.triangles = std::max(s.triangles, capacity.triangles);
+    s.cells = std::max(s.cells, capacity.cells);
+    s.cellCap = std::max(s.cellCap, capacity.cellCap);
+    s.brickCap = std::max(s.brickCap, capacity.brickCap);
+    s.subCap = std::max(s.subCap, capacity.subCap);
+    bool dirty = frameSet == VK_NULL_HANDLE;
+    for (std::uint32_t b = 0; b < BVX_FRAME_BINDINGS; ++b) {
+        const VkDeviceSize need = std::max<VkDeviceSize>(16, bindingBytes(b, s)) + kGuardBytes;
         if (need > maxRange)
-            return Status(ErrorCode::OutOfMemory, std::string("Vulkan buffer '") + kBindingNames[b] + "' needs " +
-                                                      std::to_string(need) + " bytes, more than this device's maxStorageBufferRange (" +
+            return Status(ErrorCode::OutOfMemory, std::string("Vulkan buffer '") + kBindingNames[b] + "' needs " + std::to_string(need) +
+                                                      " bytes, more than this device's maxStorageBufferRange (" +
                                                       std::to_string(maxRange) + "); use a coarser grid or fewer triangles");
         if (buffers[b].buffer && buffers[b].size >= need) continue;
         destroyBuffer(ctx, buffers[b]);
-        const bool host = b == kInTris || b == kCounters;  // written / read by the host every frame
-        auto r = createBuffer(ctx, need, host ? MemoryKind::HostVisible : MemoryKind::Device,
-                              b == kCounters ? VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT : 0);
+        auto r = createBuffer(ctx, need, MemoryKind::Device, b == BVX_B_INFO ? VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT : 0);
         if (!r) return Status(r.status().code(), std::string("Vulkan buffer '") + kBindingNames[b] + "': " + r.status().message());
         buffers[b] = *r;
-        setsDirty = true;
+        dirty = true;
+        guardsPending = true;
     }
-    const VkDeviceSize chunks = (std::max(s.cells + 1, s.brickCap * kBrickCells + 1) + kScanChunk - 1) / kScanChunk;
+    const VkDeviceSize chunks =
+        (std::max({s.cells + 1, s.brickCap * kBrickCells + 1, s.triangles + 1, s.cellCap + 1}) + kScanChunk - 1) / kScanChunk;
     if (!partials.buffer || partials.size < chunks * 4) {
         destroyBuffer(ctx, partials);
         auto r = createBuffer(ctx, std::max<VkDeviceSize>(16, chunks * 4), MemoryKind::Device);
         if (!r) return r.status();
         partials = *r;
-        setsDirty = true;
+        dirty = true;
+    }
+    if (!readback.buffer) {
+        auto r = createBuffer(ctx, sizeof(FrameInfo), MemoryKind::HostVisible);
+        if (!r) return r.status();
+        readback = *r;
     }
     capacity = s;
-    if (!setsDirty) return Status::ok();
+    if (!dirty) return Status::ok();
 
     if (frameSet == VK_NULL_HANDLE) {
-        VkDescriptorSetLayout layouts[4] = {pl.setup.setLayout, pl.scan.setLayout, pl.scan.setLayout, pl.scan.setLayout};
+        VkDescriptorSetLayout layouts[1 + kScanSets] = {pl.setup.setLayout};
+        for (std::uint32_t i = 0; i < kScanSets; ++i) layouts[1 + i] = pl.scan.setLayout;
         VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
         ai.descriptorPool = pool;
-        ai.descriptorSetCount = 4;
+        ai.descriptorSetCount = 1 + kScanSets;
         ai.pSetLayouts = layouts;
-        VkDescriptorSet sets[4];
+        VkDescriptorSet sets[1 + kScanSets];
         if (VkResult r = vkAllocateDescriptorSets(ctx.device(), &ai, sets); r != VK_SUCCESS)
             return Status(ErrorCode::DeviceError, "vkAllocateDescriptorSets: " + resultString(r));
         frameSet = sets[0];
-        for (int i = 0; i < 3; ++i) scanSets[i] = sets[i + 1];
+        for (std::uint32_t i = 0; i < kScanSets; ++i) scanSets[i] = sets[i + 1];
     }
     std::vector<VkDescriptorBufferInfo> infos;
-    infos.reserve(kFrameBindings + 12);
+    infos.reserve(BVX_FRAME_BINDINGS + 4 * kScanSets);
     std::vector<VkWriteDescriptorSet> writes;
-    auto write = [&](VkDescriptorSet set, std::uint32_t binding, const Buffer& buf) {
-        infos.push_back({buf.buffer, 0, VK_WHOLE_SIZE});
+    auto write = [&](VkDescriptorSet set, std::uint32_t binding, VkBuffer buf) {
+        infos.push_back({buf, 0, VK_WHOLE_SIZE});
         VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         w.dstSet = set;
         w.dstBinding = binding;
@@ -86,22 +115,80 @@ Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescrip
         w.pBufferInfo = &infos.back();
         writes.push_back(w);
     };
-    for (std::uint32_t b = 0; b < kFrameBindings; ++b) write(frameSet, b, buffers[b]);
-    const FrameBinding scanIo[3][2] = {{kCellCount, kCellTriBegin}, {kCellCursor, kBrickScan}, {kSubCount, kBrickTriBegin}};
-    for (int i = 0; i < 3; ++i) {
-        write(scanSets[i], 0, buffers[scanIo[i][0]]);
-        write(scanSets[i], 1, buffers[scanIo[i][1]]);
-        write(scanSets[i], 2, partials);
-        write(scanSets[i], 3, buffers[kCounters]);
+    for (std::uint32_t b = 0; b < BVX_FRAME_BINDINGS; ++b)
+        write(frameSet, b, b == BVX_B_IN_TRIS && boundInput ? boundInput : buffers[b].buffer);
+    for (std::uint32_t i = 0; i < kScanSets; ++i) {
+        write(scanSets[i], 0, buffers[kScanIo[i][0]].buffer);
+        write(scanSets[i], 1, buffers[kScanIo[i][1]].buffer);
+        write(scanSets[i], 2, partials.buffer);
+        write(scanSets[i], 3, buffers[BVX_B_INFO].buffer);
     }
     vkUpdateDescriptorSets(ctx.device(), std::uint32_t(writes.size()), writes.data(), 0, nullptr);
-    setsDirty = false;
+    const VkBuffer info = buffers[BVX_B_INFO].buffer;
+    auto& B = buffers;
+    if (Status st = coarseSort.bind(ctx, pl.radix, B[BVX_B_PAIR_KEYS].buffer, B[BVX_B_PAIR_VALUES].buffer, B[BVX_B_ENTRY_CELL].buffer,
+                                    B[BVX_B_CELL_TRIS].buffer, info, offsetof(FrameInfo, cellEntries), s.cellCap);
+        !st)
+        return st;
+    if (Status st = fineSort.bind(ctx, pl.radix, B[BVX_B_FINE_KEYS].buffer, B[BVX_B_FINE_VALUES].buffer, B[BVX_B_FINE_KEYS_SORTED].buffer,
+                                  B[BVX_B_BRICK_TRIS].buffer, info, offsetof(FrameInfo, subCellEntries), s.subCap);
+        !st)
+        return st;
+    return Status::ok();
+}
+
+void FrameResources::bindInput(const Context& ctx, VkBuffer input) {
+    const VkBuffer want = input ? input : buffers[BVX_B_IN_TRIS].buffer;
+    const VkBuffer have = boundInput ? boundInput : buffers[BVX_B_IN_TRIS].buffer;
+    boundInput = input;
+    if (want == have || frameSet == VK_NULL_HANDLE) return;
+    VkDescriptorBufferInfo bi{want, 0, VK_WHOLE_SIZE};
+    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    w.dstSet = frameSet;
+    w.dstBinding = BVX_B_IN_TRIS;
+    w.descriptorCount = 1;
+    w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    w.pBufferInfo = &bi;
+    vkUpdateDescriptorSets(ctx.device(), 1, &w, 0, nullptr);
+}
+
+Status FrameResources::ensureGatherSets(const Context& ctx, const Pipelines& pl, std::size_t count) {
+    if (gatherSets.size() >= count) return Status::ok();
+    // The slot is idle (the caller's frames-in-flight contract): its old pool and sets can go.
+    if (gatherPool) vkDestroyDescriptorPool(ctx.device(), gatherPool, nullptr);
+    gatherPool = VK_NULL_HANDLE;
+    gatherSets.clear();
+    const std::uint32_t n = std::uint32_t(std::max<std::size_t>(8, count + count / 2));
+    VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3 * n};
+    VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    pi.maxSets = n;
+    pi.poolSizeCount = 1;
+    pi.pPoolSizes = &ps;
+    if (VkResult r = vkCreateDescriptorPool(ctx.device(), &pi, nullptr, &gatherPool); r != VK_SUCCESS) {
+        gatherPool = VK_NULL_HANDLE;
+        return Status(ErrorCode::DeviceError, "vkCreateDescriptorPool: " + resultString(r));
+    }
+    std::vector<VkDescriptorSetLayout> layouts(n, pl.gather.setLayout);
+    VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    ai.descriptorPool = gatherPool;
+    ai.descriptorSetCount = n;
+    ai.pSetLayouts = layouts.data();
+    gatherSets.resize(n);
+    if (VkResult r = vkAllocateDescriptorSets(ctx.device(), &ai, gatherSets.data()); r != VK_SUCCESS) {
+        gatherSets.clear();
+        return Status(ErrorCode::DeviceError, "vkAllocateDescriptorSets: " + resultString(r));
+    }
     return Status::ok();
 }
 
 void FrameResources::destroy(const Context& ctx) {
+    if (gatherPool) vkDestroyDescriptorPool(ctx.device(), gatherPool, nullptr);
+    gatherPool = VK_NULL_HANDLE;
+    gatherSets.clear();
     for (auto& b : buffers) destroyBuffer(ctx, b);
-    destroyBuffer(ctx, partials);
+    for (Buffer* b : {&partials, &readback, &upload}) destroyBuffer(ctx, *b);
+    coarseSort.destroy(ctx);
+    fineSort.destroy(ctx);
     frameSet = VK_NULL_HANDLE;  // freed with the pool
 }
 

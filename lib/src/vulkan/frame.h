@@ -1,40 +1,77 @@
-// One set of device buffers holding a frame's brickmap, with its descriptor sets. The builder
-// keeps two and alternates, so a failed build leaves the previous result untouched.
+// One slot of the Vulkan builder's ring: the device buffers of a frame's brickmap, its FrameInfo
+// and readback, its descriptor sets and sorters. The builder keeps framesInFlight of them, so a
+// frame may be read (by the engine) while the next ones are built.
 #pragma once
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "brickvox/layout.h"
+#include "brickvox_frame.h"
 #include "vulkan/context.h"
 #include "vulkan/pipelines.h"
+#include "vulkan/radix_sort.h"
 
 namespace bvx::vk {
 
+// Capacities of a slot's buffers.
 struct FrameSizes {
-    std::uint64_t triangles = 0, cells = 0, cellCap = 0, brickCap = 0, subCap = 0;
+    std::uint64_t triangles = 0;  // input triangles
+    std::uint64_t cells = 0;      // coarse cells of the grid
+    std::uint64_t cellCap = 0;    // coarse list entries
+    std::uint64_t brickCap = 0;   // bricks
+    std::uint64_t subCap = 0;     // sub-cell list entries
+    bool covers(const FrameSizes& s) const {
+        return triangles >= s.triangles && cells >= s.cells && cellCap >= s.cellCap && brickCap >= s.brickCap && subCap >= s.subCap;
+    }
 };
+
+// Timestamps of a frame: start, then after grid, setup, coarse count / scans / fill / sort, bricks,
+// fine count / scans / fill / sort (kPassNames).
+inline constexpr std::uint32_t kStamps = 12;
+inline constexpr const char* kPassNames[kStamps - 1] = {"grid", "setup", "coarse.count", "coarse.scan", "coarse.fill", "coarse.sort",
+                                                       "bricks", "fine.count", "fine.scan", "fine.fill", "fine.sort"};
+// Every frame buffer has this many bytes past its capacity, filled with kGuardWord when the buffer
+// is made: a guard band that no pass may touch (checked by the tests after overflowing frames).
+inline constexpr VkDeviceSize kGuardBytes = 64;
+inline constexpr std::uint32_t kGuardWord = 0xB0B0B0B0u;  // start, after setup, coarse, bricks, fine
+inline constexpr std::uint32_t kScanSets = 5;
 
 class FrameResources {
 public:
-    // Ensures every buffer holds `sizes` (growing with headroom where it must) and rewrites the
-    // descriptor sets when a buffer changed. Fails without allocating when a buffer would exceed
-    // maxStorageBufferRange.
+    // Ensures every buffer holds `sizes` (growing only) and rewrites the descriptor sets and
+    // sorter bindings when a buffer changed. Fails without allocating when a buffer would exceed
+    // maxStorageBufferRange. No allocation when the buffers already hold `sizes`.
     Status ensure(const Context& ctx, const Pipelines& pl, VkDescriptorPool pool, const FrameSizes& sizes);
+    // Binds `input` (InTri records) to the input binding: the slot's own upload target when null.
+    void bindInput(const Context& ctx, VkBuffer input);
+    // At least `count` gather descriptor sets (device mesh views), each (inTris, vertices, indices).
+    Status ensureGatherSets(const Context& ctx, const Pipelines& pl, std::size_t count);
     void destroy(const Context& ctx);
 
-    std::array<Buffer, kFrameBindings> buffers{};
-    Buffer partials;
+    std::array<Buffer, layout::BVX_FRAME_BINDINGS> buffers{};
+    Buffer partials;   // scan partial sums
+    Buffer readback;   // host-visible copy of FrameInfo, written at the end of the frame
+    Buffer upload;     // host-visible InTri staging for host meshes
     VkDescriptorSet frameSet = VK_NULL_HANDLE;
-    VkDescriptorSet scanSets[3] = {};  // cellCount->cellTriBegin, cellCursor->brickScan, subCount->brickTriBegin
-    FrameSizes capacity;               // what the buffers hold now
-    bool setsDirty = true;             // a buffer changed since the descriptor sets were written
+    VkDescriptorSet scanSets[kScanSets] = {};
+    RadixSorter coarseSort, fineSort;
+    FrameSizes capacity;  // what the buffers hold now
+    VkBuffer boundInput = VK_NULL_HANDLE;
+    bool guardsPending = false;  // guard bands to fill at the next recorded frame
+    VkDescriptorPool gatherPool = VK_NULL_HANDLE;
+    std::vector<VkDescriptorSet> gatherSets;
 
-    // The result of the last build written here.
-    GridDesc grid{};
-    std::uint32_t triangles = 0, cellEntries = 0, bricks = 0, subEntries = 0;
+    // Ring bookkeeping.
+    bool pending = false;          // recorded; its readback not harvested yet
+    std::uint64_t frameIndex = 0;  // builder frame recorded into this slot
+    std::uint32_t triangles = 0;   // input triangles of that frame
+    bool hostCounts = false;       // the counts below are known (harvested)
+    layout::FrameInfo info{};      // harvested FrameInfo
 };
 
 // Bytes each binding needs for `s`.
-VkDeviceSize bindingBytes(FrameBinding b, const FrameSizes& s);
+VkDeviceSize bindingBytes(std::uint32_t binding, const FrameSizes& s);
+const char* bindingName(std::uint32_t binding);
 
 }  // namespace bvx::vk

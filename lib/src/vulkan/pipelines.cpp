@@ -2,17 +2,24 @@
 
 #include <cstdint>
 
+#include "args_spv.h"
 #include "bounds_spv.h"
 #include "bricks_spv.h"
+#include "coarse_count_big_spv.h"
 #include "coarse_count_spv.h"
+#include "coarse_fill_big_spv.h"
 #include "coarse_fill_spv.h"
 #include "fine_count_spv.h"
 #include "fine_fill_spv.h"
+#include "gather_spv.h"
+#include "grid_spv.h"
 #include "scan_spv.h"
 #include "setup_spv.h"
-#include "sort_spv.h"
 
 namespace bvx::vk {
+
+using layout::BVX_FRAME_BINDINGS;
+using layout::FramePush;
 
 Status Pipelines::create(const Context& ctx) {
     struct Item {
@@ -22,15 +29,19 @@ Status Pipelines::create(const Context& ctx) {
         const char* name;
     };
     const Item items[] = {
-        {&setup, setup_spv, kFrameBindings, sizeof(FramePush), "setup"},
-        {&coarseCount, coarse_count_spv, kFrameBindings, sizeof(FramePush), "coarse_count"},
-        {&coarseFill, coarse_fill_spv, kFrameBindings, sizeof(FramePush), "coarse_fill"},
-        {&bricks, bricks_spv, kFrameBindings, sizeof(FramePush), "bricks"},
-        {&fineCount, fine_count_spv, kFrameBindings, sizeof(FramePush), "fine_count"},
-        {&fineFill, fine_fill_spv, kFrameBindings, sizeof(FramePush), "fine_fill"},
-        {&sort, sort_spv, kFrameBindings, sizeof(FramePush), "sort"},
+        {&setup, setup_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "setup"},
+        {&coarseCount, coarse_count_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "coarse_count"},
+        {&coarseFill, coarse_fill_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "coarse_fill"},
+        {&coarseCountBig, coarse_count_big_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "coarse_count_big"},
+        {&coarseFillBig, coarse_fill_big_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "coarse_fill_big"},
+        {&bricks, bricks_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "bricks"},
+        {&fineCount, fine_count_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "fine_count"},
+        {&fineFill, fine_fill_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "fine_fill"},
         {&scan, scan_spv, 4, sizeof(ScanPush), "scan"},
-        {&bounds, bounds_spv, kFrameBindings, sizeof(FramePush), "bounds"},
+        {&bounds, bounds_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "bounds"},
+        {&grid, grid_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "grid"},
+        {&args, args_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "args"},
+        {&gather, gather_spv, 3, sizeof(GatherPush), "gather"},
     };
     for (const Item& it : items) {
         auto p = createPipeline(ctx, it.code, it.bindings, it.push, it.name);
@@ -40,11 +51,17 @@ Status Pipelines::create(const Context& ctx) {
         }
         *it.p = *p;
     }
+    if (Status s = radix.create(ctx); !s) {
+        destroy(ctx);
+        return s;
+    }
     return Status::ok();
 }
 
 void Pipelines::destroy(const Context& ctx) {
-    for (Pipeline* p : {&setup, &coarseCount, &coarseFill, &bricks, &fineCount, &fineFill, &sort, &scan, &bounds}) destroyPipeline(ctx, *p);
+    for (Pipeline* p : {&setup, &coarseCount, &coarseFill, &coarseCountBig, &coarseFillBig, &bricks, &fineCount, &fineFill, &scan, &bounds, &grid, &args, &gather})
+        destroyPipeline(ctx, *p);
+    radix.destroy(ctx);
 }
 
 }  // namespace bvx::vk

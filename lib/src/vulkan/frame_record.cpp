@@ -1,0 +1,235 @@
+#include "vulkan/frame_record.h"
+
+#include <algorithm>
+#include <cstring>
+#include <vector>
+
+namespace bvx::vk {
+
+using namespace layout;
+
+namespace {
+
+constexpr std::uint32_t kMaxGroups = 65535;
+
+// Between dependent passes: compute writes visible to compute reads/writes and indirect reads.
+void passBarrier(VkCommandBuffer cmd) {
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT,
+                  VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_INDIRECT_COMMAND_READ_BIT);
+}
+
+void dispatchLinear(VkCommandBuffer cmd, std::uint64_t groups) {
+    if (groups == 0) return;
+    const std::uint32_t x = std::uint32_t(std::min<std::uint64_t>(groups, kMaxGroups));
+    const std::uint32_t y = std::uint32_t((groups + x - 1) / x);
+    vkCmdDispatch(cmd, x, y, 1);
+}
+
+std::uint64_t groupsFor(std::uint64_t items, std::uint64_t perGroup) { return (items + perGroup - 1) / perGroup; }
+
+}  // namespace
+
+std::uint32_t keyBitsFor(std::uint64_t n) {
+    std::uint32_t bits = 1;
+    while (bits < 32 && (std::uint64_t(1) << bits) < n) ++bits;
+    return bits;
+}
+
+Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32_t slot, std::uint64_t frameIndex,
+                             const FrameInput& in, const GridSpec& spec) const {
+    const Pipelines& P = *pipelines;
+    const FrameSizes& cap = f.capacity;
+    auto& B = f.buffers;
+    const VkBuffer info = B[BVX_B_INFO].buffer;
+    const std::uint32_t n = in.triangles;
+    f.bindInput(*ctx, in.external);
+
+    if (!in.deviceMeshes.empty())
+        if (Status s = f.ensureGatherSets(*ctx, P, in.deviceMeshes.size()); !s) return s;
+
+    FramePush push{};
+    push.triCount = n;
+    push.cellCap = std::uint32_t(cap.cellCap);
+    push.brickCap = std::uint32_t(cap.brickCap);
+    push.subCap = std::uint32_t(cap.subCap);
+    push.cellsCap = std::uint32_t(cap.cells);
+    push.gridMode = spec.anchored() ? BVX_GRID_ANCHORED : spec.fitted ? BVX_GRID_FITTED : BVX_GRID_FIXED;
+    push.resolution = spec.resolution;
+
+    const std::uint32_t q0 = slot * kStamps;
+    auto stamp = [&](std::uint32_t i) {
+        if (queries) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, queries, q0 + i);
+    };
+    if (queries) vkCmdResetQueryPool(cmd, queries, q0, kStamps);
+
+    // The frame's FrameInfo starts from the host's part: the fixed grid or the anchored cell size.
+    FrameInfo init{};
+    if (push.gridMode == BVX_GRID_FIXED) init.grid = spec.explicitGrid;
+    if (push.gridMode == BVX_GRID_ANCHORED) {
+        init.grid.cellSize = spec.cellSize;
+        init.anchor = spec.anchor;
+    }
+    init.frameIndex = std::uint32_t(frameIndex);
+    for (int i = 0; i < 3; ++i) {
+        init.boundsKeys[i] = 0xFFFFFFFFu;
+        init.boundsKeys[3 + i] = 0;
+    }
+    // Writes of earlier commands (the previous use of this slot's buffers, the caller's input)
+    // before this frame's transfers and shaders.
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                  VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                  VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+    vkCmdUpdateBuffer(cmd, info, 0, sizeof init, &init);
+    if (f.guardsPending) {  // new buffers: fill their guard bands (see kGuardBytes)
+        for (std::uint32_t b = 0; b < BVX_FRAME_BINDINGS; ++b)
+            vkCmdFillBuffer(cmd, B[b].buffer, std::max<VkDeviceSize>(16, bindingBytes(b, cap)), VK_WHOLE_SIZE, kGuardWord);
+        f.guardsPending = false;
+    }
+    if (in.upload && n) {
+        VkBufferCopy c{0, 0, VkDeviceSize(n) * 48};
+        vkCmdCopyBuffer(cmd, f.upload.buffer, B[BVX_B_IN_TRIS].buffer, 1, &c);
+    }
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                  VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+    if (in.pre) {
+        in.pre(cmd);
+        passBarrier(cmd);
+    }
+    if (!in.deviceMeshes.empty()) {
+        std::vector<VkDescriptorBufferInfo> infos;
+        std::vector<VkWriteDescriptorSet> writes;
+        infos.reserve(3 * in.deviceMeshes.size());
+        for (std::size_t i = 0; i < in.deviceMeshes.size(); ++i) {
+            const VulkanMeshView& m = in.deviceMeshes[i];
+            const VkBuffer bufs[3] = {B[BVX_B_IN_TRIS].buffer, m.vertexBuffer, m.indexBuffer ? m.indexBuffer : m.vertexBuffer};
+            for (std::uint32_t b = 0; b < 3; ++b) {
+                infos.push_back({bufs[b], 0, VK_WHOLE_SIZE});
+                VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+                w.dstSet = f.gatherSets[i];
+                w.dstBinding = b;
+                w.descriptorCount = 1;
+                w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+                w.pBufferInfo = &infos.back();
+                writes.push_back(w);
+            }
+        }
+        vkUpdateDescriptorSets(ctx->device(), std::uint32_t(writes.size()), writes.data(), 0, nullptr);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, P.gather.pipeline);
+        std::uint32_t first = 0;
+        for (std::size_t i = 0; i < in.deviceMeshes.size(); ++i) {
+            const VulkanMeshView& m = in.deviceMeshes[i];
+            GatherPush gp{};
+            gp.vertexWord = std::uint32_t(m.vertexOffset / 4);
+            gp.strideWords = m.vertexStride / 4;
+            gp.vertexCount = m.vertexCount;
+            gp.indexWord = std::uint32_t(m.indexOffset / 4);
+            gp.indexType = !m.indexBuffer ? 0u : m.indexType == VK_INDEX_TYPE_UINT16 ? 1u : 2u;
+            gp.triCount = m.triangleCount;
+            gp.firstTri = first;
+            gp.meshId = m.meshId;
+            gp.instanceId = m.instanceId;
+            first += m.triangleCount;
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, P.gather.layout, 0, 1, &f.gatherSets[i], 0, nullptr);
+            vkCmdPushConstants(cmd, P.gather.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof gp, &gp);
+            dispatchLinear(cmd, groupsFor(m.triangleCount, 64));
+        }
+        passBarrier(cmd);
+    }
+    stamp(0);
+
+    // indirect: byte offset of DispatchArgs in FrameInfo, or -1 for `groups` workgroups.
+    auto run = [&](const Pipeline& p, std::uint32_t mode, std::uint64_t groups, long indirect = -1) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.layout, 0, 1, &f.frameSet, 0, nullptr);
+        push.mode = mode;
+        vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+        if (indirect >= 0) vkCmdDispatchIndirect(cmd, info, VkDeviceSize(indirect));
+        else dispatchLinear(cmd, groups);
+    };
+    auto args = [&](std::uint32_t mode) {
+        run(P.args, mode, 1);
+        passBarrier(cmd);
+    };
+    // Exclusive scan of up to `bound` elements (count from FrameInfo word countSlot when given),
+    // with the chunk passes sized by the DispatchArgs at `indirect` when given.
+    auto scan = [&](std::uint32_t set, std::uint64_t bound, std::uint32_t totalSlot, std::uint32_t countSlot,
+                    std::uint32_t countScale, long indirect) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, P.scan.pipeline);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, P.scan.layout, 0, 1, &f.scanSets[set], 0, nullptr);
+        for (std::uint32_t mode = 0; mode < 3; ++mode) {
+            ScanPush sp{std::uint32_t(bound), mode, countSlot, countScale, totalSlot};
+            vkCmdPushConstants(cmd, P.scan.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof sp, &sp);
+            if (mode == 1) vkCmdDispatch(cmd, 1, 1, 1);
+            else if (indirect >= 0) vkCmdDispatchIndirect(cmd, info, VkDeviceSize(indirect));
+            else dispatchLinear(cmd, groupsFor(bound, 1024));
+            passBarrier(cmd);
+        }
+    };
+    const std::uint64_t triGroups = groupsFor(n, 64);
+
+    // grid: bounds (fitted / anchored) -> grid -> cell dispatch sizes
+    if (push.gridMode != BVX_GRID_FIXED) {
+        run(P.bounds, 0, triGroups);
+        passBarrier(cmd);
+    }
+    run(P.grid, 0, 1);
+    passBarrier(cmd);
+    args(0);
+    stamp(1);
+    // setup, and this frame's cells cleared for the coarse count (independent: one barrier)
+    run(P.setup, 0, triGroups);
+    run(P.bricks, 0, 0, offsetof(FrameInfo, cellArgs));
+    passBarrier(cmd);
+    stamp(2);
+    // coarse: count (per cell and per triangle) -> scans -> pairs in triangle order -> sort by cell
+    run(P.coarseCount, 0, triGroups);
+    passBarrier(cmd);
+    args(1);
+    run(P.coarseCountBig, 0, 0, offsetof(FrameInfo, bigArgs));
+    passBarrier(cmd);
+    stamp(3);
+    scan(0, cap.cells, BVX_INFO_SLOT(cellEntries), BVX_INFO_SLOT(cells), 1, offsetof(FrameInfo, cellScanArgs));
+    scan(1, n, kNoSlot, kNoSlot, 1, -1);
+    args(2);
+    stamp(4);
+    run(P.coarseFill, 0, triGroups);
+    run(P.coarseFillBig, 0, 0, offsetof(FrameInfo, bigArgs));  // other triangles' slots: no barrier between
+    passBarrier(cmd);
+    stamp(5);
+    f.coarseSort.record(cmd, keyBitsFor(cap.cells));
+    stamp(6);
+    // bricks: occupied flags -> scan -> ids (and the bricks' masks and counts cleared)
+    run(P.bricks, 1, 0, offsetof(FrameInfo, cellArgs));
+    passBarrier(cmd);
+    scan(2, cap.cells, BVX_INFO_SLOT(bricks), BVX_INFO_SLOT(cells), 1, offsetof(FrameInfo, cellScanArgs));
+    args(3);
+    run(P.bricks, 2, 0, offsetof(FrameInfo, cellArgs));
+    passBarrier(cmd);
+    stamp(7);
+    // fine: masks and counts -> scans -> pairs in entry order -> sort by sub-cell
+    run(P.fineCount, 0, 0, offsetof(FrameInfo, entryArgs));
+    passBarrier(cmd);
+    stamp(8);
+    scan(3, cap.brickCap * kBrickCells, BVX_INFO_SLOT(subCellEntries), BVX_INFO_SLOT(bricks), kBrickCells,
+         offsetof(FrameInfo, subScanArgs));
+    scan(4, cap.cellCap, kNoSlot, BVX_INFO_SLOT(cellEntries), 1, offsetof(FrameInfo, entryScanArgs));
+    args(4);
+    stamp(9);
+    run(P.fineFill, 0, 0, offsetof(FrameInfo, entryArgs));
+    passBarrier(cmd);
+    stamp(10);
+    f.fineSort.record(cmd, keyBitsFor(cap.brickCap * kBrickCells));
+    stamp(11);
+    // The result for whoever reads it next on this queue, and FrameInfo for the host a frame later.
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                  consumerStages | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                  VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT);
+    VkBufferCopy c{0, 0, sizeof(FrameInfo)};
+    vkCmdCopyBuffer(cmd, info, f.readback.buffer, 1, &c);
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
+    return Status::ok();
+}
+
+}  // namespace bvx::vk

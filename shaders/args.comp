@@ -1,0 +1,38 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Stage bookkeeping between passes (one thread): checks the counts the GPU just made against the
+// capacities, sets FrameInfo::status, and writes the indirect dispatch arguments of the passes
+// that follow, so every pass costs what the frame holds, not what the buffers can hold.
+// mode 0: after the grid (cell passes); 1: after the coarse count (big triangles); 2: after the
+// cell scan (entries); 3: after the brick scan (bricks, sub-cells); 4: after the fine scans.
+layout(local_size_x = 1) in;
+#include "frame.glsl"
+
+DispatchArgs argsFor(uint items, uint perGroup) {
+    uint groups = (items + perGroup - 1u) / perGroup;
+    DispatchArgs a;
+    a.x = min(groups, 65535u);
+    a.y = a.x == 0u ? 0u : (groups + a.x - 1u) / a.x;
+    a.z = 1u;
+    return a;
+}
+
+void main() {
+    if (pc.mode == 0u) {
+        info.cellArgs = argsFor(info.cells, 64u);
+        info.cellScanArgs = argsFor(info.cells, 1024u);
+    } else if (pc.mode == 1u) {
+        info.bigArgs = argsFor(info.bigTriangles, 1u);
+    } else if (pc.mode == 2u) {
+        if (info.cellEntries > pc.cellCap) info.status |= BVX_STATUS_CELL_ENTRIES;
+        info.entryArgs = argsFor(entryCount(), 64u);
+        info.entryScanArgs = argsFor(entryCount(), 1024u);
+    } else if (pc.mode == 3u) {
+        if (info.bricks > pc.brickCap) info.status |= BVX_STATUS_BRICKS;
+        info.subScanArgs = argsFor(brickCount() * 64u, 1024u);
+        info.brickArgs = argsFor(brickCount(), 64u);
+    } else {
+        if (info.subCellEntries > pc.subCap) info.status |= BVX_STATUS_SUB_ENTRIES;
+        info.subEntriesValid = (info.status & (BVX_STATUS_CELLS | BVX_STATUS_CELL_ENTRIES | BVX_STATUS_BRICKS)) == 0u ? 1u : 0u;
+    }
+}

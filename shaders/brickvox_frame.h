@@ -1,0 +1,132 @@
+// brickvox_frame.h — what the Vulkan build's C++ and its stage shaders share: the descriptor
+// bindings of the frame set, the FrameInfo buffer (the frame's grid, counts, status and indirect
+// dispatch arguments, written on the GPU) and the push constants. Declared once, like the
+// brickmap layout (brickvox_layout.h), so the host and the shaders cannot disagree.
+// C++: #include "brickvox_frame.h" (namespace bvx::layout). GLSL: after brickvox_layout.h.
+#ifndef BRICKVOX_FRAME_H
+#define BRICKVOX_FRAME_H
+
+#include "brickvox_layout.h"
+
+#ifdef __cplusplus
+namespace bvx::layout {
+#define BVX_CONST inline constexpr
+#else
+#define BVX_CONST const
+#endif
+
+// Bindings of the frame descriptor set (one per ring slot).
+BVX_CONST uint BVX_B_IN_TRIS = 0u;          // InTri per input triangle (the builder's upload, or the caller's buffer)
+BVX_CONST uint BVX_B_SNAPPED = 1u;          // SnapRec per triangle
+BVX_CONST uint BVX_B_TRIANGLES = 2u;        // TriRecord per triangle (result)
+BVX_CONST uint BVX_B_INFO = 3u;             // FrameInfo
+BVX_CONST uint BVX_B_BIG_LIST = 4u;         // triangles deferred to the workgroup-per-triangle pass
+BVX_CONST uint BVX_B_CELL_COUNT = 5u;       // entries per coarse cell
+BVX_CONST uint BVX_B_CELL_TRI_BEGIN = 6u;   // CSR offsets over cells (result)
+BVX_CONST uint BVX_B_TRI_ENTRIES = 7u;      // coarse entries per triangle
+BVX_CONST uint BVX_B_CELL_TRIS = 8u;        // sorted coarse lists (result)
+BVX_CONST uint BVX_B_ENTRY_CELL = 9u;       // cell of each sorted coarse entry
+BVX_CONST uint BVX_B_BRICK_SCAN = 10u;      // exclusive scan of the occupied flags
+BVX_CONST uint BVX_B_CELL_BRICK = 11u;      // result
+BVX_CONST uint BVX_B_BRICK_CELL = 12u;      // result
+BVX_CONST uint BVX_B_BRICK_MASK = 13u;      // result
+BVX_CONST uint BVX_B_ENTRY_MASK = 14u;      // sub-cell mask of each coarse entry
+BVX_CONST uint BVX_B_SUB_COUNT = 15u;       // entries per sub-cell
+BVX_CONST uint BVX_B_BRICK_TRI_BEGIN = 16u; // CSR offsets over sub-cells (result)
+BVX_CONST uint BVX_B_BRICK_TRIS = 17u;      // sorted sub-cell lists (result)
+BVX_CONST uint BVX_B_PAIR_KEYS = 18u;       // coarse (cell, triangle) pairs in triangle order, before the sort
+BVX_CONST uint BVX_B_PAIR_VALUES = 19u;
+BVX_CONST uint BVX_B_TRI_ENTRY_BEGIN = 20u; // exclusive scan of triEntries
+BVX_CONST uint BVX_B_ENTRY_SUBS = 21u;      // sub-cells of each coarse entry (popcount of its mask)
+BVX_CONST uint BVX_B_ENTRY_SUB_BEGIN = 22u; // exclusive scan of entrySubs
+BVX_CONST uint BVX_B_FINE_KEYS = 23u;       // fine (sub-cell, triangle) pairs in coarse-entry order, before the sort
+BVX_CONST uint BVX_B_FINE_VALUES = 24u;
+BVX_CONST uint BVX_B_FINE_KEYS_SORTED = 25u;
+BVX_CONST uint BVX_B_CELL_FLAGS = 26u;      // 1 per occupied cell, scanned into brickScan
+BVX_CONST uint BVX_B_TRI_CELLS = 27u;       // BVX_TRI_CELL_CACHE cells per triangle, kept by the coarse count
+BVX_CONST uint BVX_FRAME_BINDINGS = 28u;
+
+// The coarse count keeps each triangle's first cells for the fill; a first entry of
+// BVX_TRI_CELLS_BIG marks a workgroup-rasterized triangle, BVX_TRI_CELLS_MANY one with more cells.
+BVX_CONST uint BVX_TRI_CELL_CACHE = 4u;
+BVX_CONST uint BVX_TRI_CELLS_BIG = 0xFFFFFFFEu;
+BVX_CONST uint BVX_TRI_CELLS_MANY = 0xFFFFFFFFu;
+
+// FrameInfo::status bits. A frame is complete when status == 0. An incomplete frame is safe to
+// read (nothing was written out of bounds) but its lists or bricks are partial.
+BVX_CONST uint BVX_STATUS_CELLS = 1u;         // the grid needs more cells than the cell buffers hold (grid replaced by 1x1x1)
+BVX_CONST uint BVX_STATUS_CELL_ENTRIES = 2u;  // coarse list entries exceed their capacity
+BVX_CONST uint BVX_STATUS_BRICKS = 4u;        // occupied cells exceed the brick capacity
+BVX_CONST uint BVX_STATUS_SUB_ENTRIES = 8u;   // sub-cell list entries exceed their capacity
+BVX_CONST uint BVX_STATUS_GRID = 16u;         // the fitted / anchored grid is invalid (e.g. too many sub-cells per axis)
+
+// Indirect dispatch arguments (VkDispatchIndirectCommand: x, y, z).
+struct DispatchArgs {
+    uint x;
+    uint y;
+    uint z;
+};
+
+// Grid modes of the frame (FramePush::gridMode).
+BVX_CONST uint BVX_GRID_FIXED = 0u;     // FrameInfo::grid written by the host
+BVX_CONST uint BVX_GRID_FITTED = 1u;    // fitted to the frame's bounds (resolution sub-cells on the longest axis)
+BVX_CONST uint BVX_GRID_ANCHORED = 2u;  // fixed cell size, origin on anchor + k * cellSize
+
+// The frame's description on the device, written by the GPU (the grid pass, counts, scans).
+// An engine's shaders may read it (binding it as a storage buffer) and take the indirect
+// arguments for work over cells, entries or bricks from it.
+struct FrameInfo {
+    GridDesc grid;           // 0: this frame's grid
+    float scale;             // 32: lattice units per world unit = 4 * BVX_LATTICE / cellSize, correctly rounded
+    uint cells;              // 36: dims.x * dims.y * dims.z
+    uint status;             // 40: BVX_STATUS_* bits
+    uint triangles;          // 44: input triangles
+    vec3 anchor;             // 48: snap anchor (the grid origin, or the anchored grid's anchor)
+    uint frameIndex;         // 60: the builder's frame counter when it was recorded
+    ivec3 anchorCells;       // 64: origin = anchor + anchorCells * cellSize (anchored grids; else 0)
+    uint cellsNeeded;        // 76: cells the grid asked for (> capacity: BVX_STATUS_CELLS)
+    uint cellEntries;        // 80: coarse list entries (the total, also when over capacity)
+    uint bricks;             // 84: occupied cells = bricks
+    uint subCellEntries;     // 88: sub-cell list entries
+    uint occupiedSubCells;   // 92
+    uint rejected;           // 96: triangles with a non-finite coordinate
+    uint clipped;            // 100: triangles clipped to the grid
+    uint outside;            // 104: triangles wholly outside the grid
+    uint bigTriangles;       // 108: triangles rasterized by a workgroup each
+    uint boundsKeys[6];      // 112: order-preserving keys of the finite bounds: min xyz, max xyz
+    uint subEntriesValid;    // 136: 1 when subCellEntries counted every entry (cells and bricks fitted)
+    uint pad0;               // 140
+    DispatchArgs bigArgs;    // 144: one workgroup per big triangle
+    DispatchArgs cellArgs;   // 156: 64 threads per group over cells
+    DispatchArgs cellScanArgs;   // 168: 1024 elements per group over cells
+    DispatchArgs entryArgs;      // 180: 64 threads per group over coarse entries
+    DispatchArgs entryScanArgs;  // 192: 1024 per group over coarse entries
+    DispatchArgs subScanArgs;    // 204: 1024 per group over bricks * 64 sub-cells
+    DispatchArgs brickArgs;      // 216: 64 threads per group over bricks
+    uint pad1[3];                // 228
+};
+
+// Push constants of the frame's stage shaders.
+struct FramePush {
+    uint triCount;   // input triangles
+    uint mode;       // pass-specific
+    uint cellCap;    // capacity of the coarse entry buffers
+    uint brickCap;   // capacity of the brick buffers (brickCap * 64 sub-cells)
+    uint subCap;     // capacity of the sub-cell entry buffers
+    uint cellsCap;   // capacity of the cell buffers
+    uint gridMode;   // BVX_GRID_*
+    uint resolution; // fitted: sub-cells along the longest axis; anchored: unused
+};
+
+#ifdef __cplusplus
+static_assert(sizeof(DispatchArgs) == 12);
+static_assert(offsetof(FrameInfo, scale) == 32 && offsetof(FrameInfo, anchor) == 48 && offsetof(FrameInfo, anchorCells) == 64);
+static_assert(offsetof(FrameInfo, cellEntries) == 80 && offsetof(FrameInfo, boundsKeys) == 112 && offsetof(FrameInfo, bigArgs) == 144);
+static_assert(offsetof(FrameInfo, brickArgs) == 216 && sizeof(FrameInfo) == 240);
+static_assert(sizeof(FramePush) == 32);
+// Word index of a FrameInfo field, for passes that address FrameInfo as uint[] (the scan).
+#define BVX_INFO_SLOT(field) std::uint32_t(offsetof(::bvx::layout::FrameInfo, field) / 4)
+}  // namespace bvx::layout
+#endif
+#undef BVX_CONST
+#endif

@@ -1,0 +1,443 @@
+// The GPU frame for engines (vulkan_frame.h): builds recorded into the test's own command buffers
+// with frames in flight equal the CPU reference; device mesh views; overflow in a recorded frame
+// (marked incomplete, guard bands intact, later frames complete and equal); a dense cell; the
+// world-anchored grid keeping a static mesh's voxels still. Validation (with synchronization
+// validation in the frames-in-flight test) must stay silent.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <set>
+#include <tuple>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "assets.h"
+#include "brickmap_compare.h"
+#include "brickvox/animation.h"
+#include "brickvox/builder.h"
+#include "brickvox/dynamic_scene.h"
+#include "brickvox/io.h"
+#include "brickvox/vulkan_frame.h"
+#include "vk_test.h"
+#include "vulkan/builder_device.h"
+
+using namespace bvx;
+
+namespace {
+
+using bvxtest::firstDifference;
+
+// The engine side: a command pool on brickvox's queue family, a command buffer and fence per frame.
+struct Frames {
+    VkDevice device = VK_NULL_HANDLE;
+    VkQueue queue = VK_NULL_HANDLE;
+    VkCommandPool pool = VK_NULL_HANDLE;
+    std::vector<VkCommandBuffer> cmds;
+    std::vector<VkFence> fences;
+
+    explicit Frames(const Builder& b, std::uint32_t n) : device(builderDevice(b)), queue(builderQueue(b)) {
+        VkCommandPoolCreateInfo pi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+        pi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+        pi.queueFamilyIndex = builderQueueFamily(b);
+        EXPECT_EQ(vkCreateCommandPool(device, &pi, nullptr, &pool), VK_SUCCESS);
+        cmds.resize(n);
+        VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+        ai.commandPool = pool;
+        ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+        ai.commandBufferCount = n;
+        EXPECT_EQ(vkAllocateCommandBuffers(device, &ai, cmds.data()), VK_SUCCESS);
+        fences.resize(n);
+        for (auto& f : fences) {
+            VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+            fi.flags = VK_FENCE_CREATE_SIGNALED_BIT;
+            EXPECT_EQ(vkCreateFence(device, &fi, nullptr, &f), VK_SUCCESS);
+        }
+    }
+    ~Frames() {
+        vkWaitForFences(device, std::uint32_t(fences.size()), fences.data(), VK_TRUE, UINT64_MAX);
+        for (VkFence f : fences) vkDestroyFence(device, f, nullptr);
+        vkDestroyCommandPool(device, pool, nullptr);
+    }
+    VkCommandBuffer begin(std::uint32_t slot) {
+        vkWaitForFences(device, 1, &fences[slot], VK_TRUE, UINT64_MAX);
+        vkResetCommandBuffer(cmds[slot], 0);
+        VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+        vkBeginCommandBuffer(cmds[slot], &bi);
+        return cmds[slot];
+    }
+    void submit(std::uint32_t slot) {
+        vkEndCommandBuffer(cmds[slot]);
+        vkResetFences(device, 1, &fences[slot]);
+        VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+        si.commandBufferCount = 1;
+        si.pCommandBuffers = &cmds[slot];
+        EXPECT_EQ(vkQueueSubmit(queue, 1, &si, fences[slot]), VK_SUCCESS);
+    }
+    void wait(std::uint32_t slot) { vkWaitForFences(device, 1, &fences[slot], VK_TRUE, UINT64_MAX); }
+};
+
+struct Soup {
+    std::vector<glm::vec3> pos;
+    MeshView view() const {
+        MeshView v;
+        v.positions = pos.data();
+        v.vertexCount = pos.size();
+        v.triangleCount = pos.size() / 3;
+        return v;
+    }
+};
+
+class VulkanRecord : public ::testing::Test {
+protected:
+    void TearDown() override { EXPECT_EQ(bvxtest::validationMessages().load(), 0) << "validation messages"; }
+};
+
+glm::mat4 walk(int i, float t) {
+    const float a = 6.2831853f * float(i) / 3.0f + 0.4f * t;
+    return glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(2.0f * std::cos(a), 0.0f, 2.0f * std::sin(a))), -a, glm::vec3(0, 1, 0));
+}
+
+// A crowd of skinned CesiumMan on a static floor, the same on every backend it is built for.
+struct Crowd {
+    AnimatedModel model;
+    std::vector<InstanceHandle> people;
+    void populate(DynamicScene& s) {
+        const AnimatedPrimitive& body = model.primitives.at(0);
+        Pose pose;
+        evaluatePose(model, 0, 0.0, TimeMode::Loop, pose);
+        std::vector<glm::mat4> joints;
+        jointMatrices(model, body, pose, joints);
+        auto h = s.addSkinnedMesh(body.positions, body.joints, body.weights, std::uint32_t(joints.size()), body.indices, "man");
+        ASSERT_TRUE(h.isOk()) << h.status().message();
+        const std::vector<glm::vec3> floor = {{-4, 0, -4}, {4, 0, -4}, {4, 0, 4}, {-4, 0, 4}};
+        const std::vector<std::uint32_t> quad = {0, 1, 2, 0, 2, 3};
+        auto f = s.addMesh(floor, quad, "floor");
+        ASSERT_TRUE(f.isOk());
+        ASSERT_TRUE(s.addInstance(*f, glm::mat4(1.0f)).isOk());
+        for (int i = 0; i < 3; ++i) people.push_back(*s.addInstance(*h, walk(i, 0)));
+    }
+    void animate(DynamicScene& s, float t) {
+        Pose pose;
+        std::vector<glm::mat4> joints;
+        for (int i = 0; i < int(people.size()); ++i) {
+            evaluatePose(model, 0, t + 0.3 * i, TimeMode::Loop, pose);
+            jointMatrices(model, model.primitives[0], pose, joints);
+            ASSERT_TRUE(s.setJointMatrices(people[i], joints).isOk());
+            ASSERT_TRUE(s.setTransform(people[i], walk(i, t)).isOk());
+        }
+    }
+};
+
+// Frames recorded with N in flight (synchronization validation on) and checked one by one: after
+// frame k's fence, its result equals the CPU scene's frame k; the statistics arrive N frames late.
+TEST_F(VulkanRecord, FramesInFlightEqualCpu) {
+    const std::string path = bvxtest::asset("gltf/CesiumMan/CesiumMan.glb");
+    BVX_REQUIRE_ASSET(path);
+    for (std::uint32_t n : {2u, 3u}) {
+        Crowd crowd;
+        auto m = loadAnimatedGltf(path);
+        ASSERT_TRUE(m.isOk());
+        crowd.model = std::move(*m);
+        BuilderDesc vd = bvxtest::vulkanDesc();
+        vd.vulkan.synchronizationValidation = n == 2;  // hazards between passes and frames (slow: once)
+        vd.framesInFlight = n;
+        auto gpu = DynamicScene::create(vd);
+        auto cpu = DynamicScene::create({});
+        ASSERT_TRUE(gpu.isOk()) << gpu.status().message();
+        crowd.populate(**gpu);
+        crowd.populate(**cpu);
+        Frames frames((*gpu)->builder(), n);
+        const GridSpec spec = GridSpec::fit(96);
+        for (int k = 0; k < 7; ++k) {
+            const std::uint32_t slot = std::uint32_t(k) % n;
+            VkCommandBuffer cmd = frames.begin(slot);  // waits for frame k - n only
+            crowd.animate(**gpu, 0.2f * float(k));
+            auto rec = (*gpu)->record(cmd, spec);
+            ASSERT_TRUE(rec.isOk()) << rec.status().message();
+            EXPECT_EQ(rec->frameIndex, std::uint64_t(k));
+            frames.submit(slot);
+            const BuildStats& lagged = (*gpu)->builder().stats();
+            if (k >= int(n)) {  // frame k - n was harvested when frame k was recorded
+                EXPECT_GE(lagged.frameIndex, std::uint64_t(k) - n);
+                EXPECT_TRUE(lagged.complete) << lagged.capacityNote;
+            }
+            if (k % 3 == 2) {  // every third frame: wait and compare
+                frames.wait(slot);
+                crowd.animate(**cpu, 0.2f * float(k));
+                ASSERT_TRUE((*cpu)->build(spec).isOk());
+                EXPECT_EQ(firstDifference((*cpu)->builder().result(), (*gpu)->builder().result()), "") << "n " << n << " frame " << k;
+            }
+        }
+    }
+}
+
+// An engine's own device buffers (interleaved vertices, uint16 and uint32 indices, non-indexed)
+// voxelized through recordBuild on an external device: equal to the CPU build of the same meshes.
+TEST_F(VulkanRecord, DeviceMeshViewsEqualCpu) {
+    bvxtest::ExternalDevice ext;
+    ASSERT_TRUE(ext.create());
+    {
+        BuilderDesc d;
+        d.backend = Backend::Vulkan;
+        d.vulkan.instance = ext.instance;
+        d.vulkan.physicalDevice = ext.physical;
+        d.vulkan.device = ext.device;
+        d.vulkan.queueFamily = ext.family;
+        d.vulkan.queue = ext.queue;
+        auto vk = bvxtest::makeBuilder(d);
+        ASSERT_NE(vk, nullptr);
+        auto cpu = bvxtest::makeBuilder({});
+        const Scene scene = builtinScene();
+        // One device buffer: each mesh's interleaved vertices (position + 3 floats padding), then indices.
+        std::vector<std::uint32_t> words;
+        std::vector<VulkanMeshView> views;
+        std::vector<MeshView> host;
+        std::vector<std::vector<glm::vec3>> soups;
+        for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
+            const Mesh& m = scene.meshes[i];
+            VulkanMeshView v;
+            v.vertexOffset = words.size() * 4;
+            v.vertexStride = 24;
+            v.vertexCount = std::uint32_t(m.positions.size());
+            for (const glm::vec3& p : m.positions) {
+                const float f[6] = {p.x, p.y, p.z, 1.0f, 2.0f, 3.0f};
+                for (float x : f) words.push_back(std::bit_cast<std::uint32_t>(x));
+            }
+            v.triangleCount = std::uint32_t(m.indices.size() / 3);
+            v.indexOffset = words.size() * 4;
+            v.indexType = i % 2 && m.positions.size() < 65536 ? VK_INDEX_TYPE_UINT16 : VK_INDEX_TYPE_UINT32;
+            if (v.indexType == VK_INDEX_TYPE_UINT16) {
+                for (std::size_t k = 0; k < m.indices.size(); k += 2)
+                    words.push_back(m.indices[k] | (k + 1 < m.indices.size() ? m.indices[k + 1] << 16 : 0u));
+            } else {
+                words.insert(words.end(), m.indices.begin(), m.indices.end());
+            }
+            v.meshId = std::uint32_t(i);
+            views.push_back(v);
+            MeshView h;
+            h.positions = m.positions.data();
+            h.vertexCount = m.positions.size();
+            h.indices = m.indices.data();
+            h.indexType = IndexType::U32;
+            h.triangleCount = m.indices.size() / 3;
+            h.meshId = std::uint32_t(i);
+            host.push_back(h);
+        }
+        {  // a non-indexed soup (with one NaN triangle, rejected on both sides)
+            soups.push_back({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.5f, 0.5f, 0.5f}, {std::nanf(""), 0, 0}, {1, 1, 1}});
+            VulkanMeshView v;
+            v.vertexOffset = words.size() * 4;
+            v.vertexCount = 6;
+            v.triangleCount = 2;
+            v.meshId = 99;
+            for (const glm::vec3& p : soups.back())
+                for (int c = 0; c < 3; ++c) words.push_back(std::bit_cast<std::uint32_t>(p[c]));
+            views.push_back(v);
+            MeshView h;
+            h.positions = soups.back().data();
+            h.vertexCount = 6;
+            h.triangleCount = 2;
+            h.meshId = 99;
+            host.push_back(h);
+        }
+        // The buffer, host-visible for the test's upload (an engine's would be device-local).
+        VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+        bi.size = words.size() * 4;
+        bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+        VkBuffer buf;
+        ASSERT_EQ(vkCreateBuffer(ext.device, &bi, nullptr, &buf), VK_SUCCESS);
+        VkMemoryRequirements req;
+        vkGetBufferMemoryRequirements(ext.device, buf, &req);
+        VkPhysicalDeviceMemoryProperties mp;
+        vkGetPhysicalDeviceMemoryProperties(ext.physical, &mp);
+        std::uint32_t type = 0;
+        const VkMemoryPropertyFlags want = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+        while (type < mp.memoryTypeCount && !((req.memoryTypeBits >> type & 1) && (mp.memoryTypes[type].propertyFlags & want) == want)) ++type;
+        ASSERT_LT(type, mp.memoryTypeCount);
+        VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+        ai.allocationSize = req.size;
+        ai.memoryTypeIndex = type;
+        VkDeviceMemory mem;
+        ASSERT_EQ(vkAllocateMemory(ext.device, &ai, nullptr, &mem), VK_SUCCESS);
+        vkBindBufferMemory(ext.device, buf, mem, 0);
+        void* p = nullptr;
+        vkMapMemory(ext.device, mem, 0, VK_WHOLE_SIZE, 0, &p);
+        std::memcpy(p, words.data(), words.size() * 4);
+        vkUnmapMemory(ext.device, mem);
+        for (auto& v : views) {
+            v.vertexBuffer = buf;
+            if (v.meshId != 99) v.indexBuffer = buf;
+        }
+        {
+            Frames frames(*vk, 2);
+            for (const GridSpec& spec : {GridSpec::fit(128), GridSpec::anchoredAt(0.25f)}) {
+                VkCommandBuffer cmd = frames.begin(0);
+                auto rec = recordBuild(*vk, cmd, views, spec);
+                ASSERT_TRUE(rec.isOk()) << rec.status().message();
+                frames.submit(0);
+                frames.wait(0);
+                Status cs = cpu->build(host, spec);
+                ASSERT_TRUE(cs.isOk()) << cs.message();
+                EXPECT_EQ(firstDifference(cpu->result(), vk->result()), "");
+                EXPECT_EQ(vk->stats().rejectedTriangles, 1u);
+            }
+            // Bad views are errors that record nothing.
+            std::vector<VulkanMeshView> bad = views;
+            bad[0].vertexStride = 6;
+            VkCommandBuffer cmd = frames.begin(0);
+            auto r = recordBuild(*vk, cmd, bad, GridSpec::fit(64));
+            EXPECT_FALSE(r.isOk());
+            EXPECT_NE(r.status().message().find("mesh 0"), std::string::npos) << r.status().message();
+            frames.submit(0);
+        }
+        vk.reset();
+        vkDestroyBuffer(ext.device, buf, nullptr);
+        vkFreeMemory(ext.device, mem, nullptr);
+    }
+    ext.destroy();
+}
+
+// Random triangles in a box, some large.
+Soup box(unsigned seed, int n, float size) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(0.0f, size), d(-0.3f, 0.3f);
+    Soup s;
+    for (int i = 0; i < n; ++i) {
+        glm::vec3 a(u(rng), u(rng), u(rng));
+        s.pos.push_back(a);
+        s.pos.push_back(a + glm::vec3(d(rng), d(rng), d(rng)));
+        s.pos.push_back(a + glm::vec3(d(rng), d(rng), d(rng)) * (i % 50 == 0 ? 10.0f : 1.0f));
+    }
+    return s;
+}
+
+// Each capacity overflowed on purpose in a recorded frame: the frame is marked incomplete, no pass
+// writes past a buffer's capacity (guard bands intact), and the frames after the growth are
+// complete and equal to the CPU.
+TEST_F(VulkanRecord, OverflowMarksFrameIncompleteThenGrows) {
+    const Soup s = box(7, 3000, 10.0f);
+    const MeshView v = s.view();
+    auto cpu = bvxtest::makeBuilder({});
+    struct Case {
+        const char* what;
+        std::uint32_t entries, bricks, subs;
+        GridSpec spec;
+        const char* note;
+    };
+    const Case cases[] = {
+        {"cell entries", 64, 100000, 1000000, GridSpec::fit(128), "cell entries"},
+        {"bricks", 1000000, 8, 1000000, GridSpec::fit(128), "bricks"},
+        {"sub-cell entries", 1000000, 100000, 64, GridSpec::fit(128), "sub-cell entries"},
+        {"grid cells", 1000000, 100000, 1000000, GridSpec::anchoredAt(0.25f), "grid cells"},  // 44^3 cells > the first guess
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.what);
+        BuilderDesc d = bvxtest::vulkanDesc();
+        d.initialCellEntries = c.entries;
+        d.initialBricks = c.bricks;
+        d.initialSubCellEntries = c.subs;
+        auto vk = bvxtest::makeBuilder(d);
+        ASSERT_NE(vk, nullptr);
+        ASSERT_TRUE(cpu->build({&v, 1}, c.spec).isOk());
+        Frames frames(*vk, 2);
+        bool sawIncomplete = false;
+        for (int k = 0; k < 6; ++k) {
+            const std::uint32_t slot = std::uint32_t(k) % 2;
+            VkCommandBuffer cmd = frames.begin(slot);
+            auto rec = recordBuild(*vk, cmd, std::span<const MeshView>(&v, 1), c.spec);
+            ASSERT_TRUE(rec.isOk()) << rec.status().message();
+            frames.submit(slot);
+            const BuildStats& st = vk->stats();
+            if (k == 2) {  // frame 0's statistics
+                EXPECT_EQ(st.frameIndex, 0u);
+                EXPECT_FALSE(st.complete);
+                EXPECT_NE(st.capacityNote.find(c.note), std::string::npos) << st.capacityNote;
+                sawIncomplete = !st.complete;
+            }
+        }
+        frames.wait(0);
+        frames.wait(1);
+        EXPECT_TRUE(sawIncomplete);
+        auto guards = vk::guardViolations(*vk);
+        ASSERT_TRUE(guards.isOk()) << guards.status().message();
+        EXPECT_EQ(*guards, "") << "written past capacity";
+        EXPECT_EQ(firstDifference(cpu->result(), vk->result()), "");  // frame 5, after growth
+        EXPECT_TRUE(vk->stats().complete) << vk->stats().capacityNote;
+    }
+}
+
+// 20,000 triangles in one coarse cell: the sorted lists equal the CPU's.
+TEST_F(VulkanRecord, DenseCellEqualsCpu) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(1.05f, 1.95f), d(-0.04f, 0.04f);
+    Soup s;
+    for (int i = 0; i < 20000; ++i) {
+        glm::vec3 a(u(rng), u(rng), u(rng));
+        s.pos.insert(s.pos.end(), {a, a + glm::vec3(d(rng), d(rng), d(rng)), a + glm::vec3(d(rng), d(rng), d(rng))});
+    }
+    const MeshView v = s.view();
+    const GridDesc g{{0, 0, 0}, 1.0f, {3, 3, 3}, 0};
+    auto vk = bvxtest::makeBuilder(bvxtest::vulkanDesc());
+    auto cpu = bvxtest::makeBuilder({});
+    ASSERT_NE(vk, nullptr);
+    ASSERT_TRUE(cpu->build({&v, 1}, GridSpec::fixed(g)).isOk());
+    ASSERT_TRUE(vk->build({&v, 1}, GridSpec::fixed(g)).isOk()) << vk->stats().capacityNote;
+    EXPECT_EQ(firstDifference(cpu->result(), vk->result()), "");
+    const Brickmap& r = cpu->result();
+    EXPECT_GE(r.cellTriBegin[1 + 3 * (1 + 3 * 1) + 1] - r.cellTriBegin[1 + 3 * (1 + 3 * 1)], 20000u);  // cell (1,1,1) holds all
+}
+
+// World-anchored grid: a static mesh keeps exactly the same voxels (as world lattice positions)
+// in every frame while another mesh moves and stretches the bounds; both backends, equal.
+TEST_F(VulkanRecord, AnchoredGridKeepsStaticVoxels) {
+    const Scene scene = builtinScene();
+    const Mesh& stat = scene.meshes.at(0);
+    auto vk = bvxtest::makeBuilder(bvxtest::vulkanDesc());
+    auto cpu = bvxtest::makeBuilder({});
+    ASSERT_NE(vk, nullptr);
+    const float H = 0.37f;  // not a power of two: the snap itself must be anchored
+    const GridSpec spec = GridSpec::anchoredAt(H, glm::vec3(0.1f, -0.2f, 0.3f));
+    std::set<std::tuple<long, long, long>> first;
+    for (int f = 0; f < 6; ++f) {
+        Soup mover = box(11, 50, 1.0f);
+        for (auto& p : mover.pos) p += glm::vec3(-3.0f - 1.7f * f, 0.5f * f, 2.0f + 1.3f * f);
+        MeshView views[2];
+        views[0].positions = stat.positions.data();
+        views[0].vertexCount = stat.positions.size();
+        views[0].indices = stat.indices.data();
+        views[0].indexType = IndexType::U32;
+        views[0].triangleCount = stat.indices.size() / 3;
+        views[1] = mover.view();
+        views[1].meshId = 1;
+        Status cs = cpu->build(views, spec), vs = vk->build(views, spec);
+        ASSERT_TRUE(cs.isOk()) << cs.message();
+        ASSERT_TRUE(vs.isOk()) << vs.message();
+        const Brickmap& m = cpu->result();
+        EXPECT_EQ(firstDifference(m, vk->result()), "") << "frame " << f;
+        // Sub-cells listing a static triangle, as lattice positions from the anchor.
+        std::set<std::tuple<long, long, long>> voxels;
+        const float h = subCellSize(m.grid);
+        long k[3];
+        for (int i = 0; i < 3; ++i) k[i] = std::lround((m.grid.origin[i] - spec.anchor[i]) / H);
+        for (std::uint32_t b = 0; b < m.brickCount(); ++b) {
+            const std::uint32_t c = m.brickCell[b];
+            const long cx = c % m.grid.dims.x, cy = (c / m.grid.dims.x) % m.grid.dims.y, cz = c / (m.grid.dims.x * m.grid.dims.y);
+            for (std::uint32_t s = 0; s < 64; ++s) {
+                bool staticTri = false;
+                for (std::uint32_t e = m.brickTriBegin[b * 64 + s]; e < m.brickTriBegin[b * 64 + s + 1]; ++e)
+                    staticTri = staticTri || m.triangles[m.brickTris[e]].meshId == 0;
+                if (staticTri)
+                    voxels.insert({(k[0] + cx) * 4 + (s & 3), (k[1] + cy) * 4 + ((s >> 2) & 3), (k[2] + cz) * 4 + (s >> 4)});
+            }
+        }
+        (void)h;
+        ASSERT_FALSE(voxels.empty());
+        if (f == 0) first = voxels;
+        else EXPECT_TRUE(voxels == first) << "frame " << f << ": " << voxels.size() << " static voxels vs " << first.size();
+        if (f > 0) EXPECT_NE(m.grid.dims.x * m.grid.dims.y * m.grid.dims.z, 0u);
+    }
+}
+
+}  // namespace
