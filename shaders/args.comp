@@ -3,8 +3,9 @@
 // Stage bookkeeping between passes (one thread): checks the counts the GPU just made against the
 // capacities, sets FrameInfo::status, and writes the indirect dispatch arguments of the passes
 // that follow, so every pass costs what the frame holds, not what the buffers can hold.
-// mode 0: after the grid (cell passes); 1: after the coarse count (big triangles); 2: after the
-// cell scan (entries); 3: after the brick scan (bricks, sub-cells); 4: after the fine scans.
+// mode 0: after the grid (cell passes); 1: after the coarse count (big and many-cell triangles); 2: after the
+// cell scan (entries); 3: after the brick scan (bricks, sub-cells); 4: after the fine scans;
+// 5: after setup (triangles to clip).
 layout(local_size_x = 1) in;
 #include "frame.glsl"
 
@@ -23,6 +24,7 @@ void main() {
         info.cellScanArgs = argsFor(info.cells, 1024u);
     } else if (pc.mode == 1u) {
         info.bigArgs = argsFor(info.bigTriangles, 1u);
+        info.manyArgs = argsFor(info.manyTriangles, 64u);
     } else if (pc.mode == 2u) {
         if (info.cellEntries > pc.cellCap) info.status |= BVX_STATUS_CELL_ENTRIES;
         info.entryArgs = argsFor(entryCount(), 64u);
@@ -31,8 +33,10 @@ void main() {
         if (info.bricks > pc.brickCap) info.status |= BVX_STATUS_BRICKS;
         info.subScanArgs = argsFor(brickCount() * 64u, 1024u);
         info.brickArgs = argsFor(brickCount(), 64u);
+    } else if (pc.mode == 5u) {
+        info.clipArgs = argsFor(info.clipCount, 64u);
     } else {
         if (info.subCellEntries > pc.subCap) info.status |= BVX_STATUS_SUB_ENTRIES;
-        info.subEntriesValid = (info.status & (BVX_STATUS_CELLS | BVX_STATUS_CELL_ENTRIES | BVX_STATUS_BRICKS)) == 0u ? 1u : 0u;
+        info.subEntriesValid = (info.status & (BVX_STATUS_CELLS | BVX_STATUS_CELL_ENTRIES | BVX_STATUS_BRICKS | BVX_STATUS_CLIPPED)) == 0u ? 1u : 0u;
     }
 }

@@ -20,7 +20,7 @@ BVX_CONST uint BVX_B_IN_TRIS = 0u;          // InTri per input triangle (the bui
 BVX_CONST uint BVX_B_SNAPPED = 1u;          // SnapRec per triangle
 BVX_CONST uint BVX_B_TRIANGLES = 2u;        // TriRecord per triangle (result)
 BVX_CONST uint BVX_B_INFO = 3u;             // FrameInfo
-BVX_CONST uint BVX_B_BIG_LIST = 4u;         // triangles deferred to the workgroup-per-triangle pass
+BVX_CONST uint BVX_B_BIG_LIST = 4u;         // big triangles from the front, many-cell triangles from the back
 BVX_CONST uint BVX_B_CELL_COUNT = 5u;       // entries per coarse cell
 BVX_CONST uint BVX_B_CELL_TRI_BEGIN = 6u;   // CSR offsets over cells (result)
 BVX_CONST uint BVX_B_TRI_ENTRIES = 7u;      // coarse entries per triangle
@@ -44,7 +44,10 @@ BVX_CONST uint BVX_B_FINE_VALUES = 24u;
 BVX_CONST uint BVX_B_FINE_KEYS_SORTED = 25u;
 BVX_CONST uint BVX_B_CELL_FLAGS = 26u;      // 1 per occupied cell, scanned into brickScan
 BVX_CONST uint BVX_B_TRI_CELLS = 27u;       // BVX_TRI_CELL_CACHE cells per triangle, kept by the coarse count
-BVX_CONST uint BVX_FRAME_BINDINGS = 28u;
+BVX_CONST uint BVX_B_CLIP_LIST = 28u;       // triangles reaching past the clip box (setup -> setup_clip)
+BVX_CONST uint BVX_B_CLIP_PIECES = 29u;     // MAX_PIECES pieces (9 int32) per clipped triangle
+BVX_CONST uint BVX_FRAME_BINDINGS = 30u;
+BVX_CONST uint BVX_MAX_PIECES = 7u;         // pieces of a clipped triangle (snap_flags.glsl MAX_PIECES)
 
 // The coarse count keeps each triangle's first cells for the fill; a first entry of
 // BVX_TRI_CELLS_BIG marks a workgroup-rasterized triangle, BVX_TRI_CELLS_MANY one with more cells.
@@ -59,6 +62,7 @@ BVX_CONST uint BVX_STATUS_CELL_ENTRIES = 2u;  // coarse list entries exceed thei
 BVX_CONST uint BVX_STATUS_BRICKS = 4u;        // occupied cells exceed the brick capacity
 BVX_CONST uint BVX_STATUS_SUB_ENTRIES = 8u;   // sub-cell list entries exceed their capacity
 BVX_CONST uint BVX_STATUS_GRID = 16u;         // the fitted / anchored grid is invalid (e.g. too many sub-cells per axis)
+BVX_CONST uint BVX_STATUS_CLIPPED = 32u;      // triangles to clip exceed the clip capacity
 
 // Indirect dispatch arguments (VkDispatchIndirectCommand: x, y, z).
 struct DispatchArgs {
@@ -95,7 +99,7 @@ struct FrameInfo {
     uint bigTriangles;       // 108: triangles rasterized by a workgroup each
     uint boundsKeys[6];      // 112: order-preserving keys of the finite bounds: min xyz, max xyz
     uint subEntriesValid;    // 136: 1 when subCellEntries counted every entry (cells and bricks fitted)
-    uint pad0;               // 140
+    uint manyTriangles;      // 140: triangles with more cells than the count keeps (filled by rasterizing again)
     DispatchArgs bigArgs;    // 144: one workgroup per big triangle
     DispatchArgs cellArgs;   // 156: 64 threads per group over cells
     DispatchArgs cellScanArgs;   // 168: 1024 elements per group over cells
@@ -103,7 +107,9 @@ struct FrameInfo {
     DispatchArgs entryScanArgs;  // 192: 1024 per group over coarse entries
     DispatchArgs subScanArgs;    // 204: 1024 per group over bricks * 64 sub-cells
     DispatchArgs brickArgs;      // 216: 64 threads per group over bricks
-    uint pad1[3];                // 228
+    DispatchArgs manyArgs;       // 228: 64 threads per group over manyTriangles
+    uint clipCount;              // 240: triangles reaching past the clip box (to clip)
+    DispatchArgs clipArgs;       // 244: 64 threads per group over clipCount
 };
 
 // Push constants of the frame's stage shaders.
@@ -116,14 +122,16 @@ struct FramePush {
     uint cellsCap;   // capacity of the cell buffers
     uint gridMode;   // BVX_GRID_*
     uint resolution; // fitted: sub-cells along the longest axis; anchored: unused
+    uint clipCap;    // clipped triangles clipPieces holds
+    uint pad0, pad1, pad2;
 };
 
 #ifdef __cplusplus
 static_assert(sizeof(DispatchArgs) == 12);
 static_assert(offsetof(FrameInfo, scale) == 32 && offsetof(FrameInfo, anchor) == 48 && offsetof(FrameInfo, anchorCells) == 64);
 static_assert(offsetof(FrameInfo, cellEntries) == 80 && offsetof(FrameInfo, boundsKeys) == 112 && offsetof(FrameInfo, bigArgs) == 144);
-static_assert(offsetof(FrameInfo, brickArgs) == 216 && sizeof(FrameInfo) == 240);
-static_assert(sizeof(FramePush) == 32);
+static_assert(offsetof(FrameInfo, brickArgs) == 216 && offsetof(FrameInfo, clipArgs) == 244 && sizeof(FrameInfo) == 256);
+static_assert(sizeof(FramePush) == 48);
 // Word index of a FrameInfo field, for passes that address FrameInfo as uint[] (the scan).
 #define BVX_INFO_SLOT(field) std::uint32_t(offsetof(::bvx::layout::FrameInfo, field) / 4)
 }  // namespace bvx::layout

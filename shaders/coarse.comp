@@ -7,8 +7,8 @@
 // CPU). mode 0: one thread per triangle, triangles with many footprint columns are deferred to
 // bigList; BVX_BIG=1 (indirect): one workgroup per big triangle, its columns spread over the threads
 // (compiled apart: a shader with barrier() runs far slower per invocation on some drivers, lavapipe).
-// The count keeps up to BVX_TRI_CELL_CACHE cells of each triangle (triCells), so the fill copies
-// them instead of rasterizing the triangle again.
+// The count keeps up to BVX_TRI_CELL_CACHE cells of each triangle (triCells): coarse_copy.comp
+// copies those, and the fill here rasterizes again only the triangles with more cells.
 // The workgroup size comes first: frame.glsl reads gl_WorkGroupSize.
 layout(local_size_x = 64) in;
 #include "frame.glsl"
@@ -59,20 +59,14 @@ void main() {
     gEmitted = 0u;
 #if !BVX_BIG
     {
-        uint t = linearThread();
-        if (t >= pc.triCount) return;
 #if BVX_FILL
-        const uint first = triCells[BVX_TRI_CELL_CACHE * t];
-        if (first == BVX_TRI_CELLS_BIG) return;  // the BVX_BIG pass fills it
-        if (first != BVX_TRI_CELLS_MANY) {      // the count kept this triangle's cells
-            const uint base = triEntryBegin[t], n = triEntries[t];
-            for (uint i = 0u; i < n; ++i)
-                if (base + i < pc.cellCap) {
-                    pairKeys[base + i] = triCells[BVX_TRI_CELL_CACHE * t + i];
-                    pairValues[base + i] = t;
-                }
-            return;
-        }
+        // The triangles whose cells the count did not keep (coarse_copy.comp copies the others).
+        const uint i = linearThread();
+        if (i >= info.manyTriangles) return;
+        const uint t = bigList[pc.triCount - 1u - i];
+#else
+        const uint t = linearThread();
+        if (t >= pc.triCount) return;
 #endif
         int n = loadPieces(t, gPieces);
         gTri = t;
@@ -106,7 +100,10 @@ void main() {
 #if !BVX_FILL
         triEntries[t] = gEmitted;
         if (gEmitted == 0u) triCells[BVX_TRI_CELL_CACHE * t] = 0u;  // no sentinel: nothing to copy
-        if (gEmitted > BVX_TRI_CELL_CACHE) triCells[BVX_TRI_CELL_CACHE * t] = BVX_TRI_CELLS_MANY;
+        if (gEmitted > BVX_TRI_CELL_CACHE) {
+            triCells[BVX_TRI_CELL_CACHE * t] = BVX_TRI_CELLS_MANY;
+            bigList[pc.triCount - 1u - atomicAdd(info.manyTriangles, 1u)] = t;
+        }
         if (gEmitted == 0u && snapped[t].flag != SNAP_REJECTED) atomicAdd(info.outside, 1u);
 #endif
         return;

@@ -22,6 +22,11 @@ struct SnapRec {
     uint pad0, pad1;
 };
 
+// The lattice vertices of one piece of a clipped triangle (within the clip box: int32 suffices).
+struct ClipPiece {
+    int v[9];
+};
+
 layout(scalar, binding = BVX_B_IN_TRIS) readonly buffer InTris { InTri inTris[]; };
 layout(scalar, binding = BVX_B_SNAPPED) buffer Snapped { SnapRec snapped[]; };
 layout(scalar, binding = BVX_B_TRIANGLES) writeonly buffer Triangles { TriRecord triangles[]; };
@@ -49,6 +54,8 @@ layout(scalar, binding = BVX_B_FINE_KEYS) buffer FineKeys { uint fineKeys[]; };
 layout(scalar, binding = BVX_B_FINE_VALUES) buffer FineValues { uint fineValues[]; };
 layout(scalar, binding = BVX_B_CELL_FLAGS) buffer CellFlags { uint cellFlags[]; };
 layout(scalar, binding = BVX_B_TRI_CELLS) buffer TriCells { uint triCells[]; };
+layout(scalar, binding = BVX_B_CLIP_LIST) buffer ClipList { uint clipList[]; };
+layout(scalar, binding = BVX_B_CLIP_PIECES) buffer ClipPieces { ClipPiece clipPieces[]; };
 
 layout(push_constant, scalar) uniform Push { FramePush pc; };
 

@@ -85,12 +85,13 @@ void main() {
     // validateGrid's limits; an invalid fitted / anchored grid is an error of the frame.
     for (int i = 0; i < 3; ++i)
         if (g.dims[i] < 1u || g.dims[i] > BVX_MAX_SUBCELLS_PER_AXIS / 4u) valid = false;
-    if (!(g.cellSize > 0.0) || isinf(g.cellSize) || g.cellSize < 1e-30) valid = false;
+    // validateGrid's cell size range: lattice scales 2^-52..2^48 (cell sizes 2^-38..2^62).
+    if (!(g.cellSize >= 3.637978807091713e-12) || !(g.cellSize <= 4.611686018427388e18)) valid = false;
     uint64_t cells = valid ? uint64_t(g.dims.x) * uint64_t(g.dims.y) * uint64_t(g.dims.z) : 1ul;
     if (!valid) {
         info.status |= BVX_STATUS_GRID;
         g.dims = uvec3(1u);
-        if (!(g.cellSize > 0.0) || isinf(g.cellSize) || g.cellSize < 1e-30) g.cellSize = 1.0;
+        if (!(g.cellSize >= 3.637978807091713e-12) || !(g.cellSize <= 4.611686018427388e18)) g.cellSize = 1.0;
         info.anchor = g.origin;
         info.anchorCells = ivec3(0);
     }

@@ -1,13 +1,8 @@
-// The lattice pieces of triangle t: the stored snap for a triangle inside the clip box, else the
-// clip recomputed from the float input (rare: triangles reaching past the grid).
+// The lattice pieces of triangle t, as setup stored them: in its SnapRec for a triangle inside the
+// clip box, in clipPieces for a clipped one (setup_clip.comp). No clip code here: the coarse and
+// fine shaders stay small (on some drivers every invocation pays for a shader's private memory).
 #include "raster.glsl"
-#include "snap.glsl"
-
-// The snap of this frame: anchored to FrameInfo::anchor (the grid origin, or the anchored grid's
-// fixed anchor), so a static vertex snaps the same whatever the frame's origin.
-SnapParams frameSnapParams() {
-    return snapParamsAnchored(info.anchor, info.anchorCells, info.grid.cellSize, info.grid.dims, info.scale);
-}
+#include "snap_flags.glsl"
 
 int loadPieces(uint t, out SnappedTri pieces[MAX_PIECES]) {
     SnapRec s = snapped[t];
@@ -15,11 +10,13 @@ int loadPieces(uint t, out SnappedTri pieces[MAX_PIECES]) {
         for (int k = 0; k < 3; ++k) pieces[0].v[k] = i64vec3(s.v[3 * k], s.v[3 * k + 1], s.v[3 * k + 2]);
         return 1;
     }
-    if (s.flag == SNAP_OUTSIDE || s.flag == SNAP_REJECTED) return 0;
-    InTri it = inTris[t];
-    vec3 p[3] = vec3[3](it.p0, it.p1, it.p2);
-    int count;
-    snapTriangle(frameSnapParams(), p, pieces, count);
+    if (s.flag != SNAP_CLIPPED) return 0;
+    const uint base = uint(s.v[0]) * uint(MAX_PIECES);
+    const int count = s.v[1];
+    for (int k = 0; k < count; ++k) {
+        const ClipPiece c = clipPieces[base + uint(k)];
+        for (int j = 0; j < 3; ++j) pieces[k].v[j] = i64vec3(c.v[3 * j], c.v[3 * j + 1], c.v[3 * j + 2]);
+    }
     return count;
 }
 

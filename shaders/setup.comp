@@ -1,10 +1,11 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Stage `setup`: triangle records and lattice snap, one thread per triangle.
+// Stage `setup`: triangle records and lattice snap, one thread per triangle. Triangles reaching
+// past the clip box are listed for setup_clip.comp (the clip is kept out of this shader).
 // The workgroup size comes first: frame.glsl reads gl_WorkGroupSize.
 layout(local_size_x = 64) in;
 #include "frame.glsl"
-#include "pieces.glsl"
+#include "frame_snap.glsl"
 
 void main() {
     uint t = linearThread();
@@ -40,15 +41,17 @@ void main() {
     r.instanceId = it.instanceId;
     triangles[t] = r;
     vec3 p[3] = vec3[3](it.p0, it.p1, it.p2);
-    SnappedTri pieces[MAX_PIECES];
-    int count;
-    uint flag = snapTriangle(frameSnapParams(), p, pieces, count);
+    SnappedTri piece;
+    uint flag = snapFast(frameSnapParams(), p, piece);
     SnapRec s;
     for (int k = 0; k < 3; ++k)
-        for (int i = 0; i < 3; ++i) s.v[3 * k + i] = flag == SNAP_INSIDE ? int(pieces[0].v[k][i]) : 0;
+        for (int i = 0; i < 3; ++i) s.v[3 * k + i] = flag == SNAP_INSIDE ? int(piece.v[k][i]) : 0;
+    if (flag == SNAP_CLIPPED) {
+        flag = SNAP_PENDING;
+        clipList[atomicAdd(info.clipCount, 1u)] = t;
+    }
     s.flag = flag;
     s.pad0 = 0u;
     s.pad1 = 0u;
     snapped[t] = s;
-    if (flag == SNAP_CLIPPED) atomicAdd(info.clipped, 1u);
 }

@@ -8,8 +8,7 @@
 #extension GL_EXT_control_flow_attributes : require
 #include "fdiv.glsl"
 
-const uint SNAP_INSIDE = 0u, SNAP_CLIPPED = 1u, SNAP_OUTSIDE = 2u, SNAP_REJECTED = 3u;
-const int MAX_PIECES = 7;
+#include "snap_flags.glsl"
 
 // A vertex p snaps to roundEven(fl(fl(p - anchor) * scale)) - offset (grid lattice coordinates);
 // the clip box is [clipLo, clipHi] per axis in grid lattice coordinates.
@@ -256,9 +255,10 @@ i64vec3 snapFV(FV x, SnapParams sp) {
     return r;
 }
 
-// Fills pieces[0..count-1]; returns SNAP_INSIDE / SNAP_CLIPPED / SNAP_OUTSIDE.
-uint snapTriangle(SnapParams sp, vec3 p[3], out SnappedTri pieces[MAX_PIECES], out int count) {
-    count = 0;
+// The common case of snapTriangle without its clip: SNAP_INSIDE (the piece in `t`), SNAP_OUTSIDE
+// (far outside on some axis), or SNAP_CLIPPED when the triangle needs snapTriangle's clip. The
+// setup stage runs only this and clips the few others in a pass of their own (setup_clip.comp).
+uint snapFast(SnapParams sp, vec3 p[3], out SnappedTri t) {
     float f[3][3];
     bool inside = true;
     vec3 fmin = vec3(1e38), fmax = vec3(-1e38);
@@ -282,12 +282,20 @@ uint snapTriangle(SnapParams sp, vec3 p[3], out SnappedTri pieces[MAX_PIECES], o
     }
     if (inside) {
         for (int k = 0; k < 3; ++k)
-            for (int i = 0; i < 3; ++i) pieces[0].v[k][i] = int64_t(roundEven(f[k][i])) - sp.offset[i];
-        count = 1;
+            for (int i = 0; i < 3; ++i) t.v[k][i] = int64_t(roundEven(f[k][i])) - sp.offset[i];
         return SNAP_INSIDE;
     }
     for (int i = 0; i < 3; ++i)
         if (fmax[i] < farLo[i] || fmin[i] > farHi[i]) return SNAP_OUTSIDE;
+    return SNAP_CLIPPED;
+}
+
+// Fills pieces[0..count-1]; returns SNAP_INSIDE / SNAP_CLIPPED / SNAP_OUTSIDE.
+uint snapTriangle(SnapParams sp, vec3 p[3], out SnappedTri pieces[MAX_PIECES], out int count) {
+    count = 0;
+    const uint fast = snapFast(sp, p, pieces[0]);
+    if (fast == SNAP_INSIDE) count = 1;
+    if (fast != SNAP_CLIPPED) return fast;
     FV poly[BVX_MAX_POLY];
     int n = clipFF(sp, p, poly);
     if (n < 3) return SNAP_OUTSIDE;

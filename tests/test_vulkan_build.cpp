@@ -9,6 +9,8 @@
 #include <limits>
 #include <random>
 
+#include <malloc.h>
+
 #include "assets.h"
 #include "brickvox/builder.h"
 #include "brickvox/io.h"
@@ -247,7 +249,10 @@ TEST_F(VulkanBuild, ExternalDeviceStaysUsable) {
 }
 
 namespace {
+// Resident memory after returning the heap's free pages (freed memory of earlier tests would
+// otherwise show up as growth when this test's allocations first touch it).
 long residentKiB() {
+    malloc_trim(0);
     std::ifstream f("/proc/self/statm");
     long pages = 0, resident = 0;
     f >> pages >> resident;
@@ -261,7 +266,7 @@ TEST_F(VulkanBuild, RepeatedBuildsDoNotGrowMemory) {
     MeshView v = s.view();
     auto b = bvxtest::makeBuilder(bvxtest::vulkanDesc());
     ASSERT_NE(b, nullptr);
-    for (int i = 0; i < 20; ++i) ASSERT_TRUE(b->build({&v, 1}, GridSpec::fit(48)).isOk());
+    for (int i = 0; i < 100; ++i) ASSERT_TRUE(b->build({&v, 1}, GridSpec::fit(48)).isOk());  // every ring slot warm
     (void)b->result();
     const long rss0 = residentKiB();
     const VulkanBrickmapBuffers first = *b->vulkanBuffers();

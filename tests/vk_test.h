@@ -36,7 +36,7 @@ inline std::unique_ptr<bvx::Builder> makeBuilder(const bvx::BuilderDesc& d) {
     return b ? std::move(b.value()) : nullptr;
 }
 
-// An instance + device created by "the application", with what brickvox needs enabled.
+// An instance + device created by "the application", with what brickvox needs enabled (no shaderFloat64).
 struct ExternalDevice {
     VkInstance instance = VK_NULL_HANDLE;
     VkPhysicalDevice physical = VK_NULL_HANDLE;
@@ -73,7 +73,6 @@ struct ExternalDevice {
         VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
         f2.pNext = &f12;
         f2.features.shaderInt64 = VK_TRUE;
-        f2.features.shaderFloat64 = VK_TRUE;
         VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
         dci.pNext = &f2;
         dci.queueCreateInfoCount = 1;

@@ -50,8 +50,10 @@ Status validateGrid(const GridDesc& g) {
     if (cellCount(g) > kMaxCells)
         return bad(std::to_string(cellCount(g)) + " coarse cells exceed the limit of " + std::to_string(kMaxCells));
     // The lattice must resolve the origin: snapping subtracts it in float.
-    const float scale = float(4.0 * layout::BVX_LATTICE / g.cellSize);
-    if (!std::isfinite(scale)) return bad("cellSize too small");
+    // The snap's float-float clip supports lattice scales 2^-52..2^48, i.e. cell sizes 2^-38..2^62
+    // (the same bounds as shaders/grid.comp).
+    if (!(g.cellSize >= 0x1p-38f)) return bad("cellSize " + std::to_string(g.cellSize) + " is too small (at least 2^-38)");
+    if (!(g.cellSize <= 0x1p62f)) return bad("cellSize " + std::to_string(g.cellSize) + " is too large (at most 2^62)");
     return Status::ok();
 }
 

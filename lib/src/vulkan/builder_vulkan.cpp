@@ -32,6 +32,7 @@ std::string statusText(std::uint32_t status) {
     add(BVX_STATUS_BRICKS, "bricks");
     add(BVX_STATUS_SUB_ENTRIES, "sub-cell entries");
     add(BVX_STATUS_GRID, "invalid grid");
+    add(BVX_STATUS_CLIPPED, "clipped triangles");
     return s;
 }
 
@@ -223,6 +224,7 @@ private:
         if (c.brickCap == 0)
             // A guess that grows: a smaller brick capacity also means fewer sort passes (keys are sub-cells).
             c.brickCap = mDesc.initialBricks ? mDesc.initialBricks : std::max<std::uint64_t>(64, std::min<std::uint64_t>(c.cells, triangles / 8 + 1024));
+        if (c.clipCap == 0) c.clipCap = std::max<std::uint64_t>(256, triangles / 16);
         if (c.subCap == 0) c.subCap = mDesc.initialSubCellEntries ? mDesc.initialSubCellEntries : 4 * c.cellCap;
         if (Status s = f.ensure(*mCtx, mPipelines, mPool, c); !s) return s;
         return Status::ok();
@@ -340,11 +342,12 @@ private:
             cap = next;
         };
         if (I.status & BVX_STATUS_CELLS) grow(I.cellsNeeded, c.cells, "cells");
+        grow(I.clipCount, c.clipCap, "clipped");
         const std::uint64_t oldCellCap = c.cellCap;
         grow(I.cellEntries, c.cellCap, "cellEntries");
         grow(I.bricks, c.brickCap, "bricks");
         if (I.subEntriesValid) grow(I.subCellEntries, c.subCap, "subCellEntries");
-        else if (c.cellCap > oldCellCap || (I.status & (BVX_STATUS_CELLS | BVX_STATUS_BRICKS)))  // partial sub-cell counts
+        else if (c.cellCap > oldCellCap || (I.status & (BVX_STATUS_CELLS | BVX_STATUS_BRICKS | BVX_STATUS_CLIPPED)))  // partial counts
             c.subCap = std::max(c.subCap, 4 * c.cellCap);
         if (!st.complete) {
             st.capacityNote = "frame " + std::to_string(f.frameIndex) + " incomplete (" + statusText(I.status) + ")" +

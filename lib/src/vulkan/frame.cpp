@@ -12,7 +12,7 @@ constexpr const char* kBindingNames[BVX_FRAME_BINDINGS] = {
     "inTris", "snapped", "triangles", "frameInfo", "bigList", "cellCount", "cellTriBegin", "triEntries", "cellTris",
     "entryCell", "brickScan", "cellBrick", "brickCell", "brickMask", "entryMask", "subCount", "brickTriBegin", "brickTris",
     "pairKeys", "pairValues", "triEntryBegin", "entrySubs", "entrySubBegin", "fineKeys", "fineValues", "fineKeysSorted",
-    "cellFlags", "triCells"};
+    "cellFlags", "triCells", "clipList", "clipPieces"};
 constexpr VkDeviceSize kScanChunk = 1024;
 // (input, output) of the five scans: cells -> list offsets, triangles -> pair offsets, occupied
 // flags -> brick ids, sub-cells -> list offsets, entries -> fine pair offsets.
@@ -33,6 +33,8 @@ VkDeviceSize bindingBytes(std::uint32_t b, const FrameSizes& s) {
         case BVX_B_BIG_LIST: case BVX_B_TRI_ENTRIES: return s.triangles * u;
         case BVX_B_TRI_ENTRY_BEGIN: return (s.triangles + 1) * u;
         case BVX_B_TRI_CELLS: return s.triangles * BVX_TRI_CELL_CACHE * u;
+        case BVX_B_CLIP_LIST: return s.triangles * u;
+        case BVX_B_CLIP_PIECES: return s.clipCap * BVX_MAX_PIECES * 36;
         case BVX_B_CELL_COUNT: case BVX_B_CELL_BRICK: case BVX_B_CELL_FLAGS: return s.cells * u;
         case BVX_B_CELL_TRI_BEGIN: case BVX_B_BRICK_SCAN: return (s.cells + 1) * u;
         case BVX_B_CELL_TRIS: case BVX_B_ENTRY_CELL: case BVX_B_PAIR_KEYS: case BVX_B_PAIR_VALUES: case BVX_B_ENTRY_SUBS:
@@ -57,6 +59,7 @@ Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescrip
     s.cellCap = std::max(s.cellCap, capacity.cellCap);
     s.brickCap = std::max(s.brickCap, capacity.brickCap);
     s.subCap = std::max(s.subCap, capacity.subCap);
+    s.clipCap = std::max(s.clipCap, capacity.clipCap);
     bool dirty = frameSet == VK_NULL_HANDLE;
     for (std::uint32_t b = 0; b < BVX_FRAME_BINDINGS; ++b) {
         const VkDeviceSize need = std::max<VkDeviceSize>(16, bindingBytes(b, s)) + kGuardBytes;

@@ -54,6 +54,7 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     push.brickCap = std::uint32_t(cap.brickCap);
     push.subCap = std::uint32_t(cap.subCap);
     push.cellsCap = std::uint32_t(cap.cells);
+    push.clipCap = std::uint32_t(cap.clipCap);
     push.gridMode = spec.anchored() ? BVX_GRID_ANCHORED : spec.fitted ? BVX_GRID_FITTED : BVX_GRID_FIXED;
     push.resolution = spec.resolution;
 
@@ -182,6 +183,9 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     run(P.setup, 0, triGroups);
     run(P.bricks, 0, 0, offsetof(FrameInfo, cellArgs));
     passBarrier(cmd);
+    args(5);
+    run(P.setupClip, 0, 0, offsetof(FrameInfo, clipArgs));
+    passBarrier(cmd);
     stamp(2);
     // coarse: count (per cell and per triangle) -> scans -> pairs in triangle order -> sort by cell
     run(P.coarseCount, 0, triGroups);
@@ -194,8 +198,9 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     scan(1, n, kNoSlot, kNoSlot, 1, -1);
     args(2);
     stamp(4);
-    run(P.coarseFill, 0, triGroups);
-    run(P.coarseFillBig, 0, 0, offsetof(FrameInfo, bigArgs));  // other triangles' slots: no barrier between
+    run(P.coarseCopy, 0, triGroups);  // the three fills write other triangles' slots: no barrier between
+    run(P.coarseFill, 0, 0, offsetof(FrameInfo, manyArgs));
+    run(P.coarseFillBig, 0, 0, offsetof(FrameInfo, bigArgs));
     passBarrier(cmd);
     stamp(5);
     f.coarseSort.record(cmd, keyBitsFor(cap.cells));

@@ -6,6 +6,7 @@
 #include "bounds_spv.h"
 #include "bricks_spv.h"
 #include "coarse_count_big_spv.h"
+#include "coarse_copy_spv.h"
 #include "coarse_count_spv.h"
 #include "coarse_fill_big_spv.h"
 #include "coarse_fill_spv.h"
@@ -14,6 +15,7 @@
 #include "gather_spv.h"
 #include "grid_spv.h"
 #include "scan_spv.h"
+#include "setup_clip_spv.h"
 #include "setup_spv.h"
 
 namespace bvx::vk {
@@ -30,10 +32,12 @@ Status Pipelines::create(const Context& ctx) {
     };
     const Item items[] = {
         {&setup, setup_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "setup"},
+        {&setupClip, setup_clip_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "setup_clip"},
         {&coarseCount, coarse_count_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "coarse_count"},
         {&coarseFill, coarse_fill_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "coarse_fill"},
         {&coarseCountBig, coarse_count_big_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "coarse_count_big"},
         {&coarseFillBig, coarse_fill_big_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "coarse_fill_big"},
+        {&coarseCopy, coarse_copy_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "coarse_copy"},
         {&bricks, bricks_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "bricks"},
         {&fineCount, fine_count_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "fine_count"},
         {&fineFill, fine_fill_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "fine_fill"},
@@ -59,7 +63,7 @@ Status Pipelines::create(const Context& ctx) {
 }
 
 void Pipelines::destroy(const Context& ctx) {
-    for (Pipeline* p : {&setup, &coarseCount, &coarseFill, &coarseCountBig, &coarseFillBig, &bricks, &fineCount, &fineFill, &scan, &bounds, &grid, &args, &gather})
+    for (Pipeline* p : {&setup, &setupClip, &coarseCount, &coarseFill, &coarseCountBig, &coarseFillBig, &coarseCopy, &bricks, &fineCount, &fineFill, &scan, &bounds, &grid, &args, &gather})
         destroyPipeline(ctx, *p);
     radix.destroy(ctx);
 }

@@ -24,7 +24,7 @@ struct GatherPush {
 static_assert(sizeof(GatherPush) == 48);
 
 struct Pipelines {
-    Pipeline setup, coarseCount, coarseFill, coarseCountBig, coarseFillBig, bricks, fineCount, fineFill, scan, bounds, grid, args, gather;
+    Pipeline setup, setupClip, coarseCount, coarseFill, coarseCountBig, coarseFillBig, coarseCopy, bricks, fineCount, fineFill, scan, bounds, grid, args, gather;
     RadixSortPipelines radix;
     Status create(const Context& ctx);
     void destroy(const Context& ctx);
