@@ -173,6 +173,21 @@ TEST_F(VulkanRecord, FramesInFlightEqualCpu) {
     }
 }
 
+// A ring shorter than two frames, or absurdly long, is a clear error.
+TEST_F(VulkanRecord, FramesInFlightOutOfRange) {
+    for (std::uint32_t n : {0u, 1u, 17u}) {
+        BuilderDesc d = bvxtest::vulkanDesc();
+        d.framesInFlight = n;
+        auto b = Builder::create(d);
+        ASSERT_FALSE(b.isOk()) << n;
+        EXPECT_NE(b.status().message().find("framesInFlight"), std::string::npos) << b.status().message();
+    }
+    auto cpu = bvxtest::makeBuilder({});  // the record path is Vulkan-only
+    auto r = recordBuild(*cpu, VK_NULL_HANDLE, std::span<const VulkanMeshView>{}, GridSpec::fit(64));
+    EXPECT_FALSE(r.isOk());
+    EXPECT_NE(r.status().message().find("Vulkan"), std::string::npos);
+}
+
 // An engine's own device buffers (interleaved vertices, uint16 and uint32 indices, non-indexed)
 // voxelized through recordBuild on an external device: equal to the CPU build of the same meshes.
 TEST_F(VulkanRecord, DeviceMeshViewsEqualCpu) {

@@ -13,7 +13,9 @@
 // - Frames in flight: at most BuilderDesc::framesInFlight (N) recorded frames may be pending on
 //   the GPU. Before recording frame k + N, the engine must have waited for the submission holding
 //   frame k (its own fence of that frame): brickvox reuses frame k's buffers and reads its
-//   statistics then. The result of frame k stays valid until frame k + N is recorded.
+//   statistics then. The result of frame k stays valid until frame k + N is recorded. build() and
+//   result() submit and wait on brickvox's own queue: call them only when the recorded frames
+//   have completed (they reuse the ring's slots).
 // - Before reading the result in the same queue: the recorded commands end with a global memory
 //   barrier from compute-shader writes to compute/fragment/vertex shader reads, indirect command
 //   reads and transfers, so commands recorded after recordBuild() into the same command buffer
