@@ -126,8 +126,28 @@ struct FramePush {
     uint pad0, pad1, pad2;
 };
 
+// Push constants of scan.comp: exclusive scan of up to n uints (a count produced on the GPU, at
+// FrameInfo word countSlot times countScale, when countSlot != ~0u); totalSlot: FrameInfo word
+// that receives the total (~0u: none).
+struct ScanPush {
+    uint n;
+    uint mode;
+    uint countSlot;
+    uint countScale;
+    uint totalSlot;
+};
+
+// Push constants of gather.comp (a VulkanMeshView into InTri records).
+struct GatherPush {
+    uint vertexWord, strideWords, vertexCount, indexWord;
+    uint indexType;  // 0 none, 1 uint16, 2 uint32
+    uint triCount, firstTri, meshId, instanceId;
+    uint pad0, pad1, pad2;
+};
+
 #ifdef __cplusplus
 static_assert(sizeof(DispatchArgs) == 12);
+static_assert(sizeof(ScanPush) == 20 && sizeof(GatherPush) == 48);
 static_assert(offsetof(FrameInfo, scale) == 32 && offsetof(FrameInfo, anchor) == 48 && offsetof(FrameInfo, anchorCells) == 64);
 static_assert(offsetof(FrameInfo, cellEntries) == 80 && offsetof(FrameInfo, boundsKeys) == 112 && offsetof(FrameInfo, bigArgs) == 144);
 static_assert(offsetof(FrameInfo, brickArgs) == 216 && offsetof(FrameInfo, clipArgs) == 244 && sizeof(FrameInfo) == 256);

@@ -8,6 +8,7 @@
 #extension GL_EXT_scalar_block_layout : require
 layout(local_size_x = 64) in;
 #include "brickvox_layout.h"
+#include "brickvox_frame.h"
 
 struct InTri {
     vec3 p0;
@@ -20,11 +21,7 @@ struct InTri {
 layout(scalar, binding = 0) writeonly buffer Out { InTri outTris[]; };
 layout(scalar, binding = 1) readonly buffer Vertices { uint vertexWords[]; };
 layout(scalar, binding = 2) readonly buffer Indices { uint indexWords[]; };
-layout(push_constant) uniform Push {
-    uint vertexWord, strideWords, vertexCount, indexWord;
-    uint indexType;  // 0 none, 1 uint16, 2 uint32
-    uint triCount, firstTri, meshId, instanceId;
-} pc;
+layout(push_constant, scalar) uniform Push { GatherPush pc; };
 
 uint readIndex(uint k) {
     if (pc.indexType == 0u) return k;

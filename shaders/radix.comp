@@ -55,14 +55,7 @@ layout(std430, binding = RADIX_BIND_STATE) buffer State { uint state[]; };
 layout(std430, binding = RADIX_BIND_COUNT) readonly buffer Count { uint countBuf[]; };
 layout(std430, binding = RADIX_BIND_PARTIALS) buffer Partials { uint partials[]; };
 
-layout(push_constant) uniform Push {
-    uint shift;       // lowest bit of this pass's digit
-    uint bits;        // digit width, 1..RADIX_DIGIT_BITS
-    uint flags;       // RADIX_FLAG_COPY
-    uint capacity;    // pairs the buffers hold: the count is clamped to it
-    uint countIndex;  // uint index of the count in countBuf
-    uint maxGroupsX;  // maxComputeWorkGroupCount[0]
-} pc;
+layout(push_constant) uniform Push { RadixPush pc; };
 
 uint groupIndex() { return gl_WorkGroupID.x + gl_WorkGroupID.y * gl_NumWorkGroups.x; }
 

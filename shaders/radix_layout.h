@@ -32,4 +32,22 @@
 
 #define RADIX_FLAG_COPY 1u           // hist also copies the tile's pairs src -> dst
 
+// Push constants of every radix.comp variant (declared once for GLSL and C++).
+#ifdef __cplusplus
+#include <cstdint>
+namespace bvx::vk::radix {
+using uint = std::uint32_t;
+#endif
+struct RadixPush {
+    uint shift;       // lowest bit of this pass's digit
+    uint bits;        // digit width, 1..RADIX_DIGIT_BITS
+    uint flags;       // RADIX_FLAG_COPY
+    uint capacity;    // pairs the buffers hold: the count is clamped to it
+    uint countIndex;  // uint index of the count in countBuf
+    uint maxGroupsX;  // maxComputeWorkGroupCount[0]
+};
+#ifdef __cplusplus
+}  // namespace bvx::vk::radix
+#endif
+
 #endif

@@ -7,20 +7,16 @@
 // min(n, counters[countSlot] * countScale) elements, a count produced earlier on the GPU, so a
 // frame costs what it holds, not what the buffers can hold. totalSlot != ~0 also stores the total
 // in counters[totalSlot] for the host.
+#extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_scalar_block_layout : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 layout(local_size_x = 256) in;
+#include "brickvox_frame.h"
 layout(scalar, binding = 0) readonly buffer In { uint inData[]; };
 layout(scalar, binding = 1) buffer Out { uint outData[]; };
 layout(scalar, binding = 2) buffer Partials { uint partials[]; };
 layout(scalar, binding = 3) buffer Counters { uint counters[]; };
-layout(push_constant) uniform Params {
-    uint n;
-    uint mode;
-    uint countSlot;
-    uint countScale;
-    uint totalSlot;
-} pc;
+layout(push_constant, scalar) uniform Push { ScanPush pc; };
 
 uint elementCount() {
     if (pc.countSlot == 0xFFFFFFFFu) return pc.n;

@@ -80,6 +80,13 @@ if(BRICKVOX_BUILD_TOOLS)
            --backend vulkan --vk-validation --resolution 256 --validate --json)
   set_tests_properties(Cli.VoxelizeVulkanCesiumMan PROPERTIES PASS_REGULAR_EXPRESSION
     "\"backend\": \"vulkan\".*\"triangles\": 4672.*\"validation\": {\"missed\": 0, \"spurious\": 0.*\"validation_messages\": 0")
+  # The world-anchored grid from the command line, on the GPU (grid computed there), validated.
+  add_test(NAME Cli.VoxelizeAnchoredVulkan COMMAND ${bvx} voxelize ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb
+           --backend vulkan --vk-validation --cell-size 0.03125 --time 0.5 --validate --json)
+  set_tests_properties(Cli.VoxelizeAnchoredVulkan PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"cell_size\": 0.03125,.*\"mode\": \"anchored\".*\"validation\": {\"missed\": 0, \"spurious\": 0.*\"gpu_equals_cpu\": true.*\"validation_messages\": 0")
+  add_test(NAME Cli.BadCellSize COMMAND ${bvx} voxelize --cell-size -1)
+  set_tests_properties(Cli.BadCellSize PROPERTIES PASS_REGULAR_EXPRESSION "--cell-size expects a positive cell size")
   add_test(NAME Cli.MissingFileNamesIt COMMAND ${bvx} voxelize /nonexistent/model.glb)
   set_tests_properties(Cli.MissingFileNamesIt PROPERTIES WILL_FAIL ON)
   add_test(NAME Cli.MissingFileMessage COMMAND ${bvx} voxelize /nonexistent/model.glb)

@@ -8,6 +8,7 @@
 #include <random>
 #include <set>
 
+#include "soup.h"
 #include "brickvox/builder.h"
 #include "brickvox/layout.h"
 #include "core/raster.h"
@@ -18,16 +19,7 @@ using detail::i64;
 using detail::IVec3;
 
 namespace {
-struct Soup {
-    std::vector<glm::vec3> pos;
-    MeshView view() const {
-        MeshView v;
-        v.positions = pos.data();
-        v.vertexCount = pos.size();
-        v.triangleCount = pos.size() / 3;
-        return v;
-    }
-};
+using bvxtest::Soup;
 
 Soup randomSoup(unsigned seed, int n) {
     std::mt19937 rng(seed);

@@ -11,6 +11,7 @@
 
 #include <malloc.h>
 
+#include "soup.h"
 #include "assets.h"
 #include "brickvox/builder.h"
 #include "brickvox/io.h"
@@ -64,16 +65,7 @@ protected:
 Builder* VulkanBuild::sVk = nullptr;
 Builder* VulkanBuild::sCpu = nullptr;
 
-struct Soup {
-    std::vector<glm::vec3> pos;
-    MeshView view() const {
-        MeshView v;
-        v.positions = pos.data();
-        v.vertexCount = pos.size();
-        v.triangleCount = pos.size() / 3;
-        return v;
-    }
-};
+using bvxtest::Soup;
 
 // Random triangles of mixed sizes, plus huge, degenerate, axis-aligned and non-finite ones.
 Soup randomSoup(unsigned seed, int n) {
@@ -219,13 +211,7 @@ TEST_F(VulkanBuild, ExternalDeviceStaysUsable) {
     Soup s = randomSoup(7, 500);
     MeshView v = s.view();
     {
-        BuilderDesc d;
-        d.backend = Backend::Vulkan;
-        d.vulkan.instance = dev.instance;
-        d.vulkan.physicalDevice = dev.physical;
-        d.vulkan.device = dev.device;
-        d.vulkan.queueFamily = dev.family;
-        d.vulkan.queue = dev.queue;
+        BuilderDesc d = dev.desc();
         auto b = bvxtest::makeBuilder(d);
         ASSERT_NE(b, nullptr);
         ASSERT_TRUE(b->build({&v, 1}, GridSpec::fit(64)).isOk());

@@ -13,6 +13,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "soup.h"
 #include "assets.h"
 #include "brickmap_compare.h"
 #include "brickvox/animation.h"
@@ -78,16 +79,7 @@ struct Frames {
     void wait(std::uint32_t slot) { vkWaitForFences(device, 1, &fences[slot], VK_TRUE, UINT64_MAX); }
 };
 
-struct Soup {
-    std::vector<glm::vec3> pos;
-    MeshView view() const {
-        MeshView v;
-        v.positions = pos.data();
-        v.vertexCount = pos.size();
-        v.triangleCount = pos.size() / 3;
-        return v;
-    }
-};
+using bvxtest::Soup;
 
 class VulkanRecord : public ::testing::Test {
 protected:
@@ -194,13 +186,7 @@ TEST_F(VulkanRecord, DeviceMeshViewsEqualCpu) {
     bvxtest::ExternalDevice ext;
     ASSERT_TRUE(ext.create());
     {
-        BuilderDesc d;
-        d.backend = Backend::Vulkan;
-        d.vulkan.instance = ext.instance;
-        d.vulkan.physicalDevice = ext.physical;
-        d.vulkan.device = ext.device;
-        d.vulkan.queueFamily = ext.family;
-        d.vulkan.queue = ext.queue;
+        BuilderDesc d = ext.desc();
         auto vk = bvxtest::makeBuilder(d);
         ASSERT_NE(vk, nullptr);
         auto cpu = bvxtest::makeBuilder({});
@@ -332,8 +318,7 @@ Soup box(unsigned seed, int n, float size) {
 // writes past a buffer's capacity (guard bands intact), and the frames after the growth are
 // complete and equal to the CPU.
 TEST_F(VulkanRecord, OverflowMarksFrameIncompleteThenGrows) {
-    const Soup s = box(7, 3000, 10.0f);
-    const MeshView v = s.view();
+    const Soup s = box(7, 3000, 10.0f), dense = box(13, 12000, 10.0f);
     auto cpu = bvxtest::makeBuilder({});
     struct Case {
         const char* what;
@@ -346,9 +331,13 @@ TEST_F(VulkanRecord, OverflowMarksFrameIncompleteThenGrows) {
         {"bricks", 1000000, 8, 1000000, GridSpec::fit(128), "bricks"},
         {"sub-cell entries", 1000000, 100000, 64, GridSpec::fit(128), "sub-cell entries"},
         {"grid cells", 1000000, 100000, 1000000, GridSpec::anchoredAt(0.25f), "grid cells"},  // 44^3 cells > the first guess
+        // a thin slab of a denser box: more triangles to clip than the first guess
+        {"clipped triangles", 1000000, 100000, 1000000, GridSpec::fixed(GridDesc{{0.0f, 0.0f, 2.5f}, 0.25f, {40, 40, 2}, 0}), "clipped triangles"},
     };
     for (const Case& c : cases) {
         SCOPED_TRACE(c.what);
+        const bool clip = std::string(c.what) == "clipped triangles";
+        const MeshView v = clip ? dense.view() : s.view();
         BuilderDesc d = bvxtest::vulkanDesc();
         d.initialCellEntries = c.entries;
         d.initialBricks = c.bricks;
@@ -356,6 +345,7 @@ TEST_F(VulkanRecord, OverflowMarksFrameIncompleteThenGrows) {
         auto vk = bvxtest::makeBuilder(d);
         ASSERT_NE(vk, nullptr);
         ASSERT_TRUE(cpu->build({&v, 1}, c.spec).isOk());
+        if (clip) ASSERT_GT(cpu->stats().clippedTriangles, 256u);  // the first guess of the clip capacity: max(256, 12000 / 64)
         Frames frames(*vk, 2);
         bool sawIncomplete = false;
         for (int k = 0; k < 6; ++k) {

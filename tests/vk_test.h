@@ -81,6 +81,17 @@ struct ExternalDevice {
         vkGetDeviceQueue(device, family, 0, &queue);
         return true;
     }
+    // A Vulkan builder description that uses this device.
+    bvx::BuilderDesc desc() const {
+        bvx::BuilderDesc d;
+        d.backend = bvx::Backend::Vulkan;
+        d.vulkan.instance = instance;
+        d.vulkan.physicalDevice = physical;
+        d.vulkan.device = device;
+        d.vulkan.queueFamily = family;
+        d.vulkan.queue = queue;
+        return d;
+    }
     void destroy() {
         if (device) vkDestroyDevice(device, nullptr);
         if (instance) vkDestroyInstance(instance, nullptr);

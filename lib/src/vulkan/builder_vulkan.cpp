@@ -224,7 +224,7 @@ private:
         if (c.brickCap == 0)
             // A guess that grows: a smaller brick capacity also means fewer sort passes (keys are sub-cells).
             c.brickCap = mDesc.initialBricks ? mDesc.initialBricks : std::max<std::uint64_t>(64, std::min<std::uint64_t>(c.cells, triangles / 8 + 1024));
-        if (c.clipCap == 0) c.clipCap = std::max<std::uint64_t>(256, triangles / 16);
+        if (c.clipCap == 0) c.clipCap = std::max<std::uint64_t>(256, triangles / 64);  // a guess that grows
         if (c.subCap == 0) c.subCap = mDesc.initialSubCellEntries ? mDesc.initialSubCellEntries : 4 * c.cellCap;
         if (Status s = f.ensure(*mCtx, mPipelines, mPool, c); !s) return s;
         return Status::ok();

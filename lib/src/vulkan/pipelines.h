@@ -10,18 +10,9 @@
 
 namespace bvx::vk {
 
-struct ScanPush {
-    std::uint32_t n, mode, countSlot, countScale, totalSlot;
-};
+using layout::GatherPush;
+using layout::ScanPush;
 inline constexpr std::uint32_t kNoSlot = 0xFFFFFFFFu;
-
-// Push constants of shaders/gather.comp (device mesh views -> InTri records).
-struct GatherPush {
-    std::uint32_t vertexWord, strideWords, vertexCount, indexWord;
-    std::uint32_t indexType, triCount, firstTri, meshId;
-    std::uint32_t instanceId, pad[3];
-};
-static_assert(sizeof(GatherPush) == 48);
 
 struct Pipelines {
     Pipeline setup, setupClip, coarseCount, coarseFill, coarseCountBig, coarseFillBig, coarseCopy, bricks, fineCount, fineFill, scan, bounds, grid, args, gather;

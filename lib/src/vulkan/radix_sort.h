@@ -8,6 +8,7 @@
 #pragma once
 #include <cstdint>
 
+#include "radix_layout.h"
 #include "vulkan/context.h"
 
 namespace bvx::vk {
@@ -28,9 +29,7 @@ struct RadixSortPipelines {
 };
 
 // Push constants of shaders/radix.comp.
-struct RadixPush {
-    std::uint32_t shift, bits, flags, capacity, countIndex, maxGroupsX;
-};
+using RadixPush = radix::RadixPush;  // shaders/radix_layout.h
 static_assert(sizeof(RadixPush) == 24);
 
 // One sort site: scratch buffers and descriptor sets bound to the caller's buffers.
