@@ -1,4 +1,5 @@
 # Compiles the compute shaders to SPIR-V headers (const uint32_t NAME_spv[]) embedded in the library.
+# --quiet: no echo of the file name, but compile errors still reach the build log.
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 set(BRICKVOX_SPV_DIR ${CMAKE_CURRENT_BINARY_DIR}/spv PARENT_SCOPE)
 set(spv_dir ${CMAKE_CURRENT_BINARY_DIR}/spv)
@@ -14,7 +15,7 @@ function(brickvox_shader name source)
   endforeach()
   add_custom_command(OUTPUT ${out}
     COMMAND ${GLSLANG_VALIDATOR} --target-env vulkan1.2 -V ${defs} -I${CMAKE_CURRENT_SOURCE_DIR}
-            --depfile ${out}.d --vn ${name}_spv -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${source} > /dev/null
+            --quiet --depfile ${out}.d --vn ${name}_spv -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${source}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${source}
     DEPFILE ${out}.d
     COMMENT "glslang ${name}"

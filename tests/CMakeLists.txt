@@ -25,8 +25,8 @@ endif()
 set(test_spv ${CMAKE_CURRENT_BINARY_DIR}/spv/test_fill_spv.h)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/spv)
 add_custom_command(OUTPUT ${test_spv}
-  COMMAND ${GLSLANG_VALIDATOR} --target-env vulkan1.2 -V --vn test_fill_spv -o ${test_spv}
-          ${CMAKE_CURRENT_SOURCE_DIR}/shaders/test_fill.comp > /dev/null
+  COMMAND ${GLSLANG_VALIDATOR} --target-env vulkan1.2 -V --quiet --vn test_fill_spv -o ${test_spv}
+          ${CMAKE_CURRENT_SOURCE_DIR}/shaders/test_fill.comp
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/test_fill.comp VERBATIM)
 brickvox_test(test_vulkan_context ${test_spv})
 target_include_directories(test_vulkan_context PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/spv)
@@ -40,7 +40,7 @@ foreach(shader test_fdiv test_snap)
   set(out ${CMAKE_CURRENT_BINARY_DIR}/spv/${shader}_spv.h)
   add_custom_command(OUTPUT ${out}
     COMMAND ${GLSLANG_VALIDATOR} --target-env vulkan1.2 -V -I${PROJECT_SOURCE_DIR}/shaders --depfile ${out}.d
-            --vn ${shader}_spv -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${shader}.comp > /dev/null
+            --quiet --vn ${shader}_spv -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${shader}.comp
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${shader}.comp DEPFILE ${out}.d VERBATIM)
   list(APPEND snap_test_spv ${out})
 endforeach()
