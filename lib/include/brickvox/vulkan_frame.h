@@ -17,8 +17,8 @@
 //   result() submit and wait on brickvox's own queue: call them only when the recorded frames
 //   have completed (they reuse the ring's slots).
 // - Before reading the result in the same queue: the recorded commands end with a global memory
-//   barrier from compute-shader writes to compute/fragment/vertex shader reads, indirect command
-//   reads and transfers, so commands recorded after recordBuild() into the same command buffer
+//   barrier from compute-shader writes to compute shader reads (and vertex/fragment shader reads
+//   where the queue family has graphics), indirect command reads and transfers, so commands recorded after recordBuild() into the same command buffer
 //   (or submitted after it on the same queue) may read every result buffer with no further
 //   barrier. Another queue family needs a queue family ownership transfer (buffers are EXCLUSIVE).
 // - Before recordBuild(): no barrier is needed for the builder's own buffers. Device meshes (and a
