@@ -345,7 +345,9 @@ TEST_F(VulkanRecord, OverflowMarksFrameIncompleteThenGrows) {
         auto vk = bvxtest::makeBuilder(d);
         ASSERT_NE(vk, nullptr);
         ASSERT_TRUE(cpu->build({&v, 1}, c.spec).isOk());
-        if (clip) ASSERT_GT(cpu->stats().clippedTriangles, 256u);  // the first guess of the clip capacity: max(256, 12000 / 64)
+        if (clip) {  // more than the first guess of the clip capacity, max(256, 12000 / 64)
+            ASSERT_GT(cpu->stats().clippedTriangles, 256u);
+        }
         Frames frames(*vk, 2);
         bool sawIncomplete = false;
         for (int k = 0; k < 6; ++k) {
@@ -405,6 +407,8 @@ TEST_F(VulkanRecord, AnchoredGridKeepsStaticVoxels) {
     const float H = 0.37f;  // not a power of two: the snap itself must be anchored
     const GridSpec spec = GridSpec::anchoredAt(H, glm::vec3(0.1f, -0.2f, 0.3f));
     std::set<std::tuple<long, long, long>> first;
+    glm::vec3 firstOrigin(0.0f);
+    bool originMoved = false;  // else the test would not show anything
     for (int f = 0; f < 6; ++f) {
         Soup mover = box(11, 50, 1.0f);
         for (auto& p : mover.pos) p += glm::vec3(-3.0f - 1.7f * f, 0.5f * f, 2.0f + 1.3f * f);
@@ -423,7 +427,6 @@ TEST_F(VulkanRecord, AnchoredGridKeepsStaticVoxels) {
         EXPECT_EQ(firstDifference(m, vk->result()), "") << "frame " << f;
         // Sub-cells listing a static triangle, as lattice positions from the anchor.
         std::set<std::tuple<long, long, long>> voxels;
-        const float h = subCellSize(m.grid);
         long k[3];
         for (int i = 0; i < 3; ++i) k[i] = std::lround((m.grid.origin[i] - spec.anchor[i]) / H);
         for (std::uint32_t b = 0; b < m.brickCount(); ++b) {
@@ -437,12 +440,13 @@ TEST_F(VulkanRecord, AnchoredGridKeepsStaticVoxels) {
                     voxels.insert({(k[0] + cx) * 4 + (s & 3), (k[1] + cy) * 4 + ((s >> 2) & 3), (k[2] + cz) * 4 + (s >> 4)});
             }
         }
-        (void)h;
         ASSERT_FALSE(voxels.empty());
         if (f == 0) first = voxels;
         else EXPECT_TRUE(voxels == first) << "frame " << f << ": " << voxels.size() << " static voxels vs " << first.size();
-        if (f > 0) EXPECT_NE(m.grid.dims.x * m.grid.dims.y * m.grid.dims.z, 0u);
+        if (f == 0) firstOrigin = m.grid.origin;
+        originMoved = originMoved || m.grid.origin != firstOrigin;
     }
+    EXPECT_TRUE(originMoved) << "the mover never moved the grid's origin";
 }
 
 }  // namespace
