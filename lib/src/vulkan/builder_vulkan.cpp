@@ -206,13 +206,15 @@ private:
         return fitGrid(Bounds{}, spec.resolution).status();  // the resolution's range
     }
 
-    // Cells a frame of `spec` can need: exact for fixed grids, the bound for fitted ones; anchored
-    // grids start from a guess and grow.
+    // Cells to hold for a frame of `spec`: exact for fixed grids; for fitted ones the bound of the
+    // resolution, up to 2^21 cells (larger grids start there and grow when a frame needs more, so a
+    // flat scene at a high resolution does not ask for the cube's cells); anchored grids start from
+    // a guess and grow.
     std::uint64_t cellsFor(const GridSpec& spec) const {
         if (spec.anchored()) return std::max<std::uint64_t>(mCaps.cells, 1u << 15);
         if (!spec.fitted) return cellCount(spec.explicitGrid);
         const std::uint64_t d = (spec.resolution + kBrickDim - 1) / kBrickDim + 1;
-        return std::min<std::uint64_t>(d * d * d, kMaxCells);
+        return std::min<std::uint64_t>({d * d * d, kMaxCells, std::max<std::uint64_t>(mCaps.cells, 1u << 21)});
     }
 
     // Sizes slot `f` for `triangles` and `spec` from the builder's capacities (which only grow).
@@ -287,7 +289,7 @@ private:
             note += (note.empty() ? "" : "; ") + grew;
             if (!mDesc.rebuildOnOverflow)
                 return Status(ErrorCode::OutOfMemory, "capacity exceeded (" + grew + "); buffers grown for the next build");
-            if (attempt >= 3) return Status(ErrorCode::DeviceError, "capacities did not converge: " + note);
+            if (attempt >= 5) return Status(ErrorCode::DeviceError, "capacities did not converge: " + note);  // cells, then lists, then sub-cells
             // Grow this slot's buffers now and build the frame again.
         }
         mStats.capacityRebuilds = rebuilds;
