@@ -19,6 +19,7 @@
 #include <glm/vec3.hpp>
 #include <gtest/gtest.h>
 
+#include "vk_context_test.h"
 #include "core/snap.h"
 #include "snap_cases.h"
 #include "vulkan/context.h"
@@ -35,34 +36,10 @@ namespace {
 
 using bvx::vk::Context;
 
-struct MessageLog {
-    std::mutex mutex;
-    std::string all;
-    void add(const char* m) {
-        std::lock_guard<std::mutex> lock(mutex);
-        all += std::string(m) + "\n";
-    }
-};
-
 // One validated device per test; runs a shader with binding 0 = input, binding 1 = output and a
 // push constant `count`, one invocation per item (64 per workgroup).
-class SnapVulkan : public ::testing::Test {
+class SnapVulkan : public bvxtest::ValidatedContextTest {
 protected:
-    void SetUp() override {
-        bvx::VulkanDeviceDesc d;
-        d.validation = true;
-        auto log = mLog;
-        d.onMessage = [log](bvx::VulkanMessageSeverity, const char* m) { log->add(m); };
-        auto ctx = Context::create(d);
-        ASSERT_TRUE(ctx.isOk()) << ctx.status().message();
-        mCtx = *ctx;
-    }
-    void TearDown() override {
-        if (mCtx) {
-            EXPECT_EQ(mCtx->validationMessages(), 0u) << mLog->all;
-        }
-    }
-
     // Dispatches `spirv` over `count` items; `out` must be sized by the caller.
     void run(std::span<const std::uint32_t> spirv, const char* name, const void* in, size_t inBytes, void* out,
              size_t outBytes, std::uint32_t count) {
@@ -124,8 +101,6 @@ protected:
         destroyPipeline(c, *pipe);
     }
 
-    std::shared_ptr<MessageLog> mLog = std::make_shared<MessageLog>();
-    std::shared_ptr<Context> mCtx;
 };
 
 float fromBits(std::uint32_t u) { return std::bit_cast<float>(u); }

@@ -13,6 +13,7 @@
 
 #include <brickvox/subdivision.h>
 
+#include "vk_context_test.h"
 #include "assets.h"
 #include "subdiv/subdiv_vulkan.h"
 #include "subdiv_reference.h"
@@ -25,39 +26,15 @@ using bvx::SubdivSurface;
 using bvx::vk::Context;
 using bvx::vk::SubdivEvaluator;
 
-struct MessageLog {
-    std::mutex mutex;
-    std::string all;
-    void add(const char* m) {
-        std::lock_guard<std::mutex> lock(mutex);
-        all += std::string(m) + "\n";
-    }
-};
 
-// One validated device per test (each test runs in its own process under ctest).
-class SubdivVulkan : public ::testing::Test {
+// One validated device per test.
+class SubdivVulkan : public bvxtest::ValidatedContextTest {
 protected:
-    void SetUp() override {
-        bvx::VulkanDeviceDesc d;
-        d.validation = true;
-        auto log = mLog;
-        d.onMessage = [log](bvx::VulkanMessageSeverity, const char* m) { log->add(m); };
-        auto ctx = Context::create(d);
-        ASSERT_TRUE(ctx.isOk()) << ctx.status().message();
-        mCtx = *ctx;
-    }
-    void TearDown() override {
-        if (mCtx) {
-            EXPECT_EQ(mCtx->validationMessages(), 0u) << mLog->all;
-        }
-    }
     std::unique_ptr<SubdivEvaluator> evaluator(const SubdivSurface& s) {
         auto ev = SubdivEvaluator::create(mCtx, s);
         EXPECT_TRUE(ev.isOk()) << ev.status().message();
         return ev ? std::move(ev.value()) : nullptr;
     }
-    std::shared_ptr<MessageLog> mLog = std::make_shared<MessageLog>();
-    std::shared_ptr<Context> mCtx;
 };
 
 std::string shapePath(const std::string& name) { return bvxtest::asset("opensubdiv/" + name + ".obj"); }

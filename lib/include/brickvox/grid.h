@@ -47,7 +47,7 @@ struct GridSpec {
     }
 };
 
-// Checks a grid: finite origin, positive finite cell size, dims in 1..512 per axis
+// Checks a grid: finite origin, cell size in 2^-38..2^62 (the snap's range), dims in 1..512 per axis
 // (BVX_MAX_SUBCELLS_PER_AXIS sub-cells) and at most kMaxCells coarse cells in all.
 Status validateGrid(const GridDesc& grid);
 inline constexpr std::uint64_t kMaxCells = std::uint64_t(1) << 27;

@@ -22,10 +22,6 @@ struct FrameSizes {
     std::uint64_t brickCap = 0;   // bricks
     std::uint64_t subCap = 0;     // sub-cell list entries
     std::uint64_t clipCap = 0;    // clipped triangles (their pieces)
-    bool covers(const FrameSizes& s) const {
-        return triangles >= s.triangles && cells >= s.cells && cellCap >= s.cellCap && brickCap >= s.brickCap && subCap >= s.subCap &&
-               clipCap >= s.clipCap;
-    }
 };
 
 // Timestamps of a frame: start, then after grid, setup, coarse count / scans / fill / sort, bricks,
