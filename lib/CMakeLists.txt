@@ -13,6 +13,7 @@ add_library(brickvox
   src/io/obj.cpp
   src/io/scene.cpp
   src/io/builtin_scene.cpp
+  src/io/builtin_animated.cpp
   src/vulkan/builder_vulkan.cpp
   src/vulkan/frame.cpp
   src/vulkan/frame_record.cpp
