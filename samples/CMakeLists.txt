@@ -1,1 +1,2 @@
 add_subdirectory(engine_loop)
+add_subdirectory(anim_viewer)

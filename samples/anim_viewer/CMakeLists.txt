@@ -1,0 +1,40 @@
+# brickvox-viewer: the sample animation viewer (GLFW window or headless PNG frames).
+find_package(glfw3 CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+# The viewer's shaders include the library's public GLSL (shaders/) and its own viewer_layout.h.
+set(viewer_spv_dir ${CMAKE_CURRENT_BINARY_DIR}/spv)
+file(MAKE_DIRECTORY ${viewer_spv_dir})
+set(viewer_spv "")
+function(viewer_shader name source)
+  set(out ${viewer_spv_dir}/${name}_spv.h)
+  set(defs "")
+  foreach(d ${ARGN})
+    list(APPEND defs -D${d})
+  endforeach()
+  add_custom_command(OUTPUT ${out}
+    COMMAND ${GLSLANG_VALIDATOR} --target-env vulkan1.2 -V ${defs} -I${PROJECT_SOURCE_DIR}/shaders -I${CMAKE_CURRENT_SOURCE_DIR}/shaders
+            --quiet --depfile ${out}.d --vn ${name}_spv -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${source}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${source}
+    DEPFILE ${out}.d
+    COMMENT "glslang ${name}"
+    VERBATIM)
+  set(viewer_spv ${viewer_spv} ${out} PARENT_SCOPE)
+endfunction()
+viewer_shader(gbuffer_vert gbuffer.vert)
+viewer_shader(gbuffer_frag gbuffer.frag)
+viewer_shader(rays_shadow rays.comp MODE=0)
+viewer_shader(rays_ao rays.comp MODE=1)
+viewer_shader(rays_reflect rays.comp MODE=2)
+viewer_shader(rays_composite rays.comp MODE=3)
+
+add_executable(brickvox_viewer main.cpp options.cpp controls.cpp gpu.cpp renderer.cpp window.cpp scene_source.cpp overlay.cpp
+               image_io.cpp check.cpp ${viewer_spv})
+set_target_properties(brickvox_viewer PROPERTIES OUTPUT_NAME brickvox-viewer)
+target_include_directories(brickvox_viewer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${viewer_spv_dir})
+target_link_libraries(brickvox_viewer PRIVATE brickvox::brickvox glfw Vulkan::Vulkan PkgConfig::STB)
+target_compile_options(brickvox_viewer PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+# The check regenerates the GPU's rays on the host: the same float operations, no contraction.
+set_source_files_properties(check.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+install(TARGETS brickvox_viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,518 @@
+// brickvox-viewer: the sample animation viewer. A hybrid renderer on the brickmap that brickvox
+// rebuilds every frame: per frame, in the viewer's own command buffers with 2 frames in flight,
+// animate -> deform -> record the build (DynamicScene::record) -> rasterize the G-buffer -> trace
+// shadow, AO and reflection rays from it -> composite -> present (window) or copy out (headless).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <brickvox/dynamic_scene.h>
+#include <brickvox/vulkan_frame.h>
+
+#include "check.h"
+#include "controls.h"
+#include "gpu.h"
+#include "image_io.h"
+#include "options.h"
+#include "overlay.h"
+#include "renderer.h"
+#include "scene_source.h"
+#include "window.h"
+
+namespace viewer {
+namespace {
+
+constexpr std::uint32_t kSlots = 2;  // frames in flight
+
+struct FrameRecord {  // what the viewer keeps of a frame until its slot's fence
+    int frame = -1;
+    double time = 0;
+    std::uint64_t builderFrame = 0;
+    ViewPush push{};
+    bool readback = false, check = false;
+    std::string screenshot;  // windowed P key: where to write
+    bvx::Brickmap cpu;       // the CPU twin's build of the same frame (--check)
+};
+
+struct FrameReport {
+    int frame = 0;
+    double time = 0;
+    PassTimes passes;
+    bvx::BuildStats build;
+    bool haveBuild = false;
+    double stddev = 0, change = -1;
+    std::string png;
+    CheckResult check;
+    bool checked = false;
+};
+
+std::string fmtMs(double ms) {
+    char b[32];
+    std::snprintf(b, sizeof(b), "%.2f", ms);
+    return b;
+}
+
+std::string withCommas(std::uint64_t v) {
+    std::string s = std::to_string(v);
+    for (int i = int(s.size()) - 3; i > 0; i -= 3) s.insert(std::size_t(i), ",");
+    return s;
+}
+
+class App {
+public:
+    int run(const Options& opt);
+
+private:
+    bvx::Status setup();
+    bvx::Status renderFrame(int f);
+    void harvest(std::uint32_t slot);
+    std::vector<std::string> overlayLines() const;
+    void printReport(const FrameReport& r) const;
+    int finish();
+
+    Options mOpt;
+    std::unique_ptr<Window> mWindow;
+    Gpu mGpu;
+    std::unique_ptr<SceneSource> mSource;
+    std::string mLoadError;
+    std::unique_ptr<bvx::DynamicScene> mScene, mCpuScene;
+    std::unique_ptr<Renderer> mRenderer;
+    Controls mControls;
+    VkCommandPool mPool = VK_NULL_HANDLE;
+    VkCommandBuffer mCmds[kSlots]{};
+    VkFence mFences[kSlots]{};
+    FrameRecord mRecords[kSlots];
+    std::vector<FrameReport> mReports;
+    std::vector<std::uint64_t> mBuilderFrames;  // builder frame index of each viewer frame
+    std::vector<Rgba8Image> mThumbs;
+    Rgba8Image mLastImage;
+    FrameReport mLatest;  // the newest completed frame (the overlay shows it)
+    bvx::BuildStats mLatestBuild;
+    double mFps = 0;
+    std::chrono::steady_clock::time_point mLastFrameClock;
+    bool mFailed = false;
+    int mScreenshots = 0;
+};
+
+bvx::Status App::setup() {
+    mControls.init(mOpt, *mSource);
+    if (!mOpt.headless) {
+        auto w = Window::open(mOpt.width, mOpt.height, "brickvox viewer");
+        if (!w) return w.status();
+        mWindow = std::move(*w);
+    }
+    GpuDesc gd;
+    gd.validation = mOpt.validation;
+    gd.deviceIndex = mOpt.device;
+    gd.swapchain = mWindow != nullptr;
+    if (mWindow) gd.instanceExtensions = mWindow->instanceExtensions();
+    if (auto s = mGpu.create(gd); !s) return s;
+    if (mWindow)
+        if (auto s = mWindow->createSurface(mGpu); !s) return s;
+    if (auto s = mGpu.createDevice(gd); !s) return s;
+
+    bvx::BuilderDesc desc;
+    desc.backend = bvx::Backend::Vulkan;
+    desc.vulkan = mGpu.externalDesc();
+    desc.framesInFlight = kSlots;
+    auto scene = bvx::DynamicScene::create(desc);
+    if (!scene) return scene.status();
+    mScene = std::move(*scene);
+    if (auto s = mSource->populate(*mScene); !s) return s;
+    if (mOpt.check) {
+        bvx::BuilderDesc cd;
+        cd.backend = bvx::Backend::Cpu;
+        auto cpu = bvx::DynamicScene::create(cd);
+        if (!cpu) return cpu.status();
+        mCpuScene = std::move(*cpu);
+        if (auto s = mSource->populate(*mCpuScene); !s) return s;
+    }
+    // One build at load time (submitted and waited for, before any frame is recorded) sizes the
+    // buffers, so the recorded frames start complete; later growth happens a ring's length late.
+    if (auto s = mSource->update(mOpt.startTime, mControls.animation); !s) return s;
+    if (auto s = mScene->build(bvx::GridSpec::fit(mOpt.resolution)); !s) return s;
+    mRenderer = std::make_unique<Renderer>(mGpu);
+    if (auto s = mRenderer->create(kSlots); !s) return s;
+    if (mWindow) {
+        if (auto s = mWindow->createSwapchain(mGpu, mOpt.vsync, kSlots); !s) return s;
+    }
+    const VkExtent2D size = mWindow ? mWindow->extent() : VkExtent2D{mOpt.width, mOpt.height};
+    if (auto s = mRenderer->resize(size.width, size.height); !s) return s;
+
+    VkCommandPoolCreateInfo pi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    pi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    pi.queueFamilyIndex = mGpu.family;
+    if (VkResult r = vkCreateCommandPool(mGpu.device, &pi, nullptr, &mPool); r != VK_SUCCESS) return vkError("vkCreateCommandPool", r);
+    VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    ai.commandPool = mPool;
+    ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    ai.commandBufferCount = kSlots;
+    if (VkResult r = vkAllocateCommandBuffers(mGpu.device, &ai, mCmds); r != VK_SUCCESS) return vkError("vkAllocateCommandBuffers", r);
+    for (VkFence& f : mFences) {
+        VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+        fi.flags = VK_FENCE_CREATE_SIGNALED_BIT;
+        if (VkResult r = vkCreateFence(mGpu.device, &fi, nullptr, &f); r != VK_SUCCESS) return vkError("vkCreateFence", r);
+    }
+    if (mWindow) mControls.attach(mWindow->handle());
+    return bvx::Status::ok();
+}
+
+std::vector<std::string> App::overlayLines() const {
+    std::vector<std::string> l;
+    char b[400];
+    const Controls& c = mControls;
+    std::snprintf(b, sizeof(b), "brickvox viewer  %s  on %s  %ux%u  frame %d  %.1f fps  t %.2f s  %s x%.2g%s", mSource->name().c_str(),
+                  mGpu.props.deviceName, mRenderer->width(), mRenderer->height(), c.frame, mFps, c.time, c.animationName().c_str(),
+                  c.speed, c.playing ? "" : " [paused]");
+    l.push_back(b);
+    const bvx::BuildStats& st = mLatestBuild;
+    std::string stages;
+    for (const auto& s : st.stages) stages += " " + s.stage + " " + fmtMs(s.ms);
+    std::snprintf(b, sizeof(b), "build (GPU, frame %llu%s): %s ms =%s", (unsigned long long)st.frameIndex,
+                  st.complete ? "" : ", INCOMPLETE: buffers grow", fmtMs(st.totalMs).c_str(), stages.c_str());
+    l.push_back(b);
+    const PassTimes& p = mLatest.passes;
+    std::snprintf(b, sizeof(b), "render: G-buffer %s  shadow %s  AO %s  reflect %s  composite %s ms", fmtMs(p.raster).c_str(),
+                  fmtMs(p.shadow).c_str(), fmtMs(p.ao).c_str(), fmtMs(p.reflect).c_str(), fmtMs(p.composite).c_str());
+    l.push_back(b);
+    std::snprintf(b, sizeof(b), "%s triangles  %s cells  %s bricks  %s list entries  %.1f MB  grid %u", withCommas(mScene->triangleCount()).c_str(),
+                  withCommas(st.occupiedCells).c_str(), withCommas(st.bricks).c_str(), withCommas(st.cellEntries + st.subCellEntries).c_str(),
+                  double(st.bytes) / 1e6, c.resolution);
+    l.push_back(b);
+    const RayCounters& r = p.rays;
+    const std::uint64_t rays = std::uint64_t(r.shadowRays) + r.aoRays + r.reflectRays;
+    const std::uint64_t capped = std::uint64_t(r.shadowCapped) + r.aoCapped + r.reflectCapped;
+    const double rayMs = p.shadow + p.ao + p.reflect;
+    std::snprintf(b, sizeof(b), "rays %s (%.1f Mrays/s)  capped %s  step cap %u  AO %u spp  view %s%s", withCommas(rays).c_str(),
+                  rayMs > 0 ? double(rays) / rayMs * 1e-3 : 0.0, withCommas(capped).c_str(), c.maxSteps, c.aoSamples, viewName(c.view),
+                  mWindow ? (mWindow->vsync() ? "  vsync" : "  no vsync") : "");
+    l.push_back(b);
+    if (!mLoadError.empty()) l.push_back("ERROR: " + mLoadError);
+    return l;
+}
+
+bvx::Status App::renderFrame(int f) {
+    const std::uint32_t slot = std::uint32_t(f) % kSlots;
+    if (VkResult r = vkWaitForFences(mGpu.device, 1, &mFences[slot], VK_TRUE, UINT64_MAX); r != VK_SUCCESS) return vkError("vkWaitForFences", r);
+    harvest(slot);
+
+    // Windowed: size changes and the swapchain image first.
+    std::uint32_t image = 0;
+    if (mWindow) {
+        bvx::Status st;
+        bool resized = mControls.consumeResize();
+        if (resized || !mWindow->acquire(mGpu, slot, image, st)) {
+            if (!st) return st;
+            if (auto s = mWindow->createSwapchain(mGpu, mControls.vsync, kSlots); !s) return s;
+            if (!mWindow->acquire(mGpu, slot, image, st)) return st ? bvx::Status(bvx::ErrorCode::DeviceError, "cannot acquire a swapchain image") : st;
+        }
+        const VkExtent2D e = mWindow->extent();
+        const std::uint32_t w = std::max(16u, std::uint32_t(e.width * mControls.renderScale)),
+                            h = std::max(16u, std::uint32_t(e.height * mControls.renderScale));
+        if (auto s = mRenderer->resize(w, h); !s) return s;
+    }
+
+    // Animate and deform: the same poses for the GPU scene and its CPU twin.
+    FrameRecord& rec = mRecords[slot];
+    rec = {};
+    rec.frame = f;
+    rec.time = mControls.time;
+    if (auto s = mSource->update(mControls.time, mControls.animation); !s) return s;
+    const bvx::GridSpec spec = bvx::GridSpec::fit(mControls.resolution);
+    if (mCpuScene) {
+        if (auto s = mCpuScene->build(spec); !s) return s;
+        rec.cpu = mCpuScene->builder().result();
+        rec.check = true;
+    }
+
+    VkCommandBuffer cmd = mCmds[slot];
+    vkResetCommandBuffer(cmd, 0);
+    VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    if (VkResult r = vkBeginCommandBuffer(cmd, &bi); r != VK_SUCCESS) return vkError("vkBeginCommandBuffer", r);
+    auto recorded = mScene->record(cmd, spec);
+    if (!recorded) return recorded.status();
+    rec.builderFrame = recorded->frameIndex;
+    mBuilderFrames.push_back(recorded->frameIndex);
+    // Statistics of an older frame arrive with each record (no wait).
+    const bvx::BuildStats& st = mScene->builder().stats();
+    for (std::size_t i = mBuilderFrames.size() - 1; i-- > 0;)
+        if (mBuilderFrames[i] == st.frameIndex) {
+            mLatestBuild = st;
+            if (i < mReports.size()) mReports[i].build = st, mReports[i].haveBuild = true;
+            break;
+        }
+
+    FrameParams params;
+    const float aspect = float(mRenderer->width()) / float(mRenderer->height());
+    params.viewProj = mControls.viewProj(aspect);
+    params.triangles = std::uint32_t(mScene->triangleCount());
+    ViewPush& push = params.push;
+    push.eye = mControls.eye();
+    push.width = mRenderer->width();
+    push.height = mRenderer->height();
+    push.lightDir = glm::normalize(glm::vec3(0.45f, 1.0f, 0.3f));
+    push.frame = std::uint32_t(f);
+    push.maxSteps = mControls.maxSteps;
+    push.aoSamples = mControls.aoSamples;
+    push.viewMode = mControls.view;
+    push.aoRadius = mControls.aoRadius;
+    push.reflectivity = 0.25f;
+    OverlayMask overlay;
+    if (mControls.overlay) overlay = renderOverlay(overlayLines(), push.width, push.height, push.width >= 1000 ? 2 : 1);
+    push.overlayWidth = overlay.width;
+    push.overlayHeight = overlay.height;
+    rec.push = push;
+    rec.readback = mOpt.headless || mControls.screenshotRequested;
+    if (mControls.screenshotRequested) {
+        rec.screenshot = (mOpt.out.empty() ? std::string(".") : mOpt.out) + "/screenshot_" + std::to_string(mScreenshots++) + ".png";
+        mControls.screenshotRequested = false;
+    }
+    if (auto s = mRenderer->record(cmd, slot, *mScene->builder().vulkanBuffers(), params, overlay.coverage, rec.readback, rec.check); !s)
+        return s;
+    if (mWindow) mWindow->recordPresentCopy(cmd, mRenderer->outputImage(), mRenderer->width(), mRenderer->height(), image);
+    if (VkResult r = vkEndCommandBuffer(cmd); r != VK_SUCCESS) return vkError("vkEndCommandBuffer", r);
+
+    vkResetFences(mGpu.device, 1, &mFences[slot]);
+    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_TRANSFER_BIT;
+    VkSemaphore wait = VK_NULL_HANDLE, signal = VK_NULL_HANDLE;
+    if (mWindow) {
+        wait = mWindow->acquired(slot);
+        signal = mWindow->rendered(image);
+        si.waitSemaphoreCount = 1;
+        si.pWaitSemaphores = &wait;
+        si.pWaitDstStageMask = &waitStage;
+        si.signalSemaphoreCount = 1;
+        si.pSignalSemaphores = &signal;
+    }
+    si.commandBufferCount = 1;
+    si.pCommandBuffers = &cmd;
+    if (VkResult r = vkQueueSubmit(mGpu.queue, 1, &si, mFences[slot]); r != VK_SUCCESS) return vkError("vkQueueSubmit", r);
+    if (mWindow && !mWindow->present(mGpu, image)) mControls.requestResize();
+    mReports.push_back({});
+    mReports.back().frame = f;
+    mReports.back().time = rec.time;
+    return bvx::Status::ok();
+}
+
+// The slot's frame has completed: its timings, its image, its check.
+void App::harvest(std::uint32_t slot) {
+    FrameRecord& rec = mRecords[slot];
+    if (rec.frame < 0) return;
+    FrameReport& rep = mReports.at(std::size_t(rec.frame));
+    rep.passes = mRenderer->times(slot);
+    mLatest.passes = rep.passes;
+    const auto now = std::chrono::steady_clock::now();
+    const double dt = std::chrono::duration<double>(now - mLastFrameClock).count();
+    mLastFrameClock = now;
+    if (dt > 0) mFps = mFps == 0 ? 1.0 / dt : 0.9 * mFps + 0.1 / dt;
+    if (rec.readback) {
+        Rgba8Image img;
+        img.width = mRenderer->width();
+        img.height = mRenderer->height();
+        mRenderer->image(slot, img.pixels);
+        rep.stddev = luminanceStdDev(img);
+        if (!mLastImage.pixels.empty() && mLastImage.pixels.size() == img.pixels.size()) rep.change = meanAbsDifference(mLastImage, img);
+        std::string path = rec.screenshot;
+        if (path.empty() && mOpt.headless) {
+            char name[32];
+            std::snprintf(name, sizeof(name), "/frame_%04d.png", rec.frame);
+            path = mOpt.out + name;
+        }
+        if (!path.empty()) {
+            if (auto s = writePng(path, img); !s) {
+                std::fprintf(stderr, "brickvox-viewer: %s\n", s.message().c_str());
+                mFailed = true;
+            } else {
+                rep.png = path;
+                if (!mOpt.headless) std::printf("screenshot: %s\n", path.c_str());
+            }
+        }
+        if (mOpt.headless && mThumbs.size() < 64) mThumbs.push_back(img);
+        mLastImage = std::move(img);
+    }
+    if (rec.check) {
+        FrameReadback rb;
+        mRenderer->readback(slot, rb);
+        rep.check = checkFrame(rb, rec.cpu, rec.push);
+        rep.checked = true;
+    }
+    if (mOpt.headless && !mOpt.json) printReport(rep);
+    if (!mOpt.headless && (rec.frame % 30 == 0 || (mOpt.frames && rec.frame + 1 >= mOpt.frames))) printReport(rep);
+    rec.frame = -1;
+}
+
+void App::printReport(const FrameReport& r) const {
+    const PassTimes& p = r.passes;
+    std::printf("frame %d: t %.3f s, G-buffer %.2f, shadow %.2f, AO %.2f, reflect %.2f, composite %.2f ms GPU; %u shadow / %u AO / %u "
+                "reflection rays, %u capped",
+                r.frame, r.time, p.raster, p.shadow, p.ao, p.reflect, p.composite, p.rays.shadowRays, p.rays.aoRays, p.rays.reflectRays,
+                p.rays.shadowCapped + p.rays.aoCapped + p.rays.reflectCapped);
+    if (!r.png.empty()) std::printf("; image stddev %.1f%s", r.stddev, r.change >= 0 ? (", change " + fmtMs(r.change)).c_str() : "");
+    if (r.checked) std::printf("\n  %s", r.check.summary().c_str());
+    std::printf("\n");
+    std::fflush(stdout);
+}
+
+int App::finish() {
+    if (mGpu.device) {
+        vkWaitForFences(mGpu.device, kSlots, mFences, VK_TRUE, UINT64_MAX);
+        // Harvest in frame order.
+        std::uint32_t first = mRecords[0].frame >= 0 && (mRecords[1].frame < 0 || mRecords[0].frame < mRecords[1].frame) ? 0 : 1;
+        harvest(first);
+        harvest(1 - first);
+    }
+    int rc = mFailed ? 1 : 0;
+    if (mOpt.headless) {
+        Rgba8Image sheet = contactSheet(mThumbs, 4, 320);
+        const std::string sheetPath = mOpt.out + "/contact_sheet.png";
+        if (auto s = writePng(sheetPath, sheet); !s) {
+            std::fprintf(stderr, "brickvox-viewer: %s\n", s.message().c_str());
+            rc = 1;
+        }
+        // The checks: frames show something, change as the scene moves, and agree with the CPU.
+        std::string failures;
+        if (mOpt.check) {
+            int moving = 0;
+            for (const FrameReport& r : mReports) {
+                if (r.stddev < 2.0) failures += "frame " + std::to_string(r.frame) + " is blank; ";
+                if (r.change > 0.05) ++moving;
+                if (r.checked && r.check.shadowAgreement() < mOpt.checkMin)
+                    failures += "frame " + std::to_string(r.frame) + " shadow agreement " + fmtMs(100 * r.check.shadowAgreement()) + "%; ";
+                if (r.checked && r.check.aoAgreement() < mOpt.checkMin)
+                    failures += "frame " + std::to_string(r.frame) + " AO agreement " + fmtMs(100 * r.check.aoAgreement()) + "%; ";
+                if (r.checked && !r.check.gridEqual) failures += "frame " + std::to_string(r.frame) + " grid differs from the CPU's; ";
+            }
+            if (mReports.size() > 1 && moving == 0) failures += "no frame differs from the one before (nothing moves); ";
+        }
+        if (mOpt.json) {
+            std::printf("{\"scene\": \"%s\", \"device\": \"%s\", \"size\": [%u, %u], \"triangles\": %llu, \"contact_sheet\": \"%s\", \"frames\": [\n",
+                        mSource->name().c_str(), mGpu.props.deviceName, mRenderer->width(), mRenderer->height(),
+                        (unsigned long long)mScene->triangleCount(), sheetPath.c_str());
+            for (std::size_t i = 0; i < mReports.size(); ++i) {
+                const FrameReport& r = mReports[i];
+                const PassTimes& p = r.passes;
+                std::printf("  {\"frame\": %d, \"time\": %.4f, \"png\": \"%s\", \"stddev\": %.2f, \"change\": %.3f, \"gpu_ms\": {\"gbuffer\": %.3f, "
+                            "\"shadow\": %.3f, \"ao\": %.3f, \"reflect\": %.3f, \"composite\": %.3f}, \"rays\": {\"shadow\": %u, \"ao\": %u, "
+                            "\"reflect\": %u, \"capped\": %u}",
+                            r.frame, r.time, r.png.c_str(), r.stddev, r.change, p.raster, p.shadow, p.ao, p.reflect, p.composite,
+                            p.rays.shadowRays, p.rays.aoRays, p.rays.reflectRays, p.rays.shadowCapped + p.rays.aoCapped + p.rays.reflectCapped);
+                if (r.haveBuild) {
+                    std::printf(", \"build\": {\"gpu_ms\": %.3f, \"complete\": %s, \"occupied_cells\": %llu, \"bricks\": %llu, \"list_entries\": %llu, "
+                                "\"bytes\": %llu, \"stages\": {",
+                                r.build.totalMs, r.build.complete ? "true" : "false", (unsigned long long)r.build.occupiedCells,
+                                (unsigned long long)r.build.bricks, (unsigned long long)(r.build.cellEntries + r.build.subCellEntries),
+                                (unsigned long long)r.build.bytes);
+                    for (std::size_t k = 0; k < r.build.stages.size(); ++k)
+                        std::printf("%s\"%s\": %.3f", k ? ", " : "", r.build.stages[k].stage.c_str(), r.build.stages[k].ms);
+                    std::printf("}}");
+                } else {
+                    std::printf(", \"build\": null");
+                }
+                if (r.checked)
+                    std::printf(", \"check\": {\"samples\": %llu, \"shadow_rays\": %llu, \"shadow_agreement\": %.6f, \"ao_rays\": %llu, "
+                                "\"ao_agreement\": %.6f, \"grid_equal\": %s}",
+                                (unsigned long long)r.check.pixels, (unsigned long long)r.check.shadowRays, r.check.shadowAgreement(),
+                                (unsigned long long)r.check.aoRays, r.check.aoAgreement(), r.check.gridEqual ? "true" : "false");
+                std::printf("}%s\n", i + 1 < mReports.size() ? "," : "");
+            }
+            std::printf("], \"check\": %s}\n", !mOpt.check ? "null" : failures.empty() ? "\"passed\"" : "\"failed\"");
+        } else {
+            std::printf("%zu frames in %s, contact sheet %s\n", mReports.size(), mOpt.out.c_str(), sheetPath.c_str());
+        }
+        if (mOpt.check) {
+            if (failures.empty()) {
+                std::fprintf(stderr, "check passed: %zu frames not blank, moving, shadow and AO decisions >= %.2f%% equal to the CPU tracer\n",
+                             mReports.size(), 100 * mOpt.checkMin);
+            } else {
+                std::fprintf(stderr, "check FAILED: %s\n", failures.c_str());
+                rc = 1;
+            }
+        }
+    }
+    if (mOpt.validation && mGpu.validationMessages > 0) {
+        std::fprintf(stderr, "brickvox-viewer: %d validation message(s)\n", int(mGpu.validationMessages));
+        rc = 3;
+    }
+    return rc;
+}
+
+int App::run(const Options& opt) {
+    mOpt = opt;
+    auto src = SceneSource::load(opt.scene);
+    if (!src) {
+        std::fprintf(stderr, "brickvox-viewer: %s\n", src.status().message().c_str());
+        if (opt.headless) return 2;
+        // Windowed: show the error in the overlay over the built-in scene.
+        mLoadError = src.status().message() + " (showing the built-in scene)";
+        src = SceneSource::load("");
+        if (!src) return 2;
+    }
+    mSource = std::move(*src);
+    if (!opt.animation.empty()) {
+        auto a = mSource->findAnimation(opt.animation);
+        if (!a) {
+            std::fprintf(stderr, "brickvox-viewer: %s\n", a.status().message().c_str());
+            return 2;
+        }
+    }
+    if (opt.headless) std::filesystem::create_directories(opt.out);
+    if (auto s = setup(); !s) {
+        std::fprintf(stderr, "brickvox-viewer: %s\n", s.message().c_str());
+        return s.code() == bvx::ErrorCode::Unsupported || s.code() == bvx::ErrorCode::InvalidArgument ? 2 : 1;
+    }
+    std::printf("%s: %llu triangles on %s, %ux%u, %s\n", mSource->name().c_str(), (unsigned long long)mScene->triangleCount(),
+                mGpu.props.deviceName, mRenderer->width(), mRenderer->height(), mOpt.headless ? "headless" : "windowed");
+    mLastFrameClock = std::chrono::steady_clock::now();
+    for (int f = 0; !mOpt.frames || f < mOpt.frames; ++f) {
+        if (mWindow) {
+            mControls.poll();
+            if (mWindow->shouldClose() || mControls.quit) break;
+        }
+        mControls.frame = f;
+        if (auto s = renderFrame(f); !s) {
+            std::fprintf(stderr, "brickvox-viewer: frame %d: %s\n", f, s.message().c_str());
+            mFailed = true;
+            break;
+        }
+        mControls.advance(mOpt.headless ? 1.0 / mOpt.fps : -1.0);
+    }
+    const int rc = finish();
+    if (mGpu.device) {
+        vkDeviceWaitIdle(mGpu.device);
+        for (VkFence f : mFences)
+            if (f) vkDestroyFence(mGpu.device, f, nullptr);
+        if (mPool) vkDestroyCommandPool(mGpu.device, mPool, nullptr);
+    }
+    mRenderer.reset();
+    mScene.reset();
+    if (mWindow) mWindow->destroySwapchain(mGpu);
+    return rc;
+}
+
+}  // namespace
+}  // namespace viewer
+
+int main(int argc, char** argv) {
+    viewer::Options opt;
+    std::string error;
+    bool help = false;
+    if (!viewer::parseOptions(argc, argv, opt, error, help)) {
+        std::fprintf(stderr, "brickvox-viewer: %s (see --help)\n", error.c_str());
+        return 2;
+    }
+    if (help) {
+        std::puts(viewer::usage());
+        return 0;
+    }
+    viewer::App app;
+    return app.run(opt);
+}
