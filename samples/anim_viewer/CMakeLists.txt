@@ -38,3 +38,28 @@ target_compile_options(brickvox_viewer PRIVATE -Wall -Wextra -Wno-missing-field-
 # The check regenerates the GPU's rays on the host: the same float operations, no contraction.
 set_source_files_properties(check.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 install(TARGETS brickvox_viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Next to the brickvox tool: ./build/tools/brickvox-viewer.
+set_target_properties(brickvox_viewer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
+
+if(BRICKVOX_BUILD_TESTS)
+  set(expect ${CMAKE_CURRENT_SOURCE_DIR}/expect.sh)
+  set(viewer $<TARGET_FILE:brickvox_viewer>)
+  set(vout ${CMAKE_CURRENT_BINARY_DIR}/test-out)
+  # Headless on the built-in animated scene and on CesiumMan, with the validation layer: frames not
+  # blank, moving, and every frame's shadow and AO decisions >= 99% equal to the CPU tracer's.
+  add_test(NAME Viewer.HeadlessBuiltinCheck
+           COMMAND ${expect} 0 "check passed: 6 frames" ${viewer} --headless --frames 6 --size 320x180 --out ${vout}/builtin --check --vk-validation)
+  add_test(NAME Viewer.HeadlessCesiumManCheck
+           COMMAND ${expect} 0 "check passed: 6 frames" ${viewer} ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb --headless --frames 6
+                   --size 320x180 --fps 10 --out ${vout}/cesium --check --vk-validation --json)
+  # The windowed viewer under Xvfb, and a screenshot of the display.
+  add_test(NAME Viewer.WindowedXvfb COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/xvfb_test.sh ${viewer} ${vout}/xvfb)
+  # Bad input: exit 2 and a message naming the problem.
+  add_test(NAME Viewer.Help COMMAND ${expect} 0 "usage: brickvox-viewer" ${viewer} --help)
+  add_test(NAME Viewer.MissingFile COMMAND ${expect} 2 "no-such-file.glb" ${viewer} no-such-file.glb --headless --frames 1 --out ${vout}/bad)
+  add_test(NAME Viewer.UnknownAnimation COMMAND ${expect} 2 "no animation 'dance'.*walk, wave" ${viewer} --animation dance --headless --frames 1 --out ${vout}/bad)
+  add_test(NAME Viewer.BadOption COMMAND ${expect} 2 "--size: expected WxH" ${viewer} --size 10x --headless --frames 1 --out ${vout}/bad)
+  add_test(NAME Viewer.HeadlessNeedsFrames COMMAND ${expect} 2 "--headless needs --frames" ${viewer} --headless --out ${vout}/bad)
+  add_test(NAME Viewer.NoDisplay COMMAND env -u DISPLAY -u WAYLAND_DISPLAY ${expect} 2 "--headless" ${viewer} --frames 1)
+  set_tests_properties(Viewer.HeadlessBuiltinCheck Viewer.HeadlessCesiumManCheck Viewer.WindowedXvfb PROPERTIES TIMEOUT 600)
+endif()

@@ -28,7 +28,7 @@ void Controls::init(const Options& opt, const SceneSource& source) {
     const bvx::Bounds& b = source.bounds();
     mTarget = 0.5f * (b.lo + b.hi);
     mRadius = std::max(1e-3f, 0.5f * glm::length(b.hi - b.lo));
-    mDistance = 1.9f * mRadius;
+    mDistance = source.framing() * mRadius;
     aoRadius = 0.12f * mRadius;
 }
 

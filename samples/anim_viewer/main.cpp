@@ -138,6 +138,7 @@ bvx::Status App::setup() {
     // buffers, so the recorded frames start complete; later growth happens a ring's length late.
     if (auto s = mSource->update(mOpt.startTime, mControls.animation); !s) return s;
     if (auto s = mScene->build(bvx::GridSpec::fit(mOpt.resolution)); !s) return s;
+    mLatestBuild = mScene->builder().stats();
     mRenderer = std::make_unique<Renderer>(mGpu);
     if (auto s = mRenderer->create(kSlots); !s) return s;
     if (mWindow) {

@@ -29,6 +29,9 @@ public:
     double duration(int animation) const;  // seconds (0 without animations)
     // The scene's extent at its rest pose (camera framing, AO radius).
     const bvx::Bounds& bounds() const { return mBounds; }
+    // Camera distance in bounding-sphere radii: a file's model is framed whole; the built-in
+    // scene's wide ground plane is allowed to leave the picture.
+    float framing() const { return mFlag ? 1.9f : 2.7f; }
 
     // Registers the meshes and instances in `scene` (call once per scene, before update()).
     bvx::Status populate(bvx::DynamicScene& scene);
