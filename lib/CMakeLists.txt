@@ -82,7 +82,10 @@ install(TARGETS ${BRICKVOX_EXPORTED} EXPORT brickvoxTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/brickvox DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES ${PROJECT_SOURCE_DIR}/shaders/brickvox_layout.h ${PROJECT_SOURCE_DIR}/shaders/brickvox_frame.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The GLSL headers engines include (-I<prefix>/include): layout, frame info, and the traversal
+# brickvox_trace.glsl with the correctly rounded division it uses (fdiv.glsl).
+install(FILES ${PROJECT_SOURCE_DIR}/shaders/brickvox_layout.h ${PROJECT_SOURCE_DIR}/shaders/brickvox_frame.h
+  ${PROJECT_SOURCE_DIR}/shaders/brickvox_trace.glsl ${PROJECT_SOURCE_DIR}/shaders/fdiv.glsl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT brickvoxTargets NAMESPACE brickvox:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brickvox)
 set(BRICKVOX_CONFIG_WITH_OPENVDB ${BRICKVOX_WITH_OPENVDB})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/brickvoxConfig.cmake.in

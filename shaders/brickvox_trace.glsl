@@ -1,0 +1,325 @@
+// brickvox_trace.glsl — the brickmap's 3D-DDA ray traversal for an engine's GLSL shaders (and the
+// library's own shaders/trace.comp). The twin of the CPU tracer (lib/src/trace/trace_cpu.cpp):
+// every formula in the same operation order, with `precise` (no contraction), so hits are bit for
+// bit the CPU's. Walk: 3D-DDA over coarse cells, skip cells without a brick, DDA over the brick's
+// 4x4x4 sub-cells, skip unset mask bits, Möller–Trumbore on the sub-cell's triangles; a closest hit
+// is accepted only inside the current sub-cell's t-range +- eps, so the first accepted hit is the
+// closest (any hit: anywhere in [tmin, tmax]).
+//
+// Include order (GLSL 450, Vulkan):
+//   #extension GL_GOOGLE_include_directive : require
+//   #extension GL_EXT_scalar_block_layout : require
+//   #include "brickvox_layout.h"   // (this header also includes it and enables scalar layout)
+//   #include "brickvox_frame.h"    // optional, before this header: enables bvxTraceGridFromFrame
+//   #define BVX_TRACE_SET 0        // optional, default 0: descriptor set of the buffers
+//   #define BVX_TRACE_BINDING 0    // optional, default 0: first binding of the buffers
+//   #include "brickvox_trace.glsl"
+// (glslangValidator -I<dir holding these headers>; installed under <prefix>/include.)
+//
+// Bindings: the eight result buffers of VulkanBrickmapBuffers (lib/include/brickvox/vulkan.h) at
+// eight consecutive bindings of set BVX_TRACE_SET, in that struct's order: b = BVX_TRACE_BINDING,
+//   b+0 cellBrick   b+1 cellTriBegin   b+2 cellTris   b+3 brickCell
+//   b+4 brickMask   b+5 brickTriBegin  b+6 brickTris  b+7 triangleRecords (TriRecord)
+// This header declares (readonly, scalar) only the five the walk reads: b+0, b+4, b+5, b+6, b+7.
+// b+1..b+3 may be left out of the engine's descriptor set layout, or bound and left unused.
+// Names: every global, block and function here starts with bvx / Bvx / BVX_ (with brickvox_frame.h,
+// fdiv.glsl adds fdivRn and bvxFdivUnpack).
+//
+// API:
+//   struct BvxTraceGrid { vec3 origin; float cellSize; uvec3 dims; uint bricks; uint triangles; float invSub; };
+//     the map's GridDesc, its brick and triangle counts, and invSub = 4 / cellSize correctly
+//     rounded (the host's `4.0f / cellSize`; on the GPU bvxTraceGridFromFrame computes it).
+//   BvxTraceGrid bvxTraceGridFromFrame(FrameInfo info)   (only after brickvox_frame.h: record path;
+//     pulls in fdiv.glsl's fdivRn, which needs GL_EXT_shader_explicit_arithmetic_types_int64)
+//   Hit bvxTraceClosest(BvxTraceGrid g, Ray r, uint maxSteps)   closest hit in [r.tmin, r.tmax]
+//   Hit bvxTraceAny(BvxTraceGrid g, Ray r, uint maxSteps)       any hit in [r.tmin, r.tmax] (shadows)
+//     maxSteps: cap on cell + sub-cell steps, 0 = none; a capped ray returns flags BVX_CAPPED.
+//     Rays with a non-finite origin/direction/tmin/tmax or a zero direction give BVX_INVALID.
+//   uvec3 bvxTraceCost   cells, sub-cells and triangle tests of the last traced ray (heat maps).
+//   Both entry points are bvxTraceRay(g, r, maxSteps, anyHit); a shader choosing per ray at run
+//   time calls that once rather than both (one inlined copy of the walk instead of two).
+//
+// Preconditions: the buffers hold a complete build (record path: FrameInfo.status == 0, and the
+// build's writes made visible to this shader). Otherwise results are partial but every read stays
+// in bounds: brick ids are checked against `bricks`, triangle ids against `triangles`, cells
+// against `dims` (which must describe the bound cellBrick buffer).
+// Lean on purpose (lavapipe slows every invocation for large private arrays): no arrays, no
+// barrier(), no shared memory; per-ray state lives in a few private globals.
+#ifndef BRICKVOX_TRACE_GLSL
+#define BRICKVOX_TRACE_GLSL
+
+#extension GL_EXT_scalar_block_layout : require  // the buffers below (normally enabled by the includer already)
+#include "brickvox_layout.h"
+
+#ifndef BVX_TRACE_SET
+#define BVX_TRACE_SET 0
+#endif
+#ifndef BVX_TRACE_BINDING
+#define BVX_TRACE_BINDING 0
+#endif
+
+layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 0) readonly buffer BvxTraceCellBrick { uint bvxCellBrick[]; };
+layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 4) readonly buffer BvxTraceBrickMask { uvec2 bvxBrickMask[]; };
+layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 5) readonly buffer BvxTraceBrickTriBegin { uint bvxBrickTriBegin[]; };
+layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 6) readonly buffer BvxTraceBrickTris { uint bvxBrickTris[]; };
+layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 7) readonly buffer BvxTraceTriangles { TriRecord bvxTriangles[]; };
+
+struct BvxTraceGrid {
+    vec3 origin;     // GridDesc
+    float cellSize;
+    uvec3 dims;
+    uint bricks;     // valid brick ids are < bricks
+    uint triangles;  // valid triangle ids are < triangles
+    float invSub;    // 4.0f / cellSize, correctly rounded (as the CPU tracer computes it)
+};
+
+#ifdef BRICKVOX_FRAME_H
+#include "fdiv.glsl"
+// The grid of a frame recorded on the GPU (recordBuild): FrameInfo's grid and counts, invSub
+// with the correctly rounded division, so it equals the host's 4.0f / cellSize.
+BvxTraceGrid bvxTraceGridFromFrame(FrameInfo info) {
+    BvxTraceGrid g;
+    g.origin = info.grid.origin;
+    g.cellSize = info.grid.cellSize;
+    g.dims = info.grid.dims;
+    g.bricks = info.bricks;
+    g.triangles = info.triangles;
+    g.invSub = fdivRn(4.0, info.grid.cellSize);
+    return g;
+}
+#endif
+
+// Cells, sub-cells and triangle tests of the last ray traced by this invocation.
+uvec3 bvxTraceCost;
+
+const float BVX_TRACE_INF = 1.0 / 0.0;  // +infinity (glslang folds it)
+
+// Walk state of the ray being traced (one ray at a time per invocation).
+vec3 bvxWo, bvxWd, bvxWinv;
+ivec3 bvxWstep, bvxFineDims;
+float bvxWh, bvxT0, bvxT1, bvxWeps;
+uint bvxSteps;
+
+// t at which the ray crosses fine lattice plane j of axis a.
+float bvxCrossT(int a, int j) {
+    precise float r = (float(j) * bvxWh - bvxWo[a]) * bvxWinv[a];
+    return r;
+}
+float bvxExitT(int a, int g) { return bvxWstep[a] == 0 ? BVX_TRACE_INF : bvxCrossT(a, g + (bvxWstep[a] > 0 ? 1 : 0)); }
+float bvxEntryT(int a, int g) { return bvxWstep[a] == 0 ? -BVX_TRACE_INF : bvxCrossT(a, g + (bvxWstep[a] > 0 ? 0 : 1)); }
+
+// Fine cell index along a at t, clamped to [lo, hi] and made consistent with bvxCrossT.
+int bvxFineAt(BvxTraceGrid g, int a, float t, int lo, int hi) {
+    precise float p = bvxWstep[a] == 0 ? bvxWo[a] : bvxWo[a] + t * bvxWd[a];
+    precise float f = floor(p * g.invSub);
+    int i = f < float(lo) ? lo : f > float(hi) ? hi : int(f);
+    if (bvxWstep[a] == 0) return i;
+    if (bvxEntryT(a, i) > t && i - bvxWstep[a] >= lo && i - bvxWstep[a] <= hi) i -= bvxWstep[a];
+    else if (bvxExitT(a, i) < t && i + bvxWstep[a] >= lo && i + bvxWstep[a] <= hi) i += bvxWstep[a];
+    return i;
+}
+
+// Axis of the smallest of three t values; ties go to the lower axis (as on the CPU).
+int bvxArgMin3(vec3 t) {
+    if (t.x <= t.y && t.x <= t.z) return 0;
+    return t.y <= t.z ? 1 : 2;
+}
+float bvxMin3(vec3 t) { return min(t.x, min(t.y, t.z)); }
+
+bool bvxFinite3(vec3 v) { return !any(isnan(v)) && !any(isinf(v)); }
+
+// Möller–Trumbore, lib/src/trace/intersect.h intersectTriangle operation for operation.
+bool bvxIntersectTriangle(TriRecord tr, vec3 o, vec3 d, out float t, out float u, out float v) {
+    precise float px = d.y * tr.e2.z - d.z * tr.e2.y;
+    precise float py = d.z * tr.e2.x - d.x * tr.e2.z;
+    precise float pz = d.x * tr.e2.y - d.y * tr.e2.x;
+    precise float det = tr.e1.x * px + tr.e1.y * py + tr.e1.z * pz;
+    t = 0.0;
+    u = 0.0;
+    v = 0.0;
+    if (det == 0.0 || isnan(det)) return false;
+    precise float sx = o.x - tr.v0.x, sy = o.y - tr.v0.y, sz = o.z - tr.v0.z;
+    precise float uu = sx * px + sy * py + sz * pz;
+    precise float qx = sy * tr.e1.z - sz * tr.e1.y;
+    precise float qy = sz * tr.e1.x - sx * tr.e1.z;
+    precise float qz = sx * tr.e1.y - sy * tr.e1.x;
+    precise float vv = d.x * qx + d.y * qy + d.z * qz;
+    precise float uv = uu + vv;
+    if (det > 0.0) {
+        if (uu < 0.0 || vv < 0.0 || uv > det) return false;
+    } else {
+        if (uu > 0.0 || vv > 0.0 || uv < det) return false;
+    }
+    precise float inv = 1.0 / det;
+    precise float tt = tr.e2.x * qx + tr.e2.y * qy + tr.e2.z * qz;
+    t = tt * inv;
+    u = uu * inv;
+    v = vv * inv;
+    return true;
+}
+
+// Acceptance epsilon of the ray (in t): the CPU tracer's traceEpsilon.
+float bvxTraceEpsilon(BvxTraceGrid g, Ray r) {
+    vec3 ao = abs(r.origin), ag = abs(g.origin), ad = abs(r.dir);
+    precise float extent = float(max(g.dims.x, max(g.dims.y, g.dims.z))) * g.cellSize;
+    precise float scale = max(max(ao.x, max(ao.y, ao.z)), max(ag.x, max(ag.y, ag.z)) + extent);
+    precise float pos = g.cellSize * (0.25 / 1024.0) + scale * (1.0 / 1048576.0);
+    precise float e = pos / max(ad.x, max(ad.y, ad.z));
+    return e;
+}
+
+Hit bvxMissHit(uint flags) {
+    Hit h;
+    h.t = BVX_TRACE_INF;
+    h.tri = 0xFFFFFFFFu;
+    h.u = 0.0;
+    h.v = 0.0;
+    h.normal = vec3(0.0);
+    h.flags = flags;
+    return h;
+}
+
+bool bvxCapped(uint maxSteps) { return maxSteps != 0u && bvxSteps >= maxSteps; }
+
+// Tests the triangles of sub-cell `sub`; true when a hit was accepted (written to hit).
+bool bvxTestSubCell(BvxTraceGrid g, Ray r, bool anyHit, uint sub, float lo, float hi, inout Hit hit) {
+    uint begin = bvxBrickTriBegin[sub], end = bvxBrickTriBegin[sub + 1u];
+    float bestT = BVX_TRACE_INF, bestU = 0.0, bestV = 0.0;
+    uint best = 0xFFFFFFFFu;
+    for (uint i = begin; i < end; ++i) {
+        uint tri = bvxBrickTris[i];
+        if (tri >= g.triangles) continue;
+        bvxTraceCost.z++;
+        float t, u, v;
+        if (!bvxIntersectTriangle(bvxTriangles[tri], r.origin, r.dir, t, u, v)) continue;
+        if (!(t >= r.tmin && t <= r.tmax)) continue;
+        if (anyHit) {
+            best = tri, bestT = t, bestU = u, bestV = v;
+            break;
+        }
+        if (t < lo || t > hi || !(t < bestT)) continue;
+        best = tri, bestT = t, bestU = u, bestV = v;
+    }
+    if (best == 0xFFFFFFFFu) return false;
+    TriRecord tr = bvxTriangles[best];
+    hit.t = bestT;
+    hit.tri = best;
+    hit.u = bestU;
+    hit.v = bestV;
+    vec3 n = cross(tr.e1, tr.e2);
+    hit.normal = dot(n, n) > 0.0 ? normalize(n) : vec3(0.0);
+    hit.flags = BVX_HIT;
+    return true;
+}
+
+// Walks brick b of coarse cell c from tCur; true when the ray is done (hit, capped or ended).
+bool bvxWalkBrick(BvxTraceGrid g, Ray r, bool anyHit, uint maxSteps, uint b, ivec3 c, float tCur, inout Hit hit) {
+    uvec2 mask = bvxBrickMask[b];
+    ivec3 f;
+    vec3 tMaxF;
+    for (int a = 0; a < 3; ++a) {
+        f[a] = bvxFineAt(g, a, tCur, 4 * c[a], 4 * c[a] + 3);
+        tMaxF[a] = bvxExitT(a, f[a]);
+    }
+    float tSub = tCur;
+    for (int it = 0; it < 12; ++it) {
+        if (bvxCapped(maxSteps)) {
+            hit.flags = BVX_CAPPED;
+            return true;
+        }
+        bvxSteps++;
+        bvxTraceCost.y++;
+        float tSubExit = bvxMin3(tMaxF);
+        uint s = bvxSubIndex(uvec3(f - 4 * c));
+        uint bit = s < 32u ? (mask.x >> s) & 1u : (mask.y >> (s - 32u)) & 1u;
+        if (bit != 0u) {
+            precise float lo = tSub - bvxWeps;
+            precise float hi = tSubExit + bvxWeps;
+            if (bvxTestSubCell(g, r, anyHit, b * BVX_BRICK_CELLS + s, lo, hi, hit)) return true;
+        }
+        if (tSubExit >= bvxT1) return true;
+        int a = bvxArgMin3(tMaxF);
+        f[a] += bvxWstep[a];
+        if (f[a] < 4 * c[a] || f[a] > 4 * c[a] + 3) return false;
+        tSub = max(tSub, tSubExit);
+        tMaxF[a] = bvxExitT(a, f[a]);
+    }
+    return false;
+}
+
+// One ray: closest hit, or any hit when anyHit. Resets bvxTraceCost.
+Hit bvxTraceRay(BvxTraceGrid g, Ray r, uint maxSteps, bool anyHit) {
+    bvxTraceCost = uvec3(0u);
+    bvxSteps = 0u;
+    if (!bvxFinite3(r.origin) || !bvxFinite3(r.dir) || isnan(r.tmin) || isnan(r.tmax)) return bvxMissHit(BVX_INVALID);
+    // Setup: relative origin, reciprocal direction, clip to the grid box.
+    bvxWh = g.cellSize * 0.25;
+    bvxT0 = r.tmin;
+    bvxT1 = r.tmax;
+    bool moves = false, outside = false;
+    for (int a = 0; a < 3; ++a) {
+        precise float o = r.origin[a] - g.origin[a];
+        bvxWo[a] = o;
+        bvxWd[a] = r.dir[a];
+        bvxFineDims[a] = int(g.dims[a] * 4u);
+        precise float inv = 1.0 / r.dir[a];
+        if (r.dir[a] != 0.0 && !isinf(inv)) {
+            moves = true;
+            bvxWinv[a] = inv;
+            bvxWstep[a] = r.dir[a] > 0.0 ? 1 : -1;
+            float lo = bvxCrossT(a, 0), hi = bvxCrossT(a, bvxFineDims[a]);
+            if (bvxWstep[a] < 0) {
+                float x = lo;
+                lo = hi;
+                hi = x;
+            }
+            bvxT0 = max(bvxT0, lo);
+            bvxT1 = min(bvxT1, hi);
+        } else {
+            bvxWinv[a] = 0.0;
+            bvxWstep[a] = 0;
+            precise float size = float(bvxFineDims[a]) * bvxWh;
+            if (o < 0.0 || o > size) outside = true;
+        }
+    }
+    if (!moves) return bvxMissHit(BVX_INVALID);
+    Hit hit = bvxMissHit(0u);
+    if (outside || !(bvxT0 <= bvxT1)) return hit;
+    bvxWeps = bvxTraceEpsilon(g, r);
+
+    ivec3 c;
+    vec3 tMaxC;
+    for (int a = 0; a < 3; ++a) {
+        c[a] = bvxFineAt(g, a, bvxT0, 0, bvxFineDims[a] - 1) >> 2;
+        tMaxC[a] = bvxExitT(a, 4 * c[a] + (bvxWstep[a] < 0 ? 0 : 3));
+    }
+    float tCur = bvxT0;
+    int maxIter = int(g.dims.x + g.dims.y + g.dims.z) + 3;
+    for (int it = 0; it < maxIter; ++it) {
+        if (bvxCapped(maxSteps)) {
+            hit.flags = BVX_CAPPED;
+            return hit;
+        }
+        bvxSteps++;
+        bvxTraceCost.x++;
+        float tCellExit = bvxMin3(tMaxC);
+        uint b = bvxCellBrick[bvxCellIndex(uvec3(c), g.dims)];
+        if (b != BVX_EMPTY && b < g.bricks) {
+            if (bvxWalkBrick(g, r, anyHit, maxSteps, b, c, tCur, hit)) return hit;
+        }
+        if (tCellExit >= bvxT1) return hit;
+        int a = bvxArgMin3(tMaxC);
+        c[a] += bvxWstep[a];
+        if (c[a] < 0 || c[a] >= int(g.dims[a])) return hit;
+        tCur = max(tCur, tCellExit);
+        tMaxC[a] = bvxExitT(a, 4 * c[a] + (bvxWstep[a] < 0 ? 0 : 3));
+    }
+    return hit;
+}
+
+// The closest hit of r in [r.tmin, r.tmax]; maxSteps 0 = no cap (else BVX_CAPPED when reached).
+Hit bvxTraceClosest(BvxTraceGrid g, Ray r, uint maxSteps) { return bvxTraceRay(g, r, maxSteps, false); }
+// Any hit of r in [r.tmin, r.tmax] (not necessarily the closest): occlusion / shadow rays.
+Hit bvxTraceAny(BvxTraceGrid g, Ray r, uint maxSteps) { return bvxTraceRay(g, r, maxSteps, true); }
+
+#endif
