@@ -45,7 +45,7 @@ set(BRICKVOX_WARNINGS -Wall -Wextra)
 target_compile_options(brickvox PRIVATE ${BRICKVOX_WARNINGS})
 # The lattice snap must round identically on CPU and GPU: no FMA contraction.
 set_source_files_properties(src/core/snap.cpp src/core/grid.cpp src/scene/transform.cpp src/subdiv/subdivision.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
-# The tracer takes the same float decisions as shaders/trace.comp (precise): no contraction either.
+# The tracer takes the same float decisions as shaders/brickvox_trace.glsl (precise): no contraction either.
 set_source_files_properties(src/trace/trace_cpu.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 target_include_directories(brickvox
   PUBLIC

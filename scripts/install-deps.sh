@@ -8,6 +8,7 @@ pkgs=(
   glslang-tools glslang-dev spirv-tools
   libglm-dev libtinygltf-dev libopenvdb-dev libboost-iostreams-dev zlib1g-dev libosd-dev
   libstb-dev libembree-dev libglfw3-dev
+  xvfb xauth imagemagick
 )
 SUDO=""
 if [ "$(id -u)" != 0 ]; then SUDO=sudo; fi

@@ -95,6 +95,7 @@ private:
     Rgba8Image mLastImage;
     FrameReport mLatest;  // the newest completed frame (the overlay shows it)
     bvx::BuildStats mLatestBuild;
+    int mLatestBuildFrame = -1;  // the viewer frame mLatestBuild is of (-1: the load-time build)
     double mFps = 0;
     std::chrono::steady_clock::time_point mLastFrameClock;
     bool mFailed = false;
@@ -176,7 +177,8 @@ std::vector<std::string> App::overlayLines() const {
     const bvx::BuildStats& st = mLatestBuild;
     std::string stages;
     for (const auto& s : st.stages) stages += " " + s.stage + " " + fmtMs(s.ms);
-    std::snprintf(b, sizeof(b), "build (GPU, frame %llu%s): %s ms =%s", (unsigned long long)st.frameIndex,
+    const std::string of = mLatestBuildFrame < 0 ? std::string("load-time build") : "frame " + std::to_string(mLatestBuildFrame);
+    std::snprintf(b, sizeof(b), "build (GPU, %s%s): %s ms =%s", of.c_str(),
                   st.complete ? "" : ", INCOMPLETE: buffers grow", fmtMs(st.totalMs).c_str(), stages.c_str());
     l.push_back(b);
     const PassTimes& p = mLatest.passes;
@@ -247,6 +249,7 @@ bvx::Status App::renderFrame(int f) {
     for (std::size_t i = mBuilderFrames.size() - 1; i-- > 0;)
         if (mBuilderFrames[i] == st.frameIndex) {
             mLatestBuild = st;
+            mLatestBuildFrame = int(i);
             if (i < mReports.size()) mReports[i].build = st, mReports[i].haveBuild = true;
             break;
         }

@@ -1,4 +1,4 @@
-// The 3D-DDA tracer on the GPU (shaders/trace.comp): same walk and same answers as traceRays(),
+// The 3D-DDA tracer on the GPU (shaders/trace.comp over the public brickvox_trace.glsl): same walk and same answers as traceRays(),
 // reading the Vulkan builder's result buffers in place.
 #pragma once
 #include <cstdint>

@@ -1,5 +1,5 @@
 // Ray setup and the Möller–Trumbore test shared by the DDA tracer and the brute-force oracle.
-// shaders/trace.comp repeats these formulas operation for operation (scalar, no contraction:
+// shaders/brickvox_trace.glsl repeats these formulas operation for operation (scalar, no contraction:
 // this header is only included by files compiled with -ffp-contract=off), so CPU and GPU take
 // the same decisions on the same inputs.
 #pragma once

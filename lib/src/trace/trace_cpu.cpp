@@ -1,6 +1,6 @@
 // Stage `trace` on the CPU: Amanatides–Woo 3D-DDA over the coarse cells, then over the 4x4x4
 // sub-cells of an occupied cell's brick; triangle tests only in occupied sub-cells.
-// Compiled with -ffp-contract=off: shaders/trace.comp repeats every formula in the same order.
+// Compiled with -ffp-contract=off: shaders/brickvox_trace.glsl repeats every formula in the same order.
 //
 // Robustness: every plane-crossing t is computed from an integer fine-lattice index by one formula,
 // crossT(a, j) = (j * h - o_a) * inv_a, so coarse and fine walks agree on each crossing and the

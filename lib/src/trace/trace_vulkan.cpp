@@ -1,4 +1,4 @@
-// Stage `trace` on Vulkan: shaders/trace.comp over the builder's result buffers (bound in place),
+// Stage `trace` on Vulkan: shaders/trace.comp (the walk of brickvox_trace.glsl) over the builder's result buffers (bound in place),
 // a host path (upload, dispatch, download) and a device path that records into an engine's
 // command buffer.
 #include "brickvox/trace_vulkan.h"
