@@ -30,11 +30,12 @@ viewer_shader(rays_reflect rays.comp MODE=2)
 viewer_shader(rays_composite rays.comp MODE=3)
 
 add_executable(brickvox_viewer main.cpp options.cpp controls.cpp gpu.cpp renderer.cpp window.cpp scene_source.cpp overlay.cpp
-               image_io.cpp check.cpp ${viewer_spv})
+               image_io.cpp check.cpp report.cpp ${viewer_spv})
 set_target_properties(brickvox_viewer PROPERTIES OUTPUT_NAME brickvox-viewer)
 target_include_directories(brickvox_viewer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${viewer_spv_dir})
 target_link_libraries(brickvox_viewer PRIVATE brickvox::brickvox glfw Vulkan::Vulkan PkgConfig::STB)
-target_compile_options(brickvox_viewer PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+# -Wno-restrict: GCC 12 false positives on "literal" + std::string (GCC bug 105329).
+target_compile_options(brickvox_viewer PRIVATE -Wall -Wextra -Wno-missing-field-initializers -Wno-restrict)
 # The check regenerates the GPU's rays on the host: the same float operations, no contraction.
 set_source_files_properties(check.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 install(TARGETS brickvox_viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -52,6 +53,9 @@ if(BRICKVOX_BUILD_TESTS)
   add_test(NAME Viewer.HeadlessCesiumManCheck
            COMMAND ${expect} 0 "check passed: 6 frames" ${viewer} ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb --headless --frames 6
                    --size 320x180 --fps 10 --out ${vout}/cesium --check --vk-validation --json)
+  # The check can fail: a scene that does not move (speed 0) is caught.
+  add_test(NAME Viewer.CheckCatchesStillScene
+           COMMAND ${expect} 1 "nothing moves" ${viewer} --headless --frames 3 --size 160x90 --speed 0 --out ${vout}/still --check)
   # The windowed viewer under Xvfb, and a screenshot of the display.
   add_test(NAME Viewer.WindowedXvfb COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/xvfb_test.sh ${viewer} ${vout}/xvfb)
   # Bad input: exit 2 and a message naming the problem.
@@ -59,6 +63,7 @@ if(BRICKVOX_BUILD_TESTS)
   add_test(NAME Viewer.MissingFile COMMAND ${expect} 2 "no-such-file.glb" ${viewer} no-such-file.glb --headless --frames 1 --out ${vout}/bad)
   add_test(NAME Viewer.UnknownAnimation COMMAND ${expect} 2 "no animation 'dance'.*walk, wave" ${viewer} --animation dance --headless --frames 1 --out ${vout}/bad)
   add_test(NAME Viewer.BadOption COMMAND ${expect} 2 "--size: expected WxH" ${viewer} --size 10x --headless --frames 1 --out ${vout}/bad)
+  add_test(NAME Viewer.SizeOverLimit COMMAND ${expect} 2 "--size: expected WxH with 16..8192" ${viewer} --size 9000x100 --headless --frames 1 --out ${vout}/bad)
   add_test(NAME Viewer.HeadlessNeedsFrames COMMAND ${expect} 2 "--headless needs --frames" ${viewer} --headless --out ${vout}/bad)
   add_test(NAME Viewer.NoDisplay COMMAND env -u DISPLAY -u WAYLAND_DISPLAY ${expect} 2 "--headless" ${viewer} --frames 1)
   set_tests_properties(Viewer.HeadlessBuiltinCheck Viewer.HeadlessCesiumManCheck Viewer.WindowedXvfb PROPERTIES TIMEOUT 600)

@@ -31,7 +31,7 @@ CheckResult checkFrame(const FrameReadback& gpu, const bvx::Brickmap& cpu, const
     std::memcpy(&info, gpu.frameInfo, sizeof(info));
     r.gridEqual = std::memcmp(&info.grid, &cpu.grid, sizeof(bvx::GridDesc)) == 0;
     r.gpuComplete = info.status == 0;
-    const float offset = viewerOffset(cpu.grid.cellSize);
+    const float offset = viewerOffset(info.grid.cellSize);  // the GPU frame's grid, as rays.comp uses
     std::vector<bvx::Ray> shadowRays, aoRays;
     std::vector<std::uint32_t> shadowGpu, aoGpu;
     for (std::size_t i = 0; i < gpu.triangle.size(); ++i) {

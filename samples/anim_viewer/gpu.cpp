@@ -63,8 +63,14 @@ bvx::Status Gpu::create(const GpuDesc& desc) {
                       VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
     mci.pfnUserCallback = onMessage;
     mci.pUserData = this;
+    // With validation, its synchronization checks too: hazards between the frames in flight.
+    const VkValidationFeatureEnableEXT syncCheck = VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;
+    VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+    features.pNext = &mci;
+    features.enabledValidationFeatureCount = 1;
+    features.pEnabledValidationFeatures = &syncCheck;
     VkInstanceCreateInfo ici{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
-    ici.pNext = desc.validation ? &mci : nullptr;
+    ici.pNext = desc.validation ? &features : nullptr;
     ici.pApplicationInfo = &app;
     ici.enabledLayerCount = std::uint32_t(layers.size());
     ici.ppEnabledLayerNames = layers.data();

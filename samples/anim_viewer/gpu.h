@@ -30,7 +30,7 @@ struct Image {
 };
 
 struct GpuDesc {
-    bool validation = false;
+    bool validation = false;  // the Khronos layer with its synchronization checks; messages are counted
     std::vector<const char*> instanceExtensions;  // e.g. glfwGetRequiredInstanceExtensions()
     bool swapchain = false;
     int deviceIndex = -1;  // -1: prefer a discrete GPU, then integrated, then a CPU device
@@ -43,11 +43,11 @@ public:
     Gpu& operator=(const Gpu&) = delete;
     ~Gpu();
 
+    // The instance (and the validation messenger); then, once a window has set `surface` (or
+    // without one), createDevice picks a device whose queue can present to it.
     bvx::Status create(const GpuDesc& desc);
-    // Must be called before create() finishes picking a device when presenting: the surface the
-    // queue family must support (VK_NULL_HANDLE: none).
-    VkSurfaceKHR surface = VK_NULL_HANDLE;
-    bvx::Status createDevice(const GpuDesc& desc);  // after the instance (and surface) exist
+    VkSurfaceKHR surface = VK_NULL_HANDLE;  // destroyed with the Gpu
+    bvx::Status createDevice(const GpuDesc& desc);
     void destroy();
 
     bvx::VulkanDeviceDesc externalDesc() const;  // for bvx::BuilderDesc::vulkan

@@ -14,28 +14,37 @@ bvx::Status writePng(const std::string& path, const Rgba8Image& img) {
     return bvx::Status::ok();
 }
 
-Rgba8Image contactSheet(const std::vector<Rgba8Image>& frames, std::uint32_t columns, std::uint32_t thumbWidth) {
+Rgba8Image thumbnail(const Rgba8Image& img, std::uint32_t maxWidth) {
+    const std::uint32_t f = std::max<std::uint32_t>(1, (img.width + maxWidth - 1) / maxWidth);
+    Rgba8Image t;
+    t.width = img.width / f;
+    t.height = img.height / f;
+    t.pixels.resize(std::size_t(t.width) * t.height * 4);
+    for (std::uint32_t y = 0; y < t.height; ++y)
+        for (std::uint32_t x = 0; x < t.width; ++x)
+            for (int c = 0; c < 4; ++c) {
+                unsigned sum = 0;
+                for (std::uint32_t dy = 0; dy < f; ++dy)
+                    for (std::uint32_t dx = 0; dx < f; ++dx) sum += img.pixels[(std::size_t(y * f + dy) * img.width + (x * f + dx)) * 4 + c];
+                t.pixels[(std::size_t(y) * t.width + x) * 4 + c] = std::uint8_t(sum / (f * f));
+            }
+    return t;
+}
+
+Rgba8Image contactSheet(const std::vector<Rgba8Image>& thumbs, std::uint32_t columns) {
     Rgba8Image sheet;
-    if (frames.empty()) return sheet;
-    const std::uint32_t w = frames[0].width, h = frames[0].height;
-    const std::uint32_t f = std::max<std::uint32_t>(1, (w + thumbWidth - 1) / thumbWidth);  // integer box filter
-    const std::uint32_t tw = w / f, th = h / f, gap = 2;
-    const std::uint32_t cols = std::min<std::uint32_t>(columns, std::uint32_t(frames.size()));
-    const std::uint32_t rows = std::uint32_t((frames.size() + cols - 1) / cols);
+    if (thumbs.empty()) return sheet;
+    const std::uint32_t tw = thumbs[0].width, th = thumbs[0].height, gap = 2;
+    const std::uint32_t cols = std::min<std::uint32_t>(columns, std::uint32_t(thumbs.size()));
+    const std::uint32_t rows = std::uint32_t((thumbs.size() + cols - 1) / cols);
     sheet.width = cols * (tw + gap) + gap;
     sheet.height = rows * (th + gap) + gap;
     sheet.pixels.assign(std::size_t(sheet.width) * sheet.height * 4, 32);
-    for (std::size_t i = 0; i < frames.size(); ++i) {
+    for (std::size_t i = 0; i < thumbs.size(); ++i) {
         const std::uint32_t ox = gap + std::uint32_t(i % cols) * (tw + gap), oy = gap + std::uint32_t(i / cols) * (th + gap);
-        for (std::uint32_t y = 0; y < th; ++y)
-            for (std::uint32_t x = 0; x < tw; ++x)
-                for (int c = 0; c < 4; ++c) {
-                    unsigned sum = 0;
-                    for (std::uint32_t dy = 0; dy < f; ++dy)
-                        for (std::uint32_t dx = 0; dx < f; ++dx)
-                            sum += frames[i].pixels[(std::size_t(y * f + dy) * w + (x * f + dx)) * 4 + c];
-                    sheet.pixels[(std::size_t(oy + y) * sheet.width + (ox + x)) * 4 + c] = std::uint8_t(sum / (f * f));
-                }
+        for (std::uint32_t y = 0; y < th && y < thumbs[i].height; ++y)
+            std::copy_n(&thumbs[i].pixels[std::size_t(y) * thumbs[i].width * 4], std::size_t(std::min(tw, thumbs[i].width)) * 4,
+                        &sheet.pixels[(std::size_t(oy + y) * sheet.width + ox) * 4]);
     }
     return sheet;
 }

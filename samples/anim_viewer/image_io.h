@@ -16,9 +16,10 @@ struct Rgba8Image {
 // Writes `img` to `path` as PNG; IoError naming the path on failure.
 bvx::Status writePng(const std::string& path, const Rgba8Image& img);
 
-// Tiles `frames` (all the same size) into a sheet of at most `columns` columns, each frame
-// box-filtered down to at most `thumbWidth` pixels wide.
-Rgba8Image contactSheet(const std::vector<Rgba8Image>& frames, std::uint32_t columns, std::uint32_t thumbWidth);
+// `img` box-filtered by an integer factor to at most `maxWidth` pixels wide.
+Rgba8Image thumbnail(const Rgba8Image& img, std::uint32_t maxWidth);
+// Tiles `thumbs` (all the same size) into a sheet of at most `columns` columns.
+Rgba8Image contactSheet(const std::vector<Rgba8Image>& thumbs, std::uint32_t columns);
 
 // Mean absolute difference of two images of one size, per channel value (0..255).
 double meanAbsDifference(const Rgba8Image& a, const Rgba8Image& b);

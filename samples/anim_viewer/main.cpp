@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@
 #include "options.h"
 #include "overlay.h"
 #include "renderer.h"
+#include "report.h"
 #include "scene_source.h"
 #include "window.h"
 
@@ -39,18 +41,6 @@ struct FrameRecord {  // what the viewer keeps of a frame until its slot's fence
     bool readback = false, check = false;
     std::string screenshot;  // windowed P key: where to write
     bvx::Brickmap cpu;       // the CPU twin's build of the same frame (--check)
-};
-
-struct FrameReport {
-    int frame = 0;
-    double time = 0;
-    PassTimes passes;
-    bvx::BuildStats build;
-    bool haveBuild = false;
-    double stddev = 0, change = -1;
-    std::string png;
-    CheckResult check;
-    bool checked = false;
 };
 
 std::string fmtMs(double ms) {
@@ -74,8 +64,8 @@ private:
     bvx::Status renderFrame(int f);
     void harvest(std::uint32_t slot);
     std::vector<std::string> overlayLines() const;
-    void printReport(const FrameReport& r) const;
     int finish();
+    void teardown();
 
     Options mOpt;
     std::unique_ptr<Window> mWindow;
@@ -86,13 +76,14 @@ private:
     std::unique_ptr<Renderer> mRenderer;
     Controls mControls;
     VkCommandPool mPool = VK_NULL_HANDLE;
-    VkCommandBuffer mCmds[kSlots]{};
+    VkCommandBuffer mCmds[kSlots]{}, mPresentCmds[kSlots]{};  // per slot: the frame, and the blit into the swapchain image
     VkFence mFences[kSlots]{};
     FrameRecord mRecords[kSlots];
-    std::vector<FrameReport> mReports;
-    std::vector<std::uint64_t> mBuilderFrames;  // builder frame index of each viewer frame
-    std::vector<Rgba8Image> mThumbs;
+    std::map<int, FrameReport> mReports;              // by viewer frame; windowed: until printed
+    std::map<std::uint64_t, int> mBuilderToViewer;    // builder frame index -> viewer frame (recent ones)
+    std::vector<Rgba8Image> mThumbs;                  // headless: the contact sheet's thumbnails
     Rgba8Image mLastImage;
+    std::vector<vec4> mLastPositions;                 // --check: the previous frame's G-buffer positions
     FrameReport mLatest;  // the newest completed frame (the overlay shows it)
     bvx::BuildStats mLatestBuild;
     int mLatestBuildFrame = -1;  // the viewer frame mLatestBuild is of (-1: the load-time build)
@@ -141,7 +132,7 @@ bvx::Status App::setup() {
     if (auto s = mScene->build(bvx::GridSpec::fit(mOpt.resolution)); !s) return s;
     mLatestBuild = mScene->builder().stats();
     mRenderer = std::make_unique<Renderer>(mGpu);
-    if (auto s = mRenderer->create(kSlots); !s) return s;
+    if (auto s = mRenderer->create(kSlots, mOpt.check); !s) return s;
     if (mWindow) {
         if (auto s = mWindow->createSwapchain(mGpu, mOpt.vsync, kSlots); !s) return s;
     }
@@ -157,6 +148,7 @@ bvx::Status App::setup() {
     ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
     ai.commandBufferCount = kSlots;
     if (VkResult r = vkAllocateCommandBuffers(mGpu.device, &ai, mCmds); r != VK_SUCCESS) return vkError("vkAllocateCommandBuffers", r);
+    if (VkResult r = vkAllocateCommandBuffers(mGpu.device, &ai, mPresentCmds); r != VK_SUCCESS) return vkError("vkAllocateCommandBuffers", r);
     for (VkFence& f : mFences) {
         VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
         fi.flags = VK_FENCE_CREATE_SIGNALED_BIT;
@@ -201,30 +193,32 @@ std::vector<std::string> App::overlayLines() const {
     return l;
 }
 
+// Renders frame f into slot f % kSlots.
 bvx::Status App::renderFrame(int f) {
     const std::uint32_t slot = std::uint32_t(f) % kSlots;
-    if (VkResult r = vkWaitForFences(mGpu.device, 1, &mFences[slot], VK_TRUE, UINT64_MAX); r != VK_SUCCESS) return vkError("vkWaitForFences", r);
-    harvest(slot);
+    if (mRecords[slot].frame >= 0) {  // only a submitted slot has a fence to wait for
+        if (VkResult r = vkWaitForFences(mGpu.device, 1, &mFences[slot], VK_TRUE, UINT64_MAX); r != VK_SUCCESS)
+            return vkError("vkWaitForFences", r);
+        harvest(slot);
+    }
 
-    // Windowed: size changes and the swapchain image first.
-    std::uint32_t image = 0;
+    // Windowed: the render size follows the window; a new size waits for the other frame first
+    // (its images are about to be replaced), and takes its results.
     if (mWindow) {
-        bvx::Status st;
-        bool resized = mControls.consumeResize();
-        if (resized || !mWindow->acquire(mGpu, slot, image, st)) {
-            if (!st) return st;
+        if (mControls.consumeResize())
             if (auto s = mWindow->createSwapchain(mGpu, mControls.vsync, kSlots); !s) return s;
-            if (!mWindow->acquire(mGpu, slot, image, st)) return st ? bvx::Status(bvx::ErrorCode::DeviceError, "cannot acquire a swapchain image") : st;
-        }
         const VkExtent2D e = mWindow->extent();
-        const std::uint32_t w = std::max(16u, std::uint32_t(e.width * mControls.renderScale)),
-                            h = std::max(16u, std::uint32_t(e.height * mControls.renderScale));
-        if (auto s = mRenderer->resize(w, h); !s) return s;
+        const std::uint32_t w = std::max(16u, std::uint32_t(float(e.width) * mControls.renderScale)),
+                            h = std::max(16u, std::uint32_t(float(e.height) * mControls.renderScale));
+        if (w != mRenderer->width() || h != mRenderer->height()) {
+            vkDeviceWaitIdle(mGpu.device);
+            harvest(1 - slot);
+            if (auto s = mRenderer->resize(w, h); !s) return s;
+        }
     }
 
     // Animate and deform: the same poses for the GPU scene and its CPU twin.
-    FrameRecord& rec = mRecords[slot];
-    rec = {};
+    FrameRecord rec;
     rec.frame = f;
     rec.time = mControls.time;
     if (auto s = mSource->update(mControls.time, mControls.animation); !s) return s;
@@ -243,16 +237,13 @@ bvx::Status App::renderFrame(int f) {
     auto recorded = mScene->record(cmd, spec);
     if (!recorded) return recorded.status();
     rec.builderFrame = recorded->frameIndex;
-    mBuilderFrames.push_back(recorded->frameIndex);
     // Statistics of an older frame arrive with each record (no wait).
     const bvx::BuildStats& st = mScene->builder().stats();
-    for (std::size_t i = mBuilderFrames.size() - 1; i-- > 0;)
-        if (mBuilderFrames[i] == st.frameIndex) {
-            mLatestBuild = st;
-            mLatestBuildFrame = int(i);
-            if (i < mReports.size()) mReports[i].build = st, mReports[i].haveBuild = true;
-            break;
-        }
+    if (auto it = mBuilderToViewer.find(st.frameIndex); it != mBuilderToViewer.end()) {
+        mLatestBuild = st;
+        mLatestBuildFrame = it->second;
+        if (auto r = mReports.find(it->second); r != mReports.end()) r->second.build = st, r->second.haveBuild = true;
+    }
 
     FrameParams params;
     const float aspect = float(mRenderer->width()) / float(mRenderer->height());
@@ -275,43 +266,71 @@ bvx::Status App::renderFrame(int f) {
     push.overlayHeight = overlay.height;
     rec.push = push;
     rec.readback = mOpt.headless || mControls.screenshotRequested;
+    if (auto s = mRenderer->record(cmd, slot, *mScene->builder().vulkanBuffers(), params, overlay.coverage, rec.readback, rec.check); !s)
+        return s;
+    if (VkResult r = vkEndCommandBuffer(cmd); r != VK_SUCCESS) return vkError("vkEndCommandBuffer", r);
+
+    // The swapchain image only now: the frame's own work does not wait for it. Should the
+    // swapchain stay out of date even after recreating it (an interactive resize), the frame is
+    // still submitted (the builder's ring expects every recorded frame to run) but not presented.
+    std::uint32_t image = 0;
+    bool presenting = false;
+    VkCommandBuffer present = mPresentCmds[slot];
+    if (mWindow) {
+        bvx::Status st2;
+        presenting = mWindow->acquire(mGpu, slot, image, st2);
+        if (!presenting && st2) {
+            if (auto s = mWindow->createSwapchain(mGpu, mControls.vsync, kSlots); !s) return s;
+            presenting = mWindow->acquire(mGpu, slot, image, st2);
+        }
+        if (!st2) return st2;
+        if (!presenting) mControls.requestResize();
+    }
+    if (presenting) {
+        vkResetCommandBuffer(present, 0);
+        if (VkResult r = vkBeginCommandBuffer(present, &bi); r != VK_SUCCESS) return vkError("vkBeginCommandBuffer", r);
+        mWindow->recordPresentCopy(present, mRenderer->outputImage(), mRenderer->width(), mRenderer->height(), image);
+        if (VkResult r = vkEndCommandBuffer(present); r != VK_SUCCESS) return vkError("vkEndCommandBuffer", r);
+    }
+
+    // One submission, two batches: the frame, then (windowed) the blit that waits for the image.
+    VkSubmitInfo si[2]{{VK_STRUCTURE_TYPE_SUBMIT_INFO}, {VK_STRUCTURE_TYPE_SUBMIT_INFO}};
+    si[0].commandBufferCount = 1;
+    si[0].pCommandBuffers = &cmd;
+    VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_TRANSFER_BIT;
+    VkSemaphore wait = VK_NULL_HANDLE, signal = VK_NULL_HANDLE;
+    if (presenting) {
+        wait = mWindow->acquired(slot);
+        signal = mWindow->rendered(image);
+        si[1].waitSemaphoreCount = 1;
+        si[1].pWaitSemaphores = &wait;
+        si[1].pWaitDstStageMask = &waitStage;
+        si[1].commandBufferCount = 1;
+        si[1].pCommandBuffers = &present;
+        si[1].signalSemaphoreCount = 1;
+        si[1].pSignalSemaphores = &signal;
+    }
+    vkResetFences(mGpu.device, 1, &mFences[slot]);
+    if (VkResult r = vkQueueSubmit(mGpu.queue, presenting ? 2 : 1, si, mFences[slot]); r != VK_SUCCESS) return vkError("vkQueueSubmit", r);
     if (mControls.screenshotRequested) {
         rec.screenshot = (mOpt.out.empty() ? std::string(".") : mOpt.out) + "/screenshot_" + std::to_string(mScreenshots++) + ".png";
         mControls.screenshotRequested = false;
     }
-    if (auto s = mRenderer->record(cmd, slot, *mScene->builder().vulkanBuffers(), params, overlay.coverage, rec.readback, rec.check); !s)
-        return s;
-    if (mWindow) mWindow->recordPresentCopy(cmd, mRenderer->outputImage(), mRenderer->width(), mRenderer->height(), image);
-    if (VkResult r = vkEndCommandBuffer(cmd); r != VK_SUCCESS) return vkError("vkEndCommandBuffer", r);
-
-    vkResetFences(mGpu.device, 1, &mFences[slot]);
-    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_TRANSFER_BIT;
-    VkSemaphore wait = VK_NULL_HANDLE, signal = VK_NULL_HANDLE;
-    if (mWindow) {
-        wait = mWindow->acquired(slot);
-        signal = mWindow->rendered(image);
-        si.waitSemaphoreCount = 1;
-        si.pWaitSemaphores = &wait;
-        si.pWaitDstStageMask = &waitStage;
-        si.signalSemaphoreCount = 1;
-        si.pSignalSemaphores = &signal;
-    }
-    si.commandBufferCount = 1;
-    si.pCommandBuffers = &cmd;
-    if (VkResult r = vkQueueSubmit(mGpu.queue, 1, &si, mFences[slot]); r != VK_SUCCESS) return vkError("vkQueueSubmit", r);
-    if (mWindow && !mWindow->present(mGpu, image)) mControls.requestResize();
-    mReports.push_back({});
-    mReports.back().frame = f;
-    mReports.back().time = rec.time;
+    mRecords[slot] = std::move(rec);  // submitted: harvested after its fence
+    mBuilderToViewer[recorded->frameIndex] = f;
+    while (mBuilderToViewer.size() > 4 * kSlots) mBuilderToViewer.erase(mBuilderToViewer.begin());
+    FrameReport& rep = mReports[f];
+    rep.frame = f;
+    rep.time = mRecords[slot].time;
+    if (presenting && !mWindow->present(mGpu, image)) mControls.requestResize();
     return bvx::Status::ok();
 }
 
-// The slot's frame has completed: its timings, its image, its check.
+// The slot's frame has completed (its fence signalled): its timings, its image, its check.
 void App::harvest(std::uint32_t slot) {
     FrameRecord& rec = mRecords[slot];
     if (rec.frame < 0) return;
-    FrameReport& rep = mReports.at(std::size_t(rec.frame));
+    FrameReport& rep = mReports[rec.frame];
     rep.passes = mRenderer->times(slot);
     mLatest.passes = rep.passes;
     const auto now = std::chrono::steady_clock::now();
@@ -324,7 +343,7 @@ void App::harvest(std::uint32_t slot) {
         img.height = mRenderer->height();
         mRenderer->image(slot, img.pixels);
         rep.stddev = luminanceStdDev(img);
-        if (!mLastImage.pixels.empty() && mLastImage.pixels.size() == img.pixels.size()) rep.change = meanAbsDifference(mLastImage, img);
+        if (mLastImage.pixels.size() == img.pixels.size()) rep.change = meanAbsDifference(mLastImage, img);
         std::string path = rec.screenshot;
         if (path.empty() && mOpt.headless) {
             char name[32];
@@ -340,7 +359,7 @@ void App::harvest(std::uint32_t slot) {
                 if (!mOpt.headless) std::printf("screenshot: %s\n", path.c_str());
             }
         }
-        if (mOpt.headless && mThumbs.size() < 64) mThumbs.push_back(img);
+        if (mOpt.headless && mThumbs.size() < 64) mThumbs.push_back(thumbnail(img, 320));
         mLastImage = std::move(img);
     }
     if (rec.check) {
@@ -348,105 +367,70 @@ void App::harvest(std::uint32_t slot) {
         mRenderer->readback(slot, rb);
         rep.check = checkFrame(rb, rec.cpu, rec.push);
         rep.checked = true;
+        rep.geometry = rb.triangle.empty() ? 0.0 : double(rep.check.pixels) / double(rb.triangle.size());
+        // Motion from the G-buffer itself: the overlay and the AO seeds change every frame anyway.
+        if (mLastPositions.size() == rb.position.size()) {
+            std::size_t moved = 0;
+            for (std::size_t i = 0; i < rb.position.size(); ++i) moved += rb.position[i] != mLastPositions[i];
+            rep.moved = double(moved) / double(rb.position.size());
+        }
+        mLastPositions = std::move(rb.position);
     }
-    if (mOpt.headless && !mOpt.json) printReport(rep);
-    if (!mOpt.headless && (rec.frame % 30 == 0 || (mOpt.frames && rec.frame + 1 >= mOpt.frames))) printReport(rep);
+    if (!mOpt.json && (mOpt.headless || rec.frame % 30 == 0 || (mOpt.frames && rec.frame + 1 >= mOpt.frames))) printFrameLine(rep);
+    if (!mOpt.headless) mReports.erase(rec.frame);  // a window keeps nothing per frame
     rec.frame = -1;
 }
 
-void App::printReport(const FrameReport& r) const {
-    const PassTimes& p = r.passes;
-    std::printf("frame %d: t %.3f s, G-buffer %.2f, shadow %.2f, AO %.2f, reflect %.2f, composite %.2f ms GPU; %u shadow / %u AO / %u "
-                "reflection rays, %u capped",
-                r.frame, r.time, p.raster, p.shadow, p.ao, p.reflect, p.composite, p.rays.shadowRays, p.rays.aoRays, p.rays.reflectRays,
-                p.rays.shadowCapped + p.rays.aoCapped + p.rays.reflectCapped);
-    if (!r.png.empty()) std::printf("; image stddev %.1f%s", r.stddev, r.change >= 0 ? (", change " + fmtMs(r.change)).c_str() : "");
-    if (r.checked) std::printf("\n  %s", r.check.summary().c_str());
-    std::printf("\n");
-    std::fflush(stdout);
-}
-
 int App::finish() {
-    if (mGpu.device) {
-        vkWaitForFences(mGpu.device, kSlots, mFences, VK_TRUE, UINT64_MAX);
-        // Harvest in frame order.
-        std::uint32_t first = mRecords[0].frame >= 0 && (mRecords[1].frame < 0 || mRecords[0].frame < mRecords[1].frame) ? 0 : 1;
-        harvest(first);
-        harvest(1 - first);
+    if (mGpu.device) {  // the last frames, in frame order
+        const std::uint32_t first = mRecords[0].frame >= 0 && (mRecords[1].frame < 0 || mRecords[0].frame < mRecords[1].frame) ? 0 : 1;
+        for (std::uint32_t slot : {first, 1 - first})
+            if (mRecords[slot].frame >= 0) {
+                vkWaitForFences(mGpu.device, 1, &mFences[slot], VK_TRUE, UINT64_MAX);
+                harvest(slot);
+            }
     }
     int rc = mFailed ? 1 : 0;
-    if (mOpt.headless) {
-        Rgba8Image sheet = contactSheet(mThumbs, 4, 320);
-        const std::string sheetPath = mOpt.out + "/contact_sheet.png";
-        if (auto s = writePng(sheetPath, sheet); !s) {
-            std::fprintf(stderr, "brickvox-viewer: %s\n", s.message().c_str());
+    if (!mOpt.headless) return rc;
+    const std::string sheetPath = mOpt.out + "/contact_sheet.png";
+    if (auto s = writePng(sheetPath, contactSheet(mThumbs, 4)); !s) {
+        std::fprintf(stderr, "brickvox-viewer: %s\n", s.message().c_str());
+        rc = 1;
+    }
+    const std::string failures = mOpt.check ? checkFailures(mReports, mOpt.checkMin) : "";
+    if (mOpt.json) {
+        RunInfo info{mSource->name(), mGpu.props.deviceName, sheetPath, mRenderer->width(), mRenderer->height(), mScene->triangleCount()};
+        printJson(info, mReports, mOpt.check, failures);
+    } else {
+        std::printf("%zu frames in %s, contact sheet %s\n", mReports.size(), mOpt.out.c_str(), sheetPath.c_str());
+    }
+    if (mOpt.check) {
+        if (failures.empty()) {
+            std::fprintf(stderr, "check passed: %zu frames show geometry, move, and their shadow and AO decisions are >= %.2f%% equal "
+                                 "to the CPU tracer's\n", mReports.size(), 100 * mOpt.checkMin);
+        } else {
+            std::fprintf(stderr, "check FAILED: %s\n", failures.c_str());
             rc = 1;
         }
-        // The checks: frames show something, change as the scene moves, and agree with the CPU.
-        std::string failures;
-        if (mOpt.check) {
-            int moving = 0;
-            for (const FrameReport& r : mReports) {
-                if (r.stddev < 2.0) failures += "frame " + std::to_string(r.frame) + " is blank; ";
-                if (r.change > 0.05) ++moving;
-                if (r.checked && r.check.shadowAgreement() < mOpt.checkMin)
-                    failures += "frame " + std::to_string(r.frame) + " shadow agreement " + fmtMs(100 * r.check.shadowAgreement()) + "%; ";
-                if (r.checked && r.check.aoAgreement() < mOpt.checkMin)
-                    failures += "frame " + std::to_string(r.frame) + " AO agreement " + fmtMs(100 * r.check.aoAgreement()) + "%; ";
-                if (r.checked && !r.check.gridEqual) failures += "frame " + std::to_string(r.frame) + " grid differs from the CPU's; ";
-            }
-            if (mReports.size() > 1 && moving == 0) failures += "no frame differs from the one before (nothing moves); ";
-        }
-        if (mOpt.json) {
-            std::printf("{\"scene\": \"%s\", \"device\": \"%s\", \"size\": [%u, %u], \"triangles\": %llu, \"contact_sheet\": \"%s\", \"frames\": [\n",
-                        mSource->name().c_str(), mGpu.props.deviceName, mRenderer->width(), mRenderer->height(),
-                        (unsigned long long)mScene->triangleCount(), sheetPath.c_str());
-            for (std::size_t i = 0; i < mReports.size(); ++i) {
-                const FrameReport& r = mReports[i];
-                const PassTimes& p = r.passes;
-                std::printf("  {\"frame\": %d, \"time\": %.4f, \"png\": \"%s\", \"stddev\": %.2f, \"change\": %.3f, \"gpu_ms\": {\"gbuffer\": %.3f, "
-                            "\"shadow\": %.3f, \"ao\": %.3f, \"reflect\": %.3f, \"composite\": %.3f}, \"rays\": {\"shadow\": %u, \"ao\": %u, "
-                            "\"reflect\": %u, \"capped\": %u}",
-                            r.frame, r.time, r.png.c_str(), r.stddev, r.change, p.raster, p.shadow, p.ao, p.reflect, p.composite,
-                            p.rays.shadowRays, p.rays.aoRays, p.rays.reflectRays, p.rays.shadowCapped + p.rays.aoCapped + p.rays.reflectCapped);
-                if (r.haveBuild) {
-                    std::printf(", \"build\": {\"gpu_ms\": %.3f, \"complete\": %s, \"occupied_cells\": %llu, \"bricks\": %llu, \"list_entries\": %llu, "
-                                "\"bytes\": %llu, \"stages\": {",
-                                r.build.totalMs, r.build.complete ? "true" : "false", (unsigned long long)r.build.occupiedCells,
-                                (unsigned long long)r.build.bricks, (unsigned long long)(r.build.cellEntries + r.build.subCellEntries),
-                                (unsigned long long)r.build.bytes);
-                    for (std::size_t k = 0; k < r.build.stages.size(); ++k)
-                        std::printf("%s\"%s\": %.3f", k ? ", " : "", r.build.stages[k].stage.c_str(), r.build.stages[k].ms);
-                    std::printf("}}");
-                } else {
-                    std::printf(", \"build\": null");
-                }
-                if (r.checked)
-                    std::printf(", \"check\": {\"samples\": %llu, \"shadow_rays\": %llu, \"shadow_agreement\": %.6f, \"ao_rays\": %llu, "
-                                "\"ao_agreement\": %.6f, \"grid_equal\": %s}",
-                                (unsigned long long)r.check.pixels, (unsigned long long)r.check.shadowRays, r.check.shadowAgreement(),
-                                (unsigned long long)r.check.aoRays, r.check.aoAgreement(), r.check.gridEqual ? "true" : "false");
-                std::printf("}%s\n", i + 1 < mReports.size() ? "," : "");
-            }
-            std::printf("], \"check\": %s}\n", !mOpt.check ? "null" : failures.empty() ? "\"passed\"" : "\"failed\"");
-        } else {
-            std::printf("%zu frames in %s, contact sheet %s\n", mReports.size(), mOpt.out.c_str(), sheetPath.c_str());
-        }
-        if (mOpt.check) {
-            if (failures.empty()) {
-                std::fprintf(stderr, "check passed: %zu frames not blank, moving, shadow and AO decisions >= %.2f%% equal to the CPU tracer\n",
-                             mReports.size(), 100 * mOpt.checkMin);
-            } else {
-                std::fprintf(stderr, "check FAILED: %s\n", failures.c_str());
-                rc = 1;
-            }
-        }
-    }
-    if (mOpt.validation && mGpu.validationMessages > 0) {
-        std::fprintf(stderr, "brickvox-viewer: %d validation message(s)\n", int(mGpu.validationMessages));
-        rc = 3;
     }
     return rc;
+}
+
+// Everything Vulkan in reverse order of creation; the window last (its surface goes with the Gpu).
+void App::teardown() {
+    if (mGpu.device) {
+        vkDeviceWaitIdle(mGpu.device);
+        for (VkFence& f : mFences)
+            if (f) vkDestroyFence(mGpu.device, f, nullptr), f = VK_NULL_HANDLE;
+        if (mPool) vkDestroyCommandPool(mGpu.device, mPool, nullptr);
+        mPool = VK_NULL_HANDLE;
+    }
+    mRenderer.reset();
+    mScene.reset();
+    mCpuScene.reset();
+    if (mWindow) mWindow->destroySwapchain(mGpu);
+    mGpu.destroy();
+    mWindow.reset();
 }
 
 int App::run(const Options& opt) {
@@ -468,13 +452,23 @@ int App::run(const Options& opt) {
             return 2;
         }
     }
-    if (opt.headless) std::filesystem::create_directories(opt.out);
+    if (opt.headless) {
+        std::error_code ec;
+        std::filesystem::create_directories(opt.out, ec);
+        if (ec || !std::filesystem::is_directory(opt.out)) {
+            std::fprintf(stderr, "brickvox-viewer: --out %s: cannot create the directory (%s)\n", opt.out.c_str(),
+                         ec ? ec.message().c_str() : "not a directory");
+            return 2;
+        }
+    }
     if (auto s = setup(); !s) {
         std::fprintf(stderr, "brickvox-viewer: %s\n", s.message().c_str());
+        teardown();
         return s.code() == bvx::ErrorCode::Unsupported || s.code() == bvx::ErrorCode::InvalidArgument ? 2 : 1;
     }
-    std::printf("%s: %llu triangles on %s, %ux%u, %s\n", mSource->name().c_str(), (unsigned long long)mScene->triangleCount(),
-                mGpu.props.deviceName, mRenderer->width(), mRenderer->height(), mOpt.headless ? "headless" : "windowed");
+    std::fprintf(mOpt.json ? stderr : stdout, "%s: %llu triangles on %s, %ux%u, %s\n", mSource->name().c_str(),
+                 (unsigned long long)mScene->triangleCount(), mGpu.props.deviceName, mRenderer->width(), mRenderer->height(),
+                 mOpt.headless ? "headless" : "windowed");
     mLastFrameClock = std::chrono::steady_clock::now();
     for (int f = 0; !mOpt.frames || f < mOpt.frames; ++f) {
         if (mWindow) {
@@ -489,16 +483,12 @@ int App::run(const Options& opt) {
         }
         mControls.advance(mOpt.headless ? 1.0 / mOpt.fps : -1.0);
     }
-    const int rc = finish();
-    if (mGpu.device) {
-        vkDeviceWaitIdle(mGpu.device);
-        for (VkFence f : mFences)
-            if (f) vkDestroyFence(mGpu.device, f, nullptr);
-        if (mPool) vkDestroyCommandPool(mGpu.device, mPool, nullptr);
+    int rc = finish();
+    teardown();  // validation messages of the teardown count too
+    if (mOpt.validation && mGpu.validationMessages > 0) {
+        std::fprintf(stderr, "brickvox-viewer: %d validation message(s)\n", int(mGpu.validationMessages));
+        rc = 3;
     }
-    mRenderer.reset();
-    mScene.reset();
-    if (mWindow) mWindow->destroySwapchain(mGpu);
     return rc;
 }
 

@@ -73,8 +73,9 @@ Renderer::~Renderer() {
     if (mComputeLayout) vkDestroyDescriptorSetLayout(d, mComputeLayout, nullptr);
 }
 
-bvx::Status Renderer::create(std::uint32_t slots) {
+bvx::Status Renderer::create(std::uint32_t slots, bool gbufferReadback) {
     VkDevice d = mGpu.device;
+    mGbufferReadback = gbufferReadback;
     mTimestampMs = double(mGpu.props.limits.timestampPeriod) * 1e-6;
     // Set layouts: the raster reads the TriRecords; the compute passes read everything.
     VkDescriptorSetLayoutBinding gb{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT};
@@ -264,6 +265,17 @@ void Renderer::destroyTargets() {
 
 bvx::Status Renderer::resize(std::uint32_t width, std::uint32_t height) {
     if (width == mWidth && height == mHeight && mFramebuffer) return bvx::Status::ok();
+    const VkPhysicalDeviceLimits& lim = mGpu.props.limits;
+    const std::uint64_t pixelBytes = std::uint64_t(width) * height * sizeof(PixelRays);
+    if (width > lim.maxImageDimension2D || height > lim.maxImageDimension2D || width > lim.maxFramebufferWidth ||
+        height > lim.maxFramebufferHeight)
+        return bvx::Status(bvx::ErrorCode::InvalidArgument, "image size " + std::to_string(width) + "x" + std::to_string(height) +
+                                                                " exceeds the device's limit of " + std::to_string(lim.maxImageDimension2D) +
+                                                                " pixels per side");
+    if (pixelBytes > lim.maxStorageBufferRange)
+        return bvx::Status(bvx::ErrorCode::InvalidArgument, "image size " + std::to_string(width) + "x" + std::to_string(height) + " needs " +
+                                                                std::to_string(pixelBytes) + " bytes of per-pixel ray records, over the device's "
+                                                                "maxStorageBufferRange of " + std::to_string(lim.maxStorageBufferRange));
     if (mFramebuffer) vkDeviceWaitIdle(mGpu.device);
     destroyTargets();
     mWidth = width;
@@ -293,9 +305,10 @@ bvx::Status Renderer::createTargets() {
         return s;
     for (Slot& sl : mSlots) {
         if (auto s = mGpu.createBuffer(pixels * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, sl.image); !s) return s;
-        if (auto s = mGpu.createBuffer(pixels * (16 + 16 + 4 + sizeof(PixelRays)) + 256, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, sl.gbuffer);
-            !s)
-            return s;
+        if (mGbufferReadback)
+            if (auto s = mGpu.createBuffer(pixels * (16 + 16 + 4 + sizeof(PixelRays)) + 256, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, sl.gbuffer);
+                !s)
+                return s;
         mGpu.destroyBuffer(sl.overlay);
         if (auto s = mGpu.createBuffer(pixels + 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true, sl.overlay); !s) return s;
         sl.used = false;
@@ -365,7 +378,7 @@ bvx::Status Renderer::record(VkCommandBuffer cmd, std::uint32_t slot, const bvx:
     memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                   VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                   VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
-    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, s.queries, 0);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, s.queries, 0);  // after the recorded build
 
     // G-buffer.
     VkClearValue clears[5]{};
@@ -406,31 +419,33 @@ bvx::Status Renderer::record(VkCommandBuffer cmd, std::uint32_t slot, const bvx:
     imageBarrier(cmd, mOutput.image, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                  VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
     s.used = true;
-    if (!readback) return bvx::Status::ok();
-
-    VkBufferImageCopy region{};
-    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    region.imageExtent = {mWidth, mHeight, 1};
-    vkCmdCopyImageToBuffer(cmd, mOutput.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, s.image.buffer, 1, &region);
-    if (gbuffer) {
-        memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                      VK_ACCESS_TRANSFER_READ_BIT);
-        // The G-buffer targets go to TRANSFER_SRC for the copy (the next render pass starts them from UNDEFINED).
-        const VkDeviceSize px = VkDeviceSize(mWidth) * mHeight;
-        const Image* targets[3] = {&mPos, &mNormal, &mTri};
-        for (int i = 0; i < 3; ++i) {
-            imageBarrier(cmd, targets[i]->image, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                         0, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
-            region.bufferOffset = VkDeviceSize(16 * i) * px;
-            vkCmdCopyImageToBuffer(cmd, targets[i]->image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, s.gbuffer.buffer, 1, &region);
+    if (readback) {
+        VkBufferImageCopy region{};
+        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.imageExtent = {mWidth, mHeight, 1};
+        vkCmdCopyImageToBuffer(cmd, mOutput.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, s.image.buffer, 1, &region);
+        if (gbuffer && s.gbuffer.buffer) {
+            memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                          VK_ACCESS_TRANSFER_READ_BIT);
+            // The G-buffer targets go to TRANSFER_SRC for the copy (the next render pass starts them from UNDEFINED).
+            const VkDeviceSize px = VkDeviceSize(mWidth) * mHeight;
+            const Image* targets[3] = {&mPos, &mNormal, &mTri};
+            for (int i = 0; i < 3; ++i) {
+                imageBarrier(cmd, targets[i]->image, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                             VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
+                region.bufferOffset = VkDeviceSize(16 * i) * px;
+                vkCmdCopyImageToBuffer(cmd, targets[i]->image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, s.gbuffer.buffer, 1, &region);
+            }
+            VkBufferCopy bc{0, 36 * px, px * sizeof(PixelRays)};
+            vkCmdCopyBuffer(cmd, mPixels.buffer, s.gbuffer.buffer, 1, &bc);
+            bc = {map.frameInfo.offset, (36 + sizeof(PixelRays)) * px, 256};
+            vkCmdCopyBuffer(cmd, map.frameInfo.buffer, s.gbuffer.buffer, 1, &bc);
         }
-        VkBufferCopy bc{0, 36 * px, px * sizeof(PixelRays)};
-        vkCmdCopyBuffer(cmd, mPixels.buffer, s.gbuffer.buffer, 1, &bc);
-        bc = {map.frameInfo.offset, (36 + sizeof(PixelRays)) * px, 256};
-        vkCmdCopyBuffer(cmd, map.frameInfo.buffer, s.gbuffer.buffer, 1, &bc);
     }
-    // The host reads the slot's buffers after its fence.
-    memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
+    // The host reads the slot's counters (shader atomics) and copies after its fence: a fence
+    // alone does not make device writes visible to the host.
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                  VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
     return bvx::Status::ok();
 }
 

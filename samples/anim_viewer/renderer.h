@@ -43,9 +43,11 @@ public:
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
 
-    // Pipelines and per-slot objects for `slots` frames in flight.
-    bvx::Status create(std::uint32_t slots);
-    // (Re)creates the size-dependent images; waits for the device when they exist already.
+    // Pipelines and per-slot objects for `slots` frames in flight; `gbufferReadback`: room to copy
+    // the G-buffer and ray results out (the check).
+    bvx::Status create(std::uint32_t slots, bool gbufferReadback);
+    // (Re)creates the size-dependent images; waits for the device when they exist already. A size
+    // beyond the device's limits (image dimensions, storage buffer range) is an error naming the limit.
     bvx::Status resize(std::uint32_t width, std::uint32_t height);
     std::uint32_t width() const { return mWidth; }
     std::uint32_t height() const { return mHeight; }
@@ -91,6 +93,7 @@ private:
     Buffer mPixels;
     VkFramebuffer mFramebuffer = VK_NULL_HANDLE;
     double mTimestampMs = 0;
+    bool mGbufferReadback = false;
 };
 
 }  // namespace viewer

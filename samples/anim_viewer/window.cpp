@@ -74,7 +74,7 @@ bvx::Status Window::createSwapchain(Gpu& gpu, bool vsync, std::uint32_t slots) {
     mGpu = &gpu;
     int fw = 0, fh = 0;
     glfwGetFramebufferSize(mWindow, &fw, &fh);
-    while (fw == 0 || fh == 0) {  // minimized: wait
+    while ((fw == 0 || fh == 0) && !glfwWindowShouldClose(mWindow)) {  // minimized: wait
         glfwWaitEvents();
         glfwGetFramebufferSize(mWindow, &fw, &fh);
     }
@@ -97,6 +97,7 @@ bvx::Status Window::createSwapchain(Gpu& gpu, bool vsync, std::uint32_t slots) {
         for (VkPresentModeKHR want : {VK_PRESENT_MODE_MAILBOX_KHR, VK_PRESENT_MODE_IMMEDIATE_KHR})
             if (mMode == VK_PRESENT_MODE_FIFO_KHR && std::find(modes.begin(), modes.end(), want) != modes.end()) mMode = want;
     mVsync = mMode == VK_PRESENT_MODE_FIFO_KHR;
+    if (fw == 0 || fh == 0) fw = fh = 16;  // closed while minimized: any valid size
     mExtent = caps.currentExtent.width != UINT32_MAX ? caps.currentExtent : VkExtent2D{std::uint32_t(fw), std::uint32_t(fh)};
     mExtent.width = std::clamp(mExtent.width, caps.minImageExtent.width, caps.maxImageExtent.width);
     mExtent.height = std::clamp(mExtent.height, caps.minImageExtent.height, caps.maxImageExtent.height);
@@ -116,6 +117,12 @@ bvx::Status Window::createSwapchain(Gpu& gpu, bool vsync, std::uint32_t slots) {
     ci.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
     ci.preTransform = caps.currentTransform;
     ci.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
+    for (VkCompositeAlphaFlagBitsKHR a : {VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR, VK_COMPOSITE_ALPHA_INHERIT_BIT_KHR,
+                                          VK_COMPOSITE_ALPHA_PRE_MULTIPLIED_BIT_KHR, VK_COMPOSITE_ALPHA_POST_MULTIPLIED_BIT_KHR})
+        if (caps.supportedCompositeAlpha & a) {
+            ci.compositeAlpha = a;
+            break;
+        }
     ci.presentMode = mMode;
     ci.clipped = VK_TRUE;
     ci.oldSwapchain = old;

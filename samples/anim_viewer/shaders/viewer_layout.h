@@ -1,7 +1,9 @@
 // viewer_layout.h — what the viewer's C++ and its shaders share, declared once (like the library's
 // brickvox_layout.h): bindings, push constants, the per-pixel ray record, and the secondary rays
 // themselves. The C++ check (check.cpp) generates its rays with these same functions from the
-// same G-buffer samples, so the CPU tracer is asked exactly the GPU's questions.
+// same G-buffer samples. Shadow rays are bit-identical on both sides; AO directions use sqrt,
+// cos, sin and a division, which a GPU need not round exactly, so there a few AO rays may differ
+// by an ulp (on lavapipe they are identical) — hence the check's agreement threshold.
 // GLSL: after brickvox_layout.h and brickvox_frame.h.
 #ifndef BVX_VIEWER_LAYOUT_H
 #define BVX_VIEWER_LAYOUT_H
