@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <GLFW/glfw3.h>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <brickvox/dynamic_scene.h>
@@ -214,6 +215,7 @@ bvx::Status App::renderFrame(int f) {
             vkDeviceWaitIdle(mGpu.device);
             harvest(1 - slot);
             if (auto s = mRenderer->resize(w, h); !s) return s;
+            if (f > 0 && !mOpt.json) std::printf("frame %d: render size %ux%u (window %ux%u)\n", f, w, h, e.width, e.height);
         }
     }
 
@@ -476,6 +478,10 @@ int App::run(const Options& opt) {
             if (mWindow->shouldClose() || mControls.quit) break;
         }
         mControls.frame = f;
+        if (mWindow && mOpt.resizeEvery && f > 0 && f % mOpt.resizeEvery == 0) {
+            const bool wide = (f / mOpt.resizeEvery) % 2 == 1;
+            glfwSetWindowSize(mWindow->handle(), int(wide ? mOpt.width * 3 / 2 : mOpt.width), int(wide ? mOpt.height * 3 / 4 : mOpt.height));
+        }
         if (auto s = renderFrame(f); !s) {
             std::fprintf(stderr, "brickvox-viewer: frame %d: %s\n", f, s.message().c_str());
             mFailed = true;

@@ -63,7 +63,9 @@ const char* usage() {
            "  --ao-samples N     ambient-occlusion rays per pixel (0..8, default 2)\n"
            "  --view MODE        lit, normals, ao, shadows, reflections, heat, cells, bricks\n"
            "  --no-vsync         present without waiting for vertical sync (mailbox or immediate)\n"
-           "  --vk-validation    enable the Khronos validation layer; exit 3 if it reported anything\n"
+           "  --vk-validation    enable the Khronos validation layer (with synchronization checks); exit 3 if it\n"
+           "                     reported anything\n"
+           "  --resize-every N   windowed: resize the window every N frames (a test of the swapchain path)\n"
            "\n"
            "Window: left drag orbit, right/middle drag pan, wheel zoom. Keys: Space play/pause, N single step,\n"
            "A next animation, [ ] speed, V / 1..8 view mode, Up/Down step cap x2, +/- grid resolution x2,\n"
@@ -135,6 +137,9 @@ bool parseOptions(int argc, char** argv, Options& o, std::string& error, bool& h
             o.aoSamples = std::uint32_t(u);
         } else if (a == "--check-min") {
             if (!value(v) || !parseDouble(v, 0, 1, o.checkMin)) return error = "--check-min: expected 0..1", false;
+        } else if (a == "--resize-every") {
+            if (!value(v) || !parseUint(v, 1, 1000000, u)) return error = "--resize-every: expected 1..1000000", false;
+            o.resizeEvery = int(u);
         } else if (a == "--device") {
             if (!value(v) || !parseUint(v, 0, 64, u)) return error = "--device: expected an index 0..64", false;
             o.device = int(u);

@@ -26,6 +26,7 @@ struct Options {
     bool validation = false;
     int device = -1;
     bool overlay = true;
+    int resizeEvery = 0;  // windowed test hook: resize the window every N frames
 };
 
 // Parses argv; on error returns false with a one-line `error`. `--help` sets `help`.

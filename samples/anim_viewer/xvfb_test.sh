@@ -27,4 +27,11 @@ cat "$out/log"
 sd=$(identify -format '%[fx:standard_deviation]' "$out/screen.png")
 echo "screenshot $out/screen.png: standard deviation $sd"
 awk -v s="$sd" 'BEGIN { exit !(s > 0.02) }' || { echo "FAIL: the screenshot is blank"; exit 1; }
+# Resizing: the swapchain and the render targets are recreated while frames are in flight.
+xvfb-run -a -s "-screen 0 640x480x24" "$viewer" $scene --frames 24 --size 200x150 --resize-every 5 --vk-validation > "$out/resize.log" 2>&1
+rc=$?
+tail -n 3 "$out/resize.log"
+[ "$rc" = 0 ] || { echo "FAIL: the resizing run exited with $rc"; exit 1; }
+grep -q "render size 300x112" "$out/resize.log" && grep -q "render size 200x150" "$out/resize.log" ||
+  { cat "$out/resize.log"; echo "FAIL: the window was not resized"; exit 1; }
 echo "ok"
