@@ -28,8 +28,13 @@ const char* kHelp =
     "prints its statistics.\n"
     "\n"
     "options:\n"
-    "  --resolution N     sub-cells along the longest axis of the fitted grid (4..2048, default 256;\n"
-    "                     rounded up to a multiple of 4)\n"
+    "  --resolution N|auto\n"
+    "                     auto (default): the sub-cell size follows the triangles — half the power of\n"
+    "                     two at or below the median longest triangle edge, so a typical triangle spans\n"
+    "                     2..4 sub-cells — on a world-anchored lattice, doubled while the grid would\n"
+    "                     exceed 512 cells per axis or the memory budget; N: a fitted grid with N\n"
+    "                     sub-cells along the longest axis (4..2048, rounded up to a multiple of 4)\n"
+    "  --memory MB        memory budget of the automatic grid (default 512)\n"
     "  --grid X,Y,Z,S,NX,NY,NZ\n"
     "                     explicit grid instead: origin X,Y,Z, coarse cell size S, NX*NY*NZ cells\n"
     "  --cell-size H      world-anchored grid instead: coarse cells of size H on a lattice through the\n"
@@ -75,11 +80,32 @@ int fail(const std::string& msg) {
     std::fprintf(stderr, "brickvox voxelize: %s\n", msg.c_str());
     return 2;
 }
+
+// Triangles per occupied sub-cell list.
+struct ListLengths {
+    double mean = 0;
+    std::uint32_t max = 0;
+};
+ListLengths listLengths(const bvx::Brickmap& m) {
+    ListLengths l;
+    std::uint64_t lists = 0, entries = 0;
+    for (std::size_t b = 0; b < m.brickMask.size(); ++b)
+        for (std::uint32_t s = 0; s < 64; ++s)
+            if (m.brickMask[b] >> s & 1) {
+                const std::size_t i = b * 64 + s;
+                const std::uint32_t n = m.brickTriBegin[i + 1] - m.brickTriBegin[i];
+                ++lists;
+                entries += n;
+                l.max = std::max(l.max, n);
+            }
+    l.mean = lists ? double(entries) / double(lists) : 0.0;
+    return l;
+}
 }  // namespace
 
 int runVoxelize(int argc, char** argv) {
     Args args;
-    if (std::string e = args.parse(argc, argv, 2, {"resolution", "grid", "cell-size", "backend", "threads", "out", "device", "time", "animation", "instances", "subdiv", "frames"},
+    if (std::string e = args.parse(argc, argv, 2, {"resolution", "memory", "grid", "cell-size", "backend", "threads", "out", "device", "time", "animation", "instances", "subdiv", "frames"},
                                    {"validate", "json", "help", "cells", "vk-validation"});
         !e.empty())
         return fail(e + " (see --help)");
@@ -89,16 +115,19 @@ int runVoxelize(int argc, char** argv) {
     }
     if (args.positional().size() > 1) return fail("expected at most one SCENE, got " + std::to_string(args.positional().size()));
     std::string err;
-    auto res = args.getUnsigned("resolution", 256, err);
+    const bool autoRes = !args.has("resolution") || args.get("resolution") == "auto";
+    auto res = autoRes ? std::optional<unsigned long long>(0) : args.getUnsigned("resolution", 256, err);
     auto threads = args.getUnsigned("threads", 0, err);
-    if (!res || !threads) return fail(err);
-    if (*res > 1000000) return fail("resolution " + std::to_string(*res) + " is out of range: it must be 4..2048");
+    auto memory = args.getUnsigned("memory", 512, err);
+    if (!res || !threads || !memory) return fail(err + " (--resolution takes N or auto)");
+    if (!autoRes && *res > 1000000) return fail("resolution " + std::to_string(*res) + " is out of range: it must be 4..2048");
+    if (*memory < 1 || *memory > (1ull << 24)) return fail("--memory " + std::to_string(*memory) + " is out of range: it must be 1..16777216 MB");
     const std::string backend = args.get("backend", "cpu");
     if (backend != "cpu" && backend != "vulkan") return fail("unknown backend '" + backend + "' (cpu or vulkan)");
 #ifndef BRICKVOX_WITH_OPENVDB
     if (args.has("out") || args.has("validate")) return fail("--out and --validate need a build with OpenVDB");
 #endif
-    bvx::GridSpec spec = bvx::GridSpec::fit(unsigned(*res));
+    bvx::GridSpec spec = autoRes ? bvx::GridSpec::autoSized(*memory << 20) : bvx::GridSpec::fit(unsigned(*res));
     if (args.has("grid")) {
         bvx::GridDesc g;
         if (!parseGrid(args.get("grid"), g)) return fail("--grid expects X,Y,Z,S,NX,NY,NZ with whole positive cell counts");
@@ -241,8 +270,23 @@ int runVoxelize(int argc, char** argv) {
             j.value("cell_size", double(g.cellSize));
             j.value("subcell_size", double(g.cellSize) / 4);
             j.beginArray("dims").value(nullptr, g.dims.x).value(nullptr, g.dims.y).value(nullptr, g.dims.z).endArray();
-            j.value("mode", spec.anchored() ? "anchored" : spec.fitted ? "fitted" : "fixed");
+            j.value("mode", spec.automatic() ? "auto" : spec.anchored() ? "anchored" : spec.fitted ? "fitted" : "fixed");
+            if (st.autoGrid.used) {
+                const bvx::AutoGridStats& a = st.autoGrid;
+                j.beginObject("auto");
+                j.value("statistic", "median longest triangle edge");
+                j.value("median_edge_min", double(a.medianEdge));
+                j.value("median_edge_max", double(a.medianEdge) * 2);
+                j.value("subcell_size", double(a.subCellSize));
+                j.value("doublings", a.doublings);
+                j.value("reason", a.doublings ? "doubled to fit 512 cells per axis or the memory budget" : "half the median longest edge");
+                j.value("estimate_bytes", (unsigned long long)a.estimateBytes);
+                j.value("budget_bytes", (unsigned long long)a.budgetBytes);
+                j.endObject();
+            }
             j.endObject();
+            const ListLengths ll = listLengths(map);
+            j.beginObject("list_length").value("mean", ll.mean).value("max", ll.max).endObject();
             j.value("occupied_cells", (unsigned long long)st.occupiedCells);
             j.value("bricks", (unsigned long long)st.bricks);
             j.value("occupied_subcells", (unsigned long long)st.occupiedSubCells);
@@ -281,6 +325,16 @@ int runVoxelize(int argc, char** argv) {
                         (unsigned long long)st.outsideTriangles, (unsigned long long)st.clippedTriangles);
             std::printf("grid       origin (%g, %g, %g), cell %g, %u x %u x %u cells (%u x %u x %u sub-cells)\n", g.origin.x,
                         g.origin.y, g.origin.z, g.cellSize, g.dims.x, g.dims.y, g.dims.z, 4 * g.dims.x, 4 * g.dims.y, 4 * g.dims.z);
+            if (st.autoGrid.used)
+                std::printf("auto       sub-cell %g: the median longest edge is in [%g, %g), halved%s%s (estimate %.1f of %.0f MiB)\n",
+                            st.autoGrid.subCellSize, st.autoGrid.medianEdge, 2 * st.autoGrid.medianEdge,
+                            st.autoGrid.doublings ? ", then doubled x" : "",
+                            st.autoGrid.doublings ? std::to_string(st.autoGrid.doublings).c_str() : "",
+                            double(st.autoGrid.estimateBytes) / (1 << 20), double(st.autoGrid.budgetBytes) / (1 << 20));
+            {
+                const ListLengths ll = listLengths(map);
+                std::printf("list len   mean %.2f, max %u triangles per occupied sub-cell\n", ll.mean, ll.max);
+            }
             std::printf("occupancy  %llu cells (= bricks), %llu sub-cells\n", (unsigned long long)st.occupiedCells,
                         (unsigned long long)st.occupiedSubCells);
             std::printf("lists      %llu cell entries, %llu sub-cell entries, %.2f MiB\n", (unsigned long long)st.cellEntries,

@@ -1,5 +1,6 @@
 // Building the coarse grid description.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <span>
 
@@ -33,17 +34,25 @@ Bounds computeBounds(std::span<const MeshView> meshes);
 //   frame while other meshes move, because vertices are snapped relative to the anchor. Keep the
 //   anchor within about 4000 sub-cells of the scene (the float snap's precision).
 // On Vulkan the fitted and anchored grids are computed on the GPU from the frame's bounds.
+// - automatic: the sub-cell size follows the frame's triangles under a memory budget (autoGrid
+//   below), on a world-anchored lattice through the origin.
 struct GridSpec {
     bool fitted = true;
     std::uint32_t resolution = 256;
     GridDesc explicitGrid{};
     float cellSize = 0;  // > 0: anchored
     glm::vec3 anchor{0.0f};
+    std::uint64_t memoryBudget = 0;  // > 0: automatic, with this budget in bytes
     bool anchored() const { return cellSize > 0; }
-    static GridSpec fit(std::uint32_t resolution) { return GridSpec{true, resolution, {}, 0, {}}; }
-    static GridSpec fixed(const GridDesc& g) { return GridSpec{false, 0, g, 0, {}}; }
+    bool automatic() const { return memoryBudget > 0; }
+    static GridSpec fit(std::uint32_t resolution) { return GridSpec{true, resolution, {}, 0, {}, 0}; }
+    static GridSpec fixed(const GridDesc& g) { return GridSpec{false, 0, g, 0, {}, 0}; }
     static GridSpec anchoredAt(float cellSize, glm::vec3 anchor = glm::vec3(0.0f)) {
-        return GridSpec{false, 0, {}, cellSize, anchor};
+        return GridSpec{false, 0, {}, cellSize, anchor, 0};
+    }
+    static constexpr std::uint64_t kDefaultMemoryBudget = std::uint64_t(512) << 20;
+    static GridSpec autoSized(std::uint64_t memoryBudget = kDefaultMemoryBudget) {
+        return GridSpec{false, 0, {}, 0, {}, memoryBudget > 0 ? memoryBudget : 1};
     }
 };
 
@@ -67,6 +76,42 @@ struct FrameGrid {
 // The anchored grid of `spec` over `bounds` (the twin of shaders/grid.comp). Empty bounds give a
 // 1x1x1 grid at the anchor.
 Result<FrameGrid> anchorGrid(const Bounds& bounds, float cellSize, const glm::vec3& anchor);
+// The statistics automatic grids follow: over the accepted (finite) triangles, the squared edge
+// lengths (dx*dx + dy*dy) + dz*dz in fp32 without contraction, binned by their binary exponent
+// (the float's biased exponent, 0..255): each triangle's shortest edge in `shortest` (the size
+// rule) and its longest in `longest` (the memory estimate). The GPU's bounds pass makes the same.
+struct EdgeHistogram {
+    std::array<std::uint32_t, 256> shortest{}, longest{};
+    std::uint64_t total = 0;
+    void add(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c);
+    int medianBin() const;  // the smallest `shortest` bin holding at least half of the triangles; -1 when empty
+};
+EdgeHistogram edgeHistogram(std::span<const MeshView> meshes);
+
+// The bytes an automatic grid with coarse cells of 2^cellExp is assumed to need (fp32, fixed
+// order, as grid.comp): 8 per cell (the dense cell arrays), 48 per triangle, and per triangle
+// whose longest edge is below 2^j (its `longest` bin) x = 2^j / H: (x + 1)^2 coarse entries and
+// (4x + 1)^2 sub-cell entries of 4 bytes, bricks (268 bytes) = min(cells, coarse entries), and a
+// sub-cell offset per sub-cell entry, capped at 64 per cell. An over-estimate on the shared models.
+float estimateGridBytes(std::uint64_t cells, const EdgeHistogram& edges, int cellExp);
+
+// The automatic grid and why it was chosen. With e the unbiased exponent of the median bin of the
+// shortest squared edges and k = floor(e / 2), L = 2^k is the power of two at or below the median
+// shortest edge (which lies in [L, 2L)); the sub-cell size is L / 2, so such an edge spans 2..4
+// sub-cells (longer ones more), and the coarse cell H = 2L, anchored at the origin (anchorGrid).
+// H then doubles (`doublings`) while an axis would exceed 512 cells, the grid kMaxCells, or
+// estimateGridBytes the budget. No triangles: H = 2. Power-of-two sizes keep every step exact, so
+// shaders/grid.comp finds the same grid.
+struct AutoGrid {
+    FrameGrid frame;
+    int medianBin = -1;
+    float medianEdge = 0;  // L
+    float subCellSize = 0;
+    std::uint32_t doublings = 0;
+    std::uint64_t estimateBytes = 0;
+};
+Result<AutoGrid> autoGrid(const Bounds& bounds, const EdgeHistogram& edges, std::uint64_t memoryBudget);
+
 // Resolves any GridSpec against bounds / meshes.
 Result<FrameGrid> resolveFrameGrid(const GridSpec& spec, const Bounds& bounds);
 Result<FrameGrid> resolveFrameGrid(const GridSpec& spec, std::span<const MeshView> meshes);

@@ -11,6 +11,17 @@ struct StageTime {
     double ms = 0.0;
 };
 
+// How an automatic grid (GridSpec::autoSized) was chosen: see bvx::autoGrid.
+struct AutoGridStats {
+    bool used = false;
+    int medianBin = -1;        // the edge histogram's median bin (biased exponent of the squared longest edge)
+    float medianEdge = 0;      // L: the power of two at or below the median longest edge
+    float subCellSize = 0;     // the chosen sub-cell size (L / 2, doubled `doublings` times)
+    std::uint32_t doublings = 0;  // doublings for the axis limit, the cell limit or the memory budget
+    std::uint64_t estimateBytes = 0;
+    std::uint64_t budgetBytes = 0;
+};
+
 struct BuildStats {
     std::uint64_t inputTriangles = 0;
     std::uint64_t acceptedTriangles = 0;  // inputTriangles - rejectedTriangles
@@ -35,6 +46,7 @@ struct BuildStats {
     // false when the frame overflowed a capacity (see capacityNote): its result is safe to read
     // but partial; the buffers grow for a later frame.
     bool complete = true;
+    AutoGridStats autoGrid;
 };
 
 }  // namespace bvx

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include <glm/common.hpp>
@@ -139,7 +140,116 @@ Result<FrameGrid> anchorGrid(const Bounds& b, float H, const glm::vec3& anchor) 
     return f;
 }
 
+void EdgeHistogram::add(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+    auto len2 = [](const glm::vec3& p, const glm::vec3& q) {
+        const float dx = q.x - p.x, dy = q.y - p.y, dz = q.z - p.z;
+        const float xx = dx * dx, yy = dy * dy, zz = dz * dz;
+        return (xx + yy) + zz;
+    };
+    const float e0 = len2(a, b), e1 = len2(b, c), e2 = len2(c, a);
+    auto bin = [](float m) {
+        std::uint32_t bits;
+        std::memcpy(&bits, &m, 4);
+        return (bits >> 23) & 0xFFu;
+    };
+    ++shortest[bin(std::min(std::min(e0, e1), e2))];
+    ++longest[bin(std::max(std::max(e0, e1), e2))];
+    ++total;
+}
+
+int EdgeHistogram::medianBin() const {
+    if (total == 0) return -1;
+    std::uint64_t sum = 0;
+    for (int i = 0; i < 256; ++i)
+        if ((sum += shortest[i]) * 2 >= total) return i;
+    return 255;
+}
+
+EdgeHistogram edgeHistogram(std::span<const MeshView> meshes) {
+    EdgeHistogram h;
+    for (const MeshView& m : meshes) {
+        if (!m.positions) continue;
+        for (std::size_t t = 0; t < m.triangleCount; ++t) {
+            glm::vec3 p[3];
+            bool ok = true;
+            for (int c = 0; c < 3 && ok; ++c) {
+                const std::uint32_t i = detail::readIndex(m, t, c);
+                ok = i < m.vertexCount;
+                if (ok) p[c] = detail::readPosition(m, i);
+                ok = ok && std::isfinite(p[c].x) && std::isfinite(p[c].y) && std::isfinite(p[c].z);
+            }
+            if (ok) h.add(p[0], p[1], p[2]);
+        }
+    }
+    return h;
+}
+
+float estimateGridBytes(std::uint64_t cells, const EdgeHistogram& edges, int cellExp) {
+    // Per longest-edge bin b: edges shorter than 2^j, j = ceil((b - 126) / 2); x = 2^j / H.
+    float coarse = 0, fine = 0;
+    for (int b = 0; b < 256; ++b) {
+        if (edges.longest[b] == 0) continue;
+        const int j = (b - 126 + 1) >> 1;
+        const float x = std::ldexp(1.0f, std::clamp(j - cellExp, -60, 60));
+        const float n = float(edges.longest[b]);
+        const float c = x + 1.0f, f = x * 4.0f + 1.0f;
+        const float cc = c * c, ff = f * f;
+        const float nc = n * cc, nf = n * ff;
+        coarse = coarse + nc;
+        fine = fine + nf;
+    }
+    const float fcells = float(cells);
+    const float bricks = std::min(fcells, coarse), subs = std::min(fcells * 64.0f, fine);
+    const float dense = fcells * 8.0f, tris = float(edges.total) * 48.0f;
+    const float lists = coarse * 4.0f + fine * 4.0f, perBrick = bricks * 268.0f, perSub = subs * 4.0f;
+    return (((dense + tris) + lists) + perBrick) + perSub;
+}
+
+Result<AutoGrid> autoGrid(const Bounds& b, const EdgeHistogram& edges, std::uint64_t budget) {
+    AutoGrid a;
+    a.medianBin = edges.medianBin();
+    // k = floor((bin - 127) / 2): L = 2^k <= the median shortest edge < 2^(k+1). Zero-length
+    // edges (bin 0) start from the smallest cell size and double up.
+    int k = a.medianBin < 0 ? 0 : (a.medianBin - 127) >> 1;
+    k = std::max(k, -39);
+    a.medianEdge = std::ldexp(1.0f, k);
+    int h = k + 1;  // H = 2^h = 2L: sub-cells of L / 2
+    const std::int64_t maxDim = layout::BVX_MAX_SUBCELLS_PER_AXIS / kBrickDim;
+    for (;; ++h, ++a.doublings) {
+        if (h > 62)
+            return Status(ErrorCode::OutOfMemory, "automatic grid: no cell size fits the memory budget of " + std::to_string(budget) +
+                                                      " bytes (" + std::to_string(edges.total) + " triangles need at least " +
+                                                      std::to_string(48 * edges.total + 8) + " bytes for their records alone)");
+        const float H = std::ldexp(1.0f, h);
+        // The anchored grid's dims for H, as anchorGrid computes them, without its errors.
+        std::uint64_t cells = 1;
+        bool fits = true;
+        if (!b.empty()) {
+            const float pad = H * 0.125f;
+            for (int i = 0; i < 3 && fits; ++i) {
+                const float qa = std::floor(sdiv(b.lo[i] - pad, H)), qc = std::floor(sdiv(b.hi[i] + pad, H));
+                fits = std::fabs(qa) < 1073741824.0f && std::fabs(qc) < 1073741824.0f;
+                const std::int64_t d = fits ? std::int64_t(qc) - std::int64_t(qa) + 1 : maxDim + 1;
+                fits = fits && d <= maxDim;
+                cells *= std::uint64_t(std::max<std::int64_t>(d, 1));
+            }
+        }
+        if (!fits || cells > kMaxCells || h < -38) continue;
+        const float est = estimateGridBytes(cells, edges, h);
+        a.estimateBytes = std::uint64_t(est);
+        if (est <= float(budget)) break;
+    }
+    const float H = std::ldexp(1.0f, h);
+    a.subCellSize = H * 0.25f;
+    Result<FrameGrid> f = anchorGrid(b, H, glm::vec3(0.0f));
+    if (!f) return f.status();
+    a.frame = *f;
+    return a;
+}
+
 Result<FrameGrid> resolveFrameGrid(const GridSpec& spec, const Bounds& b) {
+    if (spec.automatic())
+        return Status(ErrorCode::InvalidArgument, "grid: an automatic grid needs the triangles, not only the bounds");
     if (spec.anchored()) return anchorGrid(b, spec.cellSize, spec.anchor);
     Result<GridDesc> g = spec.fitted ? fitGrid(b, spec.resolution) : Result<GridDesc>(spec.explicitGrid);
     if (!g) return g.status();
@@ -152,6 +262,11 @@ Result<FrameGrid> resolveFrameGrid(const GridSpec& spec, const Bounds& b) {
 }
 
 Result<FrameGrid> resolveFrameGrid(const GridSpec& spec, std::span<const MeshView> meshes) {
+    if (spec.automatic()) {
+        Result<AutoGrid> a = autoGrid(computeBounds(meshes), edgeHistogram(meshes), spec.memoryBudget);
+        if (!a) return a.status();
+        return a->frame;
+    }
     if (!spec.fitted && !spec.anchored()) return resolveFrameGrid(spec, Bounds{});
     return resolveFrameGrid(spec, computeBounds(meshes));
 }

@@ -22,7 +22,15 @@ public:
             st.stages.push_back({stage, std::chrono::duration<double, std::milli>(t1 - t0).count()});
             t0 = t1;
         };
-        Result<FrameGrid> grid = resolveFrameGrid(spec, meshes);
+        Result<FrameGrid> grid = FrameGrid{};
+        if (spec.automatic()) {
+            Result<AutoGrid> a = autoGrid(computeBounds(meshes), edgeHistogram(meshes), spec.memoryBudget);
+            if (!a) return a.status();
+            grid = a->frame;
+            st.autoGrid = {true, a->medianBin, a->medianEdge, a->subCellSize, a->doublings, a->estimateBytes, spec.memoryBudget};
+        } else {
+            grid = resolveFrameGrid(spec, meshes);
+        }
         if (!grid) return grid.status();
         Brickmap map;
         map.grid = grid->grid;
