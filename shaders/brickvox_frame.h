@@ -47,6 +47,12 @@ BVX_CONST uint BVX_B_TRI_CELLS = 27u;       // BVX_TRI_CELL_CACHE cells per tria
 BVX_CONST uint BVX_B_CLIP_LIST = 28u;       // triangles reaching past the clip box (setup -> setup_clip)
 BVX_CONST uint BVX_B_CLIP_PIECES = 29u;     // MAX_PIECES pieces (9 int32) per clipped triangle
 BVX_CONST uint BVX_FRAME_BINDINGS = 30u;
+// The FrameInfo buffer (BVX_B_INFO) holds, after FrameInfo, the automatic grid's edge histograms
+// (bvx::EdgeHistogram): BVX_EDGE_BINS uints of the shortest, then BVX_EDGE_BINS of the longest
+// squared edges, one bin per biased float exponent; zeroed every frame, counted by the bounds
+// pass, read by the grid pass. (Not a binding of their own: lavapipe allows 32 storage buffers
+// per stage.)
+BVX_CONST uint BVX_EDGE_BINS = 256u;
 BVX_CONST uint BVX_MAX_PIECES = 7u;         // pieces of a clipped triangle (snap_flags.glsl MAX_PIECES)
 
 // The coarse count keeps each triangle's first cells for the fill; a first entry of
@@ -61,7 +67,8 @@ BVX_CONST uint BVX_STATUS_CELLS = 1u;         // the grid needs more cells than 
 BVX_CONST uint BVX_STATUS_CELL_ENTRIES = 2u;  // coarse list entries exceed their capacity
 BVX_CONST uint BVX_STATUS_BRICKS = 4u;        // occupied cells exceed the brick capacity
 BVX_CONST uint BVX_STATUS_SUB_ENTRIES = 8u;   // sub-cell list entries exceed their capacity
-BVX_CONST uint BVX_STATUS_GRID = 16u;         // the fitted / anchored grid is invalid (e.g. too many sub-cells per axis)
+BVX_CONST uint BVX_STATUS_GRID = 16u;         // the fitted / anchored grid is invalid (e.g. too many sub-cells per axis),
+                                              // or no automatic cell size up to 2^62 fits the memory budget
 BVX_CONST uint BVX_STATUS_CLIPPED = 32u;      // triangles to clip exceed the clip capacity
 
 // Indirect dispatch arguments (VkDispatchIndirectCommand: x, y, z).
@@ -75,6 +82,8 @@ struct DispatchArgs {
 BVX_CONST uint BVX_GRID_FIXED = 0u;     // FrameInfo::grid written by the host
 BVX_CONST uint BVX_GRID_FITTED = 1u;    // fitted to the frame's bounds (resolution sub-cells on the longest axis)
 BVX_CONST uint BVX_GRID_ANCHORED = 2u;  // fixed cell size, origin on anchor + k * cellSize
+BVX_CONST uint BVX_GRID_AUTO = 3u;      // automatic (bvx::autoGrid): cell size from the edge histogram and the
+                                        // memory budget (FramePush::budgetLo/Hi), anchored at the origin
 
 // The frame's description on the device, written by the GPU (the grid pass, counts, scans).
 // An engine's shaders may read it (binding it as a storage buffer) and take the indirect
@@ -110,6 +119,12 @@ struct FrameInfo {
     DispatchArgs manyArgs;       // 228: 64 threads per group over manyTriangles
     uint clipCount;              // 240: triangles reaching past the clip box (to clip)
     DispatchArgs clipArgs;       // 244: 64 threads per group over clipCount
+    // Automatic grids (BVX_GRID_AUTO; other modes: -1 and 0): why the grid pass chose its cell
+    // size (bvx::AutoGrid): grid.cellSize = 2 * medianEdge * 2^autoDoublings.
+    int autoMedianBin;           // 256: the median bin of the shortest edges (-1: no finite triangle)
+    uint autoDoublings;          // 260: doublings of the coarse cell size from 2 * medianEdge
+    uint autoEstimateLo;         // 264: uint64(estimateGridBytes) of the chosen grid, low and high words
+    uint autoEstimateHi;         // 268
 };
 
 // Push constants of the frame's stage shaders.
@@ -123,7 +138,9 @@ struct FramePush {
     uint gridMode;   // BVX_GRID_*
     uint resolution; // fitted: sub-cells along the longest axis; anchored: unused
     uint clipCap;    // clipped triangles clipPieces holds
-    uint pad0, pad1, pad2;
+    uint budgetLo;   // automatic: the memory budget in bytes, low and high words; else 0
+    uint budgetHi;
+    uint pad2;
 };
 
 // Push constants of scan.comp: exclusive scan of up to n uints (a count produced on the GPU, at
@@ -150,7 +167,8 @@ static_assert(sizeof(DispatchArgs) == 12);
 static_assert(sizeof(ScanPush) == 20 && sizeof(GatherPush) == 48);
 static_assert(offsetof(FrameInfo, scale) == 32 && offsetof(FrameInfo, anchor) == 48 && offsetof(FrameInfo, anchorCells) == 64);
 static_assert(offsetof(FrameInfo, cellEntries) == 80 && offsetof(FrameInfo, boundsKeys) == 112 && offsetof(FrameInfo, bigArgs) == 144);
-static_assert(offsetof(FrameInfo, brickArgs) == 216 && offsetof(FrameInfo, clipArgs) == 244 && sizeof(FrameInfo) == 256);
+static_assert(offsetof(FrameInfo, brickArgs) == 216 && offsetof(FrameInfo, clipArgs) == 244);
+static_assert(offsetof(FrameInfo, autoMedianBin) == 256 && offsetof(FrameInfo, autoEstimateHi) == 268 && sizeof(FrameInfo) == 272);
 static_assert(sizeof(FramePush) == 48);
 // Word index of a FrameInfo field, for passes that address FrameInfo as uint[] (the scan).
 #define BVX_INFO_SLOT(field) std::uint32_t(offsetof(::bvx::layout::FrameInfo, field) / 4)

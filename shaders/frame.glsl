@@ -30,7 +30,11 @@ struct ClipPiece {
 layout(scalar, binding = BVX_B_IN_TRIS) readonly buffer InTris { InTri inTris[]; };
 layout(scalar, binding = BVX_B_SNAPPED) buffer Snapped { SnapRec snapped[]; };
 layout(scalar, binding = BVX_B_TRIANGLES) writeonly buffer Triangles { TriRecord triangles[]; };
-layout(scalar, binding = BVX_B_INFO) buffer Info { FrameInfo info; };
+layout(scalar, binding = BVX_B_INFO) buffer Info {
+    FrameInfo info;
+    uint edgeShortest[BVX_EDGE_BINS];  // the automatic grid's edge histograms (brickvox_frame.h)
+    uint edgeLongest[BVX_EDGE_BINS];
+};
 layout(scalar, binding = BVX_B_BIG_LIST) buffer BigList { uint bigList[]; };
 layout(scalar, binding = BVX_B_CELL_COUNT) buffer CellCount { uint cellCount[]; };
 layout(scalar, binding = BVX_B_CELL_TRI_BEGIN) buffer CellTriBegin { uint cellTriBegin[]; };

@@ -1,9 +1,9 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Stage `grid` (one thread): the frame's grid on the GPU, from the bounds pass, with no readback.
-// The twin of bvx::fitGridExact / anchorGrid (lib/src/core/grid.cpp): the same fp32 operations
-// (correctly rounded add/sub/mul, `precise`) and a correctly rounded division (fdivRn), so the
-// GPU grid equals the CPU's bit for bit. Then checks it against the cell capacity.
+// The twin of bvx::fitGridExact / anchorGrid / autoGrid (lib/src/core/grid.cpp): the same fp32
+// operations (correctly rounded add/sub/mul, `precise`) and a correctly rounded division (fdivRn),
+// so the GPU grid equals the CPU's bit for bit. Then checks it against the cell capacity.
 layout(local_size_x = 1) in;
 #include "frame.glsl"
 #include "fdiv.glsl"
@@ -17,6 +17,106 @@ float sdiv(float a, float b) {
     if (abs(a) < 1e-30) return 0.0;
     float q = fdivRn(abs(a), b);
     return a < 0.0 ? -q : q;
+}
+
+// 2^e for e in -126..127 (exact, from the bits).
+float pow2(int e) { return uintBitsToFloat(uint(e + 127) << 23u); }
+
+// v as float, rounded to nearest even, as C++'s conversion (Vulkan leaves the rounding of
+// integer-to-float conversions to the implementation).
+float toFloatRn(uint64_t v) {
+    if (v < (1ul << 24u)) return float(uint(v));  // exact
+    const uint hi = uint(v >> 32u);
+    const int msb = hi != 0u ? 32 + findMSB(hi) : findMSB(uint(v));
+    const int shift = msb - 23;  // 1..40
+    uint64_t mant = v >> uint(shift);
+    const uint64_t rest = v - (mant << uint(shift)), half_ = 1ul << uint(shift - 1);
+    if (rest > half_ || (rest == half_ && (mant & 1ul) != 0ul)) mant += 1ul;  // up to 2^24: still exact
+    precise float r = float(uint(mant)) * pow2(shift);  // a power-of-two scale: exact
+    return r;
+}
+
+// bvx::estimateGridBytes(cells, edges, cellExp): the same fp32 operations in the same order.
+float estimateBytes(uint64_t cells, uint64_t total, int cellExp) {
+    precise float coarse = 0.0, fine = 0.0;
+    for (int b = 0; b < int(BVX_EDGE_BINS); ++b) {
+        const uint count = edgeLongest[b];
+        if (count == 0u) continue;
+        const int j = (b - 126 + 1) >> 1;  // >> on int: floor
+        const float x = pow2(clamp(j - cellExp, -60, 60));
+        const float n = toFloatRn(uint64_t(count));
+        precise float c = x + 1.0;
+        precise float f = x * 4.0 + 1.0;
+        precise float cc = c * c, ff = f * f;
+        precise float nc = n * cc, nf = n * ff;
+        coarse = coarse + nc;
+        fine = fine + nf;
+    }
+    const float fcells = toFloatRn(cells);
+    precise float subCap = fcells * 64.0;
+    const float bricks = min(fcells, coarse), subs = min(subCap, fine);
+    precise float dense = fcells * 8.0, tris = toFloatRn(total) * 48.0;
+    precise float lists = coarse * 4.0 + fine * 4.0, perBrick = bricks * 268.0, perSub = subs * 4.0;
+    precise float est = (((dense + tris) + lists) + perBrick) + perSub;
+    return est;
+}
+
+// bvx::autoGrid's cell size: from the median bin of the shortest edges, L = 2^k with
+// k = floor((bin - 127) / 2), H = 2L, doubled while an axis of the origin-anchored grid would exceed
+// 512 cells, the grid 2^27 cells, or the estimate the budget. Powers of two only: every step is
+// exact. Writes the FrameInfo auto fields; returns 0 when no H up to 2^62 fits.
+float autoCellSize(bool empty, vec3 lo, vec3 hi) {
+    const int64_t maxDim = int64_t(BVX_MAX_SUBCELLS_PER_AXIS / 4u);
+    uint64_t total = 0ul;
+    for (uint i = 0u; i < BVX_EDGE_BINS; ++i) total += uint64_t(edgeShortest[i]);
+    int bin = -1;
+    if (total > 0ul) {  // the smallest bin holding at least half of the triangles
+        uint64_t sum = 0ul;
+        bin = 255;
+        for (int i = 0; i < int(BVX_EDGE_BINS); ++i) {
+            sum += uint64_t(edgeShortest[i]);
+            if (sum * 2ul >= total) {
+                bin = i;
+                break;
+            }
+        }
+    }
+    const int k = max(bin < 0 ? 0 : (bin - 127) >> 1, -39);
+    const float budget = toFloatRn((uint64_t(pc.budgetHi) << 32u) | uint64_t(pc.budgetLo));
+    info.autoMedianBin = bin;
+    uint doublings = 0u;
+    float H = 0.0;
+    for (int h = k + 1;; ++h, ++doublings) {  // H = 2^h
+        if (h > 62) {
+            H = 0.0;
+            break;
+        }
+        H = pow2(h);
+        uint64_t cells = 1ul;
+        bool fits = true;
+        if (!empty) {
+            precise float pad = H * 0.125;
+            for (int i = 0; i < 3 && fits; ++i) {
+                precise float a = lo[i] - pad;
+                precise float c = hi[i] + pad;
+                const float qa = floor(sdiv(a, H)), qc = floor(sdiv(c, H));
+                fits = abs(qa) < 1073741824.0 && abs(qc) < 1073741824.0;
+                const int64_t d = fits ? int64_t(qc) - int64_t(qa) + 1l : maxDim + 1l;
+                fits = fits && d <= maxDim;
+                cells *= uint64_t(max(d, 1l));
+            }
+        }
+        if (!fits || cells > (1ul << 27u) || h < -38) continue;
+        const float est = estimateBytes(cells, total, h);
+        if (est <= budget) {
+            const uint64_t bytes = uint64_t(est);  // truncation, as C++'s conversion
+            info.autoEstimateLo = uint(bytes & 0xFFFFFFFFul);
+            info.autoEstimateHi = uint(bytes >> 32u);
+            break;
+        }
+    }
+    info.autoDoublings = doublings;
+    return H;
 }
 
 void main() {
@@ -54,8 +154,16 @@ void main() {
         }
         info.anchor = g.origin;
         info.anchorCells = ivec3(0);
-    } else if (pc.gridMode == BVX_GRID_ANCHORED) {
-        const float H = g.cellSize;  // the host wrote cellSize and the anchor
+    } else if (pc.gridMode == BVX_GRID_ANCHORED || pc.gridMode == BVX_GRID_AUTO) {
+        if (pc.gridMode == BVX_GRID_AUTO) {  // anchored at the origin, cell size chosen here
+            info.anchor = vec3(0.0);
+            g.cellSize = autoCellSize(empty, lo, hi);
+            if (g.cellSize == 0.0) {  // nothing fits the budget: an error of the frame
+                valid = false;
+                g.cellSize = 1.0;
+            }
+        }
+        const float H = g.cellSize;  // anchored: the host wrote cellSize and the anchor
         ivec3 k = ivec3(0), khi = ivec3(0);
         if (!empty) {
             precise float pad = H * 0.125;

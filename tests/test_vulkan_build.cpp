@@ -1,6 +1,7 @@
 // The Vulkan backend equals the CPU reference: occupancy bits, per-cell and per-sub-cell lists
 // (sorted, so compared exactly) and triangle records, on every asset and on random triangles, with
-// zero validation messages. Also capacity growth, external devices and repeated builds.
+// zero validation messages. Also automatic grids (GridSpec::autoSized: the grid and AutoGridStats
+// equal too), capacity growth, external devices and repeated builds.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +15,7 @@
 #include "soup.h"
 #include "assets.h"
 #include "brickvox/builder.h"
+#include "brickvox/grid.h"
 #include "brickvox/io.h"
 #include "brickmap_compare.h"
 #include "vk_test.h"
@@ -268,6 +270,182 @@ TEST_F(VulkanBuild, RepeatedBuildsDoNotGrowMemory) {
     EXPECT_EQ(b->stats().capacityRebuilds, 0u);
     ASSERT_TRUE(sCpu->build({&v, 1}, GridSpec::fit(48)).isOk());
     EXPECT_EQ(firstDifference(sCpu->result(), b->result()), "");
+}
+
+// ---- Automatic grids (GridSpec::autoSized): the GPU's bounds pass histograms the edges and its
+// grid pass runs autoGrid; grid, brickmap and AutoGridStats equal the CPU's.
+namespace {
+std::string autoDifference(const AutoGridStats& a, const AutoGridStats& b) {
+    std::string d;
+    auto cmp = [&](bool eq, const char* name, const std::string& x, const std::string& y) {
+        if (!eq) d += std::string(d.empty() ? "" : ", ") + name + " " + x + " vs " + y;
+    };
+    cmp(a.used == b.used, "used", std::to_string(a.used), std::to_string(b.used));
+    cmp(a.medianBin == b.medianBin, "medianBin", std::to_string(a.medianBin), std::to_string(b.medianBin));
+    cmp(std::memcmp(&a.medianEdge, &b.medianEdge, 4) == 0, "medianEdge", std::to_string(a.medianEdge), std::to_string(b.medianEdge));
+    cmp(std::memcmp(&a.subCellSize, &b.subCellSize, 4) == 0, "subCellSize", std::to_string(a.subCellSize), std::to_string(b.subCellSize));
+    cmp(a.doublings == b.doublings, "doublings", std::to_string(a.doublings), std::to_string(b.doublings));
+    cmp(a.estimateBytes == b.estimateBytes, "estimateBytes", std::to_string(a.estimateBytes), std::to_string(b.estimateBytes));
+    cmp(a.budgetBytes == b.budgetBytes, "budgetBytes", std::to_string(a.budgetBytes), std::to_string(b.budgetBytes));
+    return d;
+}
+}  // namespace
+
+class VulkanBuildAuto : public VulkanBuild {
+protected:
+    // expectEqual, plus the grid itself and the automatic grid's statistics; returns the GPU's.
+    AutoGridStats expectAutoEqual(std::span<const MeshView> meshes, const GridSpec& spec, const std::string& what, bool empty = false) {
+        expectEqual(meshes, spec, what, empty);
+        const GridDesc a = sCpu->result().grid, b = sVk->result().grid;
+        EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << what << ": grid " << a.cellSize << " " << a.dims.x << "x" << a.dims.y << "x"
+                                                     << a.dims.z << " vs " << b.cellSize << " " << b.dims.x << "x" << b.dims.y << "x"
+                                                     << b.dims.z;
+        const AutoGridStats& ca = sCpu->stats().autoGrid;
+        const AutoGridStats& va = sVk->stats().autoGrid;
+        EXPECT_TRUE(va.used) << what;
+        EXPECT_EQ(autoDifference(ca, va), "") << what;
+        // The statistics describe the grid built.
+        EXPECT_EQ(va.subCellSize, b.cellSize * 0.25f) << what;
+        EXPECT_EQ(va.budgetBytes, spec.memoryBudget) << what;
+        EXPECT_EQ(va.estimateBytes, std::uint64_t(estimateGridBytes(cellCount(b), edgeHistogram(meshes), std::ilogb(b.cellSize)))) << what;
+        EXPECT_EQ(b.origin.x, float(std::lround(b.origin.x / b.cellSize)) * b.cellSize) << what << ": not on the origin's lattice";
+        std::printf("[auto] %s: %u triangles, bin %d, L %g, h %g, %u doublings, grid %ux%ux%u, estimate %llu of %llu bytes\n",
+                    what.c_str(), unsigned(sVk->stats().acceptedTriangles), va.medianBin, va.medianEdge, va.subCellSize, va.doublings,
+                    b.dims.x, b.dims.y, b.dims.z, (unsigned long long)va.estimateBytes, (unsigned long long)va.budgetBytes);
+        return va;
+    }
+    // A budget below `a`'s estimate that the CPU accepts with more doublings (0 when none found).
+    std::uint64_t tighterBudget(std::span<const MeshView> meshes, const AutoGridStats& a) {
+        for (double f : {0.9, 0.75, 0.5, 0.3}) {
+            const std::uint64_t budget = std::uint64_t(double(a.estimateBytes) * f);
+            if (sCpu->build(meshes, GridSpec::autoSized(budget)).isOk() && sCpu->stats().autoGrid.doublings > a.doublings) return budget;
+        }
+        return 0;
+    }
+};
+
+TEST_F(VulkanBuildAuto, BuiltinSceneEqualsCpu) {
+    const Scene scene = builtinScene();
+    const auto views = scene.views();
+    const AutoGridStats a = expectAutoEqual(views, GridSpec::autoSized(), "builtin, default budget");
+    EXPECT_GE(a.medianBin, 0);
+    // A budget that the first cell size exceeds: the cell size doubles, on both sides alike.
+    const std::uint64_t tight = tighterBudget(views, a);
+    ASSERT_GT(tight, 0u);
+    const AutoGridStats t = expectAutoEqual(views, GridSpec::autoSized(tight), "builtin, tight budget");
+    EXPECT_GT(t.doublings, a.doublings);
+    EXPECT_EQ(t.subCellSize, a.subCellSize * float(1u << (t.doublings - a.doublings)));
+    EXPECT_EQ(t.medianBin, a.medianBin);
+    EXPECT_EQ(t.medianEdge, a.medianEdge);
+}
+
+// Small fixed budgets: many doublings (the built-in scene's 37,484 triangle records alone take
+// 1.8 MB, so it gets 4 MiB; CesiumMan 1 MiB).
+TEST_F(VulkanBuildAuto, SmallBudgetsDouble) {
+    const Scene scene = builtinScene();
+    const AutoGridStats a = expectAutoEqual(scene.views(), GridSpec::autoSized(4u << 20), "builtin, 4 MiB");
+    EXPECT_GT(a.doublings, 1u);
+    const std::string path = bvxtest::asset("gltf/CesiumMan/CesiumMan.glb");
+    BVX_REQUIRE_ASSET(path);
+    auto man = loadScene(path);
+    ASSERT_TRUE(man.isOk()) << man.status().message();
+    const AutoGridStats m = expectAutoEqual(man->views(), GridSpec::autoSized(1u << 20), "CesiumMan, 1 MiB");
+    EXPECT_GT(m.doublings, 1u);
+}
+
+TEST_F(VulkanBuildAuto, CesiumManEqualsCpu) {
+    const std::string path = bvxtest::asset("gltf/CesiumMan/CesiumMan.glb");
+    BVX_REQUIRE_ASSET(path);
+    auto scene = loadScene(path);
+    ASSERT_TRUE(scene.isOk()) << scene.status().message();
+    const auto views = scene->views();
+    const AutoGridStats a = expectAutoEqual(views, GridSpec::autoSized(), "CesiumMan");
+    const std::uint64_t tight = tighterBudget(views, a);
+    ASSERT_GT(tight, 0u);
+    const AutoGridStats t = expectAutoEqual(views, GridSpec::autoSized(tight), "CesiumMan, tight budget");
+    EXPECT_GT(t.doublings, a.doublings);
+}
+
+TEST_F(VulkanBuildAuto, SoupsEqualCpu) {
+    // Mixed sizes with NaN triangles (rejected, not histogrammed on either side).
+    Soup s = randomSoup(21, 4000);
+    MeshView v = s.view();
+    const AutoGridStats a = expectAutoEqual({&v, 1}, GridSpec::autoSized(), "random soup with NaN");
+    EXPECT_GT(sVk->stats().rejectedTriangles, 0u);
+    EXPECT_GE(a.medianBin, 0);
+    // Infinite vertices too, and a soup far from the origin with small triangles: the 512-cell
+    // axis limit doubles the cell size.
+    Soup far;
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<float> u(0.0f, 300.0f), d(-0.05f, 0.05f);
+    for (int i = 0; i < 3000; ++i) {
+        glm::vec3 p(1e5f + u(rng), -2e4f + u(rng), 7.0f + 0.1f * u(rng));
+        far.pos.insert(far.pos.end(), {p, p + glm::vec3(d(rng), d(rng), d(rng)), p + glm::vec3(d(rng), d(rng), d(rng))});
+    }
+    far.pos[4].y = std::numeric_limits<float>::infinity();
+    far.pos[9].z = -std::numeric_limits<float>::infinity();
+    far.pos[13].x = std::numeric_limits<float>::quiet_NaN();
+    MeshView fv = far.view();
+    const AutoGridStats f = expectAutoEqual({&fv, 1}, GridSpec::autoSized(), "far soup");
+    EXPECT_EQ(sVk->stats().rejectedTriangles, 3u);
+    EXPECT_GT(f.doublings, 0u);
+    // Two meshes of very different scales, one of them indexed (uint16).
+    Soup big = randomSoup(22, 300);
+    for (auto& p : big.pos) p *= 1000.0f;
+    std::vector<std::uint16_t> idx;
+    for (std::uint16_t i = 0; i + 2 < std::uint16_t(big.pos.size()); i += 3) idx.insert(idx.end(), {i, std::uint16_t(i + 2), std::uint16_t(i + 1)});
+    MeshView meshes[2] = {v, big.view()};
+    meshes[1].indices = idx.data();
+    meshes[1].indexType = IndexType::U16;
+    meshes[1].triangleCount = idx.size() / 3;
+    meshes[1].meshId = 1;
+    expectAutoEqual(meshes, GridSpec::autoSized(64u << 20), "two scales");
+    // Long thin triangles: the shortest edges set the size, the longest the estimate.
+    Soup thin;
+    for (int i = 0; i < 2000; ++i) {
+        const glm::vec3 p(0.01f * float(i % 50), 0.37f * float(i / 50), 0.0f);
+        thin.pos.insert(thin.pos.end(), {p, p + glm::vec3(0.004f, 0.0f, 0.001f), p + glm::vec3(0.002f, 3.0f + 0.01f * float(i % 7), 0.5f)});
+    }
+    MeshView tv = thin.view();
+    expectAutoEqual({&tv, 1}, GridSpec::autoSized(), "thin triangles");
+    // Degenerate triangles only (zero-length edges: bin 0, the smallest cell size doubled up).
+    Soup points;
+    for (int i = 0; i < 50; ++i) points.pos.insert(points.pos.end(), 3, glm::vec3(0.25f * float(i), 1.0f, -2.0f));
+    MeshView pv = points.view();
+    const AutoGridStats z = expectAutoEqual({&pv, 1}, GridSpec::autoSized(), "points");
+    EXPECT_EQ(z.medianBin, 0);
+    // Points at one place.
+    Soup one;
+    one.pos.assign(3, glm::vec3(-3.0f, 5.0f, 1e-3f));
+    MeshView ov = one.view();
+    expectAutoEqual({&ov, 1}, GridSpec::autoSized(), "one point");
+}
+
+TEST_F(VulkanBuildAuto, EmptyAndOverBudgetFrames) {
+    // No triangles (and only non-finite ones): a 1x1x1 grid at the origin.
+    const AutoGridStats e = expectAutoEqual({}, GridSpec::autoSized(), "empty", true);
+    EXPECT_EQ(e.medianBin, -1);
+    Soup nan;
+    nan.pos = {{std::nanf(""), 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    MeshView nv = nan.view();
+    expectAutoEqual({&nv, 1}, GridSpec::autoSized(), "NaN only", true);
+    // A budget nothing fits (below the triangle records alone): both backends fail, the previous
+    // result stays.
+    Soup s = randomSoup(23, 500);
+    MeshView v = s.view();
+    ASSERT_TRUE(sVk->build({&v, 1}, GridSpec::fit(32)).isOk());
+    const Brickmap before = sVk->result();
+    for (std::uint64_t budget : {std::uint64_t(1), std::uint64_t(48 * 100)}) {
+        Status c = sCpu->build({&v, 1}, GridSpec::autoSized(budget));
+        Status g = sVk->build({&v, 1}, GridSpec::autoSized(budget));
+        EXPECT_FALSE(c.isOk()) << budget;
+        ASSERT_FALSE(g.isOk()) << budget;
+        EXPECT_EQ(g.code(), c.code());
+        EXPECT_EQ(g.message(), c.message());
+        EXPECT_EQ(firstDifference(before, sVk->result()), "");
+    }
+    // And the builder goes on.
+    expectAutoEqual({&v, 1}, GridSpec::autoSized(), "after a failure");
 }
 
 TEST(VulkanBuildNoDevice, ClearErrorAndCpuStillWorks) {

@@ -1,8 +1,9 @@
 // The GPU frame for engines (vulkan_frame.h): builds recorded into the test's own command buffers
 // with frames in flight equal the CPU reference; device mesh views; overflow in a recorded frame
 // (marked incomplete, guard bands intact, later frames complete and equal); a dense cell; the
-// world-anchored grid keeping a static mesh's voxels still. Validation (with synchronization
-// validation in the frames-in-flight test) must stay silent.
+// world-anchored grid keeping a static mesh's voxels still; automatic grids recorded (recordBuild
+// and DynamicScene::record), their statistics arriving lagged. Validation (with synchronization
+// validation in the frames-in-flight and automatic-grid tests) must stay silent.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -298,6 +299,129 @@ TEST_F(VulkanRecord, DeviceMeshViewsEqualCpu) {
         vkFreeMemory(ext.device, mem, nullptr);
     }
     ext.destroy();
+}
+
+bool sameAuto(const AutoGridStats& a, const AutoGridStats& b) {
+    return a.used == b.used && a.medianBin == b.medianBin && std::memcmp(&a.medianEdge, &b.medianEdge, 4) == 0 &&
+           std::memcmp(&a.subCellSize, &b.subCellSize, 4) == 0 && a.doublings == b.doublings && a.estimateBytes == b.estimateBytes &&
+           a.budgetBytes == b.budgetBytes;
+}
+std::string autoText(const AutoGridStats& a) {
+    return "used " + std::to_string(a.used) + " bin " + std::to_string(a.medianBin) + " L " + std::to_string(a.medianEdge) + " h " +
+           std::to_string(a.subCellSize) + " doublings " + std::to_string(a.doublings) + " estimate " + std::to_string(a.estimateBytes) +
+           " budget " + std::to_string(a.budgetBytes);
+}
+
+// Automatic grids on the record path: recordBuild computes the grid on the GPU with no readback;
+// each frame's AutoGridStats arrive with its lagged statistics (N frames later) and equal the
+// CPU's (also in the first frames, which overflow the first guesses of the capacities: the grid
+// pass comes first), and the results equal the CPU's once the buffers have grown. Frames
+// alternate budgets, so a stale value shows.
+TEST_F(VulkanRecord, AutomaticGridStatsArriveLagged) {
+    const Scene scene = builtinScene();
+    const auto views = scene.views();
+    auto cpu = bvxtest::makeBuilder({});
+    ASSERT_TRUE(cpu->build(views, GridSpec::autoSized()).isOk());
+    const AutoGridStats wide = cpu->stats().autoGrid;
+    const std::uint64_t tightBudget = wide.estimateBytes / 2;  // forces more doublings
+    ASSERT_TRUE(cpu->build(views, GridSpec::autoSized(tightBudget)).isOk());
+    const Brickmap tightMap = cpu->result();
+    const AutoGridStats tight = cpu->stats().autoGrid;
+    ASSERT_GT(tight.doublings, wide.doublings);
+    ASSERT_TRUE(cpu->build(views, GridSpec::autoSized()).isOk());
+    const Brickmap wideMap = cpu->result();
+    for (std::uint32_t n : {2u, 3u}) {
+        SCOPED_TRACE("frames in flight " + std::to_string(n));
+        BuilderDesc d = bvxtest::vulkanDesc();
+        d.framesInFlight = n;
+        d.vulkan.synchronizationValidation = n == 2;  // the histogram's clear, atomics and reads (slow: once)
+        auto vk = bvxtest::makeBuilder(d);
+        ASSERT_NE(vk, nullptr);
+        Frames frames(*vk, n);
+        auto specOf = [&](int k) { return k % 2 ? GridSpec::autoSized(tightBudget) : GridSpec::autoSized(); };
+        const int kFrames = 16;
+        for (int k = 0; k < kFrames; ++k) {
+            const std::uint32_t slot = std::uint32_t(k) % n;
+            VkCommandBuffer cmd = frames.begin(slot);
+            auto rec = recordBuild(*vk, cmd, std::span<const MeshView>(views), specOf(k));
+            ASSERT_TRUE(rec.isOk()) << rec.status().message();
+            frames.submit(slot);
+            if (k >= int(n)) {  // frame k - n's statistics, harvested when frame k was recorded
+                const BuildStats& st = vk->stats();
+                ASSERT_EQ(st.frameIndex, std::uint64_t(k) - n);
+                if (k >= kFrames - 2) EXPECT_TRUE(st.complete) << st.capacityNote;  // grown by then
+                const AutoGridStats& want = (k - n) % 2 ? tight : wide;
+                EXPECT_TRUE(sameAuto(st.autoGrid, want)) << "frame " << k - n << ": " << autoText(st.autoGrid) << " vs " << autoText(want);
+            }
+        }
+        // The last frame, waited for: its result and (harvested for the download) its statistics.
+        for (std::uint32_t i = 0; i < n; ++i) frames.wait(i);
+        const Brickmap& last = vk->result();
+        EXPECT_TRUE(vk->stats().complete) << vk->stats().capacityNote;
+        EXPECT_EQ(firstDifference(tightMap, last), "");
+        EXPECT_EQ(std::memcmp(&tightMap.grid, &last.grid, sizeof last.grid), 0);
+        EXPECT_EQ(vk->stats().frameIndex, std::uint64_t(kFrames - 1));
+        EXPECT_TRUE(sameAuto(vk->stats().autoGrid, tight)) << autoText(vk->stats().autoGrid);
+        // build() reports its own frame's, then a fixed grid reports none.
+        ASSERT_TRUE(vk->build(views, GridSpec::autoSized()).isOk());
+        EXPECT_TRUE(sameAuto(vk->stats().autoGrid, wide)) << autoText(vk->stats().autoGrid);
+        EXPECT_EQ(firstDifference(wideMap, vk->result()), "");
+        ASSERT_TRUE(vk->build(views, GridSpec::fit(64)).isOk());
+        EXPECT_FALSE(vk->stats().autoGrid.used);
+    }
+}
+
+// DynamicScene::record and build with an automatic grid (the scene's deformation on the GPU, the
+// grid from its world triangles): equal to the CPU scene, statistics included (the results once
+// the first frames have grown the buffers).
+TEST_F(VulkanRecord, DynamicSceneAutomaticGridEqualsCpu) {
+    const std::string path = bvxtest::asset("gltf/CesiumMan/CesiumMan.glb");
+    BVX_REQUIRE_ASSET(path);
+    Crowd crowd;
+    auto m = loadAnimatedGltf(path);
+    ASSERT_TRUE(m.isOk());
+    crowd.model = std::move(*m);
+    auto gpu = DynamicScene::create(bvxtest::vulkanDesc());
+    auto cpu = DynamicScene::create({});
+    ASSERT_TRUE(gpu.isOk()) << gpu.status().message();
+    crowd.populate(**gpu);
+    crowd.populate(**cpu);
+    const GridSpec spec = GridSpec::autoSized();
+    Frames frames((*gpu)->builder(), 2);
+    int complete = 0;
+    for (int k = 0; k < 8; ++k) {
+        const std::uint32_t slot = std::uint32_t(k) % 2;
+        VkCommandBuffer cmd = frames.begin(slot);
+        crowd.animate(**gpu, 0.3f * float(k));
+        auto rec = (*gpu)->record(cmd, spec);
+        ASSERT_TRUE(rec.isOk()) << rec.status().message();
+        frames.submit(slot);
+        frames.wait(slot);
+        crowd.animate(**cpu, 0.3f * float(k));
+        ASSERT_TRUE((*cpu)->build(spec).isOk());
+        const Brickmap& g = (*gpu)->builder().result();  // harvests this frame's statistics
+        const Brickmap& c = (*cpu)->builder().result();
+        ASSERT_EQ((*gpu)->builder().stats().frameIndex, std::uint64_t(k));
+        if ((*gpu)->builder().stats().complete) {
+            ++complete;
+            EXPECT_EQ(firstDifference(c, g), "") << "frame " << k;
+            EXPECT_EQ(std::memcmp(&c.grid, &g.grid, sizeof g.grid), 0) << "frame " << k;
+        } else {
+            EXPECT_LT(k, 5) << "frame " << k << ": " << (*gpu)->builder().stats().capacityNote;
+        }
+        const AutoGridStats& ga = (*gpu)->builder().stats().autoGrid;
+        const AutoGridStats& ca = (*cpu)->builder().stats().autoGrid;
+        EXPECT_TRUE(ga.used);
+        EXPECT_TRUE(sameAuto(ga, ca)) << "frame " << k << ": " << autoText(ga) << " vs " << autoText(ca);
+    }
+    EXPECT_GE(complete, 3);
+    // build() on the same scene.
+    crowd.animate(**gpu, 2.0f);
+    crowd.animate(**cpu, 2.0f);
+    ASSERT_TRUE((*gpu)->build(spec).isOk());
+    ASSERT_TRUE((*cpu)->build(spec).isOk());
+    EXPECT_EQ(firstDifference((*cpu)->builder().result(), (*gpu)->builder().result()), "");
+    EXPECT_TRUE(sameAuto((*gpu)->builder().stats().autoGrid, (*cpu)->builder().stats().autoGrid));
 }
 
 // Random triangles in a box, some large.

@@ -306,7 +306,7 @@ bvx::Status Renderer::createTargets() {
     for (Slot& sl : mSlots) {
         if (auto s = mGpu.createBuffer(pixels * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, sl.image); !s) return s;
         if (mGbufferReadback)
-            if (auto s = mGpu.createBuffer(pixels * (16 + 16 + 4 + sizeof(PixelRays)) + 256, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, sl.gbuffer);
+            if (auto s = mGpu.createBuffer(pixels * (16 + 16 + 4 + sizeof(PixelRays)) + sizeof(bvx::layout::FrameInfo), VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, sl.gbuffer);
                 !s)
                 return s;
         mGpu.destroyBuffer(sl.overlay);
@@ -438,7 +438,7 @@ bvx::Status Renderer::record(VkCommandBuffer cmd, std::uint32_t slot, const bvx:
             }
             VkBufferCopy bc{0, 36 * px, px * sizeof(PixelRays)};
             vkCmdCopyBuffer(cmd, mPixels.buffer, s.gbuffer.buffer, 1, &bc);
-            bc = {map.frameInfo.offset, (36 + sizeof(PixelRays)) * px, 256};
+            bc = {map.frameInfo.offset, (36 + sizeof(PixelRays)) * px, sizeof(bvx::layout::FrameInfo)};
             vkCmdCopyBuffer(cmd, map.frameInfo.buffer, s.gbuffer.buffer, 1, &bc);
         }
     }
@@ -484,7 +484,7 @@ void Renderer::readback(std::uint32_t slot, FrameReadback& out) const {
     std::memcpy(out.normal.data(), base + 16 * px, 16 * px);
     std::memcpy(out.triangle.data(), base + 32 * px, 4 * px);
     std::memcpy(out.pixels.data(), base + 36 * px, sizeof(PixelRays) * px);
-    std::memcpy(out.frameInfo, base + (36 + sizeof(PixelRays)) * px, 256);
+    std::memcpy(out.frameInfo, base + (36 + sizeof(PixelRays)) * px, sizeof(out.frameInfo));
 }
 
 }  // namespace viewer

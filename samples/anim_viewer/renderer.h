@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <brickvox/vulkan.h>
+#include <brickvox_frame.h>
 
 #include "gpu.h"
 #include "shaders/viewer_layout.h"
@@ -33,7 +34,7 @@ struct FrameReadback {
     std::vector<vec4> position, normal;
     std::vector<std::uint32_t> triangle;  // id + 1, 0 = background
     std::vector<PixelRays> pixels;
-    std::uint8_t frameInfo[256]{};
+    std::uint8_t frameInfo[sizeof(bvx::layout::FrameInfo)]{};
 };
 
 class Renderer {

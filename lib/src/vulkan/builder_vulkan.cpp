@@ -195,6 +195,7 @@ public:
 
 private:
     Status checkSpec(const GridSpec& spec) const {
+        if (spec.automatic()) return Status::ok();  // the grid pass finds the grid, or marks the frame (BVX_STATUS_GRID)
         if (spec.anchored()) {
             if (!(spec.cellSize > 1e-30f) || !std::isfinite(spec.cellSize))
                 return Status(ErrorCode::InvalidArgument, "grid: anchored cell size must be positive and finite");
@@ -208,10 +209,10 @@ private:
 
     // Cells to hold for a frame of `spec`: exact for fixed grids; for fitted ones the bound of the
     // resolution, up to 2^21 cells (larger grids start there and grow when a frame needs more, so a
-    // flat scene at a high resolution does not ask for the cube's cells); anchored grids start from
-    // a guess and grow.
+    // flat scene at a high resolution does not ask for the cube's cells); anchored and automatic
+    // grids start from a guess and grow.
     std::uint64_t cellsFor(const GridSpec& spec) const {
-        if (spec.anchored()) return std::max<std::uint64_t>(mCaps.cells, 1u << 15);
+        if (spec.automatic() || spec.anchored()) return std::max<std::uint64_t>(mCaps.cells, 1u << 15);
         if (!spec.fitted) return cellCount(spec.explicitGrid);
         const std::uint64_t d = (spec.resolution + kBrickDim - 1) / kBrickDim + 1;
         return std::min<std::uint64_t>({d * d * d, kMaxCells, std::max<std::uint64_t>(mCaps.cells, 1u << 21)});
@@ -279,6 +280,13 @@ private:
             f.triangles = in.triangles;
             const std::string grew = harvest(f, false);
             const std::uint32_t status = f.info.status;
+            if ((status & BVX_STATUS_GRID) && spec.automatic()) {  // autoGrid's error (the only one an automatic grid has)
+                const std::uint64_t accepted = f.triangles - std::min(f.triangles, f.info.rejected);
+                return Status(ErrorCode::OutOfMemory, "automatic grid: no cell size fits the memory budget of " +
+                                                          std::to_string(spec.memoryBudget) + " bytes (" + std::to_string(accepted) +
+                                                          " triangles need at least " + std::to_string(48 * accepted + 8) +
+                                                          " bytes for their records alone)");
+            }
             if (status & BVX_STATUS_GRID)
                 return Status(ErrorCode::InvalidArgument, "grid: the frame's " + std::string(spec.anchored() ? "anchored" : "fitted") +
                                                               " grid is invalid (more than " +
@@ -321,6 +329,16 @@ private:
         st.bytes = sizeof(GridDesc) + std::uint64_t(I.cells) * 8 + 4 + std::uint64_t(I.cellEntries) * 4 +
                    std::uint64_t(I.bricks) * (4 + 8 + 64 * 4) + 4 + std::uint64_t(I.subCellEntries) * 4 + std::uint64_t(f.triangles) * 48;
         st.complete = I.status == 0;
+        if (f.gridMode == BVX_GRID_AUTO) {  // how the grid pass chose the grid (bvx::autoGrid's AutoGrid)
+            AutoGridStats& a = st.autoGrid;
+            a.used = true;
+            a.medianBin = I.autoMedianBin;
+            a.medianEdge = std::ldexp(I.grid.cellSize, -int(I.autoDoublings) - 1);  // H = 2L * 2^doublings, exact
+            a.subCellSize = I.grid.cellSize * 0.25f;
+            a.doublings = I.autoDoublings;
+            a.estimateBytes = std::uint64_t(I.autoEstimateHi) << 32 | I.autoEstimateLo;
+            a.budgetBytes = f.memoryBudget;
+        }
         if (mQueries) {
             std::uint64_t ts[kStamps];
             const std::uint32_t slot = std::uint32_t(&f - mFrames.data());

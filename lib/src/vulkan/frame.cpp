@@ -29,7 +29,7 @@ VkDeviceSize bindingBytes(std::uint32_t b, const FrameSizes& s) {
     const VkDeviceSize u = 4, subs = s.brickCap * kBrickCells;
     switch (b) {
         case BVX_B_IN_TRIS: case BVX_B_SNAPPED: case BVX_B_TRIANGLES: return s.triangles * 48;
-        case BVX_B_INFO: return sizeof(FrameInfo);
+        case BVX_B_INFO: return kInfoBytes;  // FrameInfo, then the edge histograms
         case BVX_B_BIG_LIST: case BVX_B_TRI_ENTRIES: return s.triangles * u;
         case BVX_B_TRI_ENTRY_BEGIN: return (s.triangles + 1) * u;
         case BVX_B_TRI_CELLS: return s.triangles * BVX_TRI_CELL_CACHE * u;

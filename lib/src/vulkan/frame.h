@@ -34,6 +34,8 @@ inline constexpr const char* kPassNames[kStamps - 1] = {"grid", "setup", "coarse
 inline constexpr VkDeviceSize kGuardBytes = 64;
 inline constexpr std::uint32_t kGuardWord = 0xB0B0B0B0u;  // start, after setup, coarse, bricks, fine
 inline constexpr std::uint32_t kScanSets = 5;
+// The FrameInfo buffer: FrameInfo, then the automatic grid's two edge histograms (brickvox_frame.h).
+inline constexpr VkDeviceSize kInfoBytes = sizeof(layout::FrameInfo) + 2 * VkDeviceSize(layout::BVX_EDGE_BINS) * 4;
 
 class FrameResources {
 public:
@@ -64,6 +66,8 @@ public:
     bool pending = false;          // recorded; its readback not harvested yet
     std::uint64_t frameIndex = 0;  // builder frame recorded into this slot
     std::uint32_t triangles = 0;   // input triangles of that frame
+    std::uint32_t gridMode = 0;    // its BVX_GRID_* mode
+    std::uint64_t memoryBudget = 0;  // its automatic grid's budget (BVX_GRID_AUTO)
     bool hostCounts = false;       // the counts below are known (harvested)
     layout::FrameInfo info{};      // harvested FrameInfo
 };

@@ -55,8 +55,14 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     push.subCap = std::uint32_t(cap.subCap);
     push.cellsCap = std::uint32_t(cap.cells);
     push.clipCap = std::uint32_t(cap.clipCap);
-    push.gridMode = spec.anchored() ? BVX_GRID_ANCHORED : spec.fitted ? BVX_GRID_FITTED : BVX_GRID_FIXED;
+    push.gridMode = spec.automatic() ? BVX_GRID_AUTO : spec.anchored() ? BVX_GRID_ANCHORED : spec.fitted ? BVX_GRID_FITTED : BVX_GRID_FIXED;
     push.resolution = spec.resolution;
+    if (push.gridMode == BVX_GRID_AUTO) {
+        push.budgetLo = std::uint32_t(spec.memoryBudget);
+        push.budgetHi = std::uint32_t(spec.memoryBudget >> 32);
+    }
+    f.gridMode = push.gridMode;
+    f.memoryBudget = push.gridMode == BVX_GRID_AUTO ? spec.memoryBudget : 0;
 
     const std::uint32_t q0 = slot * kStamps;
     auto stamp = [&](std::uint32_t i) {
@@ -64,8 +70,10 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     };
     if (queries) vkCmdResetQueryPool(cmd, queries, q0, kStamps);
 
-    // The frame's FrameInfo starts from the host's part: the fixed grid or the anchored cell size.
+    // The frame's FrameInfo starts from the host's part: the fixed grid or the anchored cell size
+    // (automatic grids: all from the GPU, anchored at the origin).
     FrameInfo init{};
+    init.autoMedianBin = -1;
     if (push.gridMode == BVX_GRID_FIXED) init.grid = spec.explicitGrid;
     if (push.gridMode == BVX_GRID_ANCHORED) {
         init.grid.cellSize = spec.cellSize;
@@ -83,6 +91,8 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
                   VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                   VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
     vkCmdUpdateBuffer(cmd, info, 0, sizeof init, &init);
+    // The edge histograms after it start every frame at zero (the bounds pass counts into them in automatic mode).
+    vkCmdFillBuffer(cmd, info, sizeof init, kInfoBytes - sizeof init, 0);
     if (f.guardsPending) {  // new buffers: fill their guard bands (see kGuardBytes)
         for (std::uint32_t b = 0; b < BVX_FRAME_BINDINGS; ++b)
             vkCmdFillBuffer(cmd, B[b].buffer, std::max<VkDeviceSize>(16, bindingBytes(b, cap)), VK_WHOLE_SIZE, kGuardWord);
@@ -170,7 +180,7 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     };
     const std::uint64_t triGroups = groupsFor(n, 64);
 
-    // grid: bounds (fitted / anchored) -> grid -> cell dispatch sizes
+    // grid: bounds (fitted / anchored / automatic, with the edge histogram) -> grid -> cell dispatch sizes
     if (push.gridMode != BVX_GRID_FIXED) {
         run(P.bounds, 0, triGroups);
         passBarrier(cmd);
