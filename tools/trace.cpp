@@ -31,7 +31,8 @@ const char* kHelp =
     "primary ray per pixel through it with the 3D-DDA tracer and writes a picture.\n"
     "\n"
     "options:\n"
-    "  --resolution N     sub-cells along the longest axis of the fitted grid (4..2048, default 256)\n"
+    "  --resolution N|auto  sub-cells along the longest axis of the fitted grid (4..2048, default 256),\n"
+    "                     or auto: sized by the triangles, as voxelize's default (512 MB budget)\n"
     "  --size WxH         image size in pixels (default 512x512)\n"
     "  --camera ex,ey,ez,tx,ty,tz,ux,uy,uz,fov\n"
     "                     eye, target, up and vertical field of view in degrees (default: frames the scene)\n"
@@ -123,11 +124,13 @@ int runTrace(int argc, char** argv) {
         if (args.positional().empty()) return fail("--time needs a SCENE file (a glTF animation or an OBJ cage with --subdiv)");
     }
     std::string err;
-    auto res = args.getUnsigned("resolution", 256, err);
+    const bool autoRes = args.get("resolution", "") == "auto";
+    auto res = autoRes ? std::optional<unsigned long long>(256) : args.getUnsigned("resolution", 256, err);
     auto threads = args.getUnsigned("threads", 0, err);
     auto maxSteps = args.getUnsigned("max-steps", 0, err);
     auto aoRays = args.getUnsigned("ao-rays", 16, err);
-    if (!res || !threads || !maxSteps || !aoRays) return fail(err);
+    if (!res || !threads || !maxSteps || !aoRays) return fail(err + (res ? "" : " (--resolution takes N or auto)"));
+    const bvx::GridSpec gridSpec = autoRes ? bvx::GridSpec::autoSized() : bvx::GridSpec::fit(unsigned(*res));
     if (*res < 4 || *res > 2048) return fail("resolution " + std::to_string(*res) + " is out of range: it must be 4..2048");
     if (*maxSteps > 0xFFFFFFFFull) return fail("--max-steps is too large");
     if (*aoRays < 1 || *aoRays > 1024) return fail("--ao-rays must be 1..1024");
@@ -175,14 +178,14 @@ int runTrace(int argc, char** argv) {
         if (!fs) return fail(fs.status().message());
         frames = std::move(*fs);
         if (bvx::Status s = frames->setTime(animTime); !s) return fail(s.message());
-        if (bvx::Status s = frames->scene().build(bvx::GridSpec::fit(unsigned(*res))); !s) return fail("build failed: " + s.message());
+        if (bvx::Status s = frames->scene().build(gridSpec); !s) return fail("build failed: " + s.message());
         bld = &frames->scene().builder();
     } else {
         auto builder = bvx::Builder::create(desc);
         if (!builder) return fail(builder.status().message());
         ownBuilder = std::move(*builder);
         bld = ownBuilder.get();
-        if (bvx::Status s = bld->build(views, bvx::GridSpec::fit(unsigned(*res))); !s) return fail("build failed: " + s.message());
+        if (bvx::Status s = bld->build(views, gridSpec); !s) return fail("build failed: " + s.message());
     }
     const bvx::BuildStats buildStats = bld->stats();
 

@@ -30,7 +30,7 @@ const char* kHelp =
     "options:\n"
     "  --resolution N|auto\n"
     "                     auto (default): the sub-cell size follows the triangles — half the power of\n"
-    "                     two at or below the median longest triangle edge, so a typical triangle spans\n"
+    "                     two at or below the median shortest triangle edge, so a typical triangle spans\n"
     "                     2..4 sub-cells — on a world-anchored lattice, doubled while the grid would\n"
     "                     exceed 512 cells per axis or the memory budget; N: a fitted grid with N\n"
     "                     sub-cells along the longest axis (4..2048, rounded up to a multiple of 4)\n"
@@ -274,12 +274,12 @@ int runVoxelize(int argc, char** argv) {
             if (st.autoGrid.used) {
                 const bvx::AutoGridStats& a = st.autoGrid;
                 j.beginObject("auto");
-                j.value("statistic", "median longest triangle edge");
+                j.value("statistic", "median shortest triangle edge");
                 j.value("median_edge_min", double(a.medianEdge));
                 j.value("median_edge_max", double(a.medianEdge) * 2);
                 j.value("subcell_size", double(a.subCellSize));
                 j.value("doublings", a.doublings);
-                j.value("reason", a.doublings ? "doubled to fit 512 cells per axis or the memory budget" : "half the median longest edge");
+                j.value("reason", a.doublings ? "doubled to fit 512 cells per axis or the memory budget" : "half the median shortest edge");
                 j.value("estimate_bytes", (unsigned long long)a.estimateBytes);
                 j.value("budget_bytes", (unsigned long long)a.budgetBytes);
                 j.endObject();
@@ -326,7 +326,7 @@ int runVoxelize(int argc, char** argv) {
             std::printf("grid       origin (%g, %g, %g), cell %g, %u x %u x %u cells (%u x %u x %u sub-cells)\n", g.origin.x,
                         g.origin.y, g.origin.z, g.cellSize, g.dims.x, g.dims.y, g.dims.z, 4 * g.dims.x, 4 * g.dims.y, 4 * g.dims.z);
             if (st.autoGrid.used)
-                std::printf("auto       sub-cell %g: the median longest edge is in [%g, %g), halved%s%s (estimate %.1f of %.0f MiB)\n",
+                std::printf("auto       sub-cell %g: the median shortest edge is in [%g, %g), halved%s%s (estimate %.1f of %.0f MiB)\n",
                             st.autoGrid.subCellSize, st.autoGrid.medianEdge, 2 * st.autoGrid.medianEdge,
                             st.autoGrid.doublings ? ", then doubled x" : "",
                             st.autoGrid.doublings ? std::to_string(st.autoGrid.doublings).c_str() : "",

@@ -53,6 +53,10 @@ if(BRICKVOX_BUILD_TESTS)
   add_test(NAME Viewer.HeadlessCesiumManCheck
            COMMAND ${expect} 0 "check passed: 6 frames" ${viewer} ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb --headless --frames 6
                    --size 320x180 --fps 10 --out ${vout}/cesium --check --vk-validation --json)
+  # An automatic grid (on the GPU, no readback) gives the same frames as the CPU's.
+  add_test(NAME Viewer.HeadlessAutoGridCheck
+           COMMAND ${expect} 0 "check passed: 3 frames" ${viewer} ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb --headless --frames 3
+                   --size 160x90 --resolution auto --out ${vout}/auto --check --vk-validation)
   # The check can fail: a scene that does not move (speed 0) is caught.
   add_test(NAME Viewer.CheckCatchesStillScene
            COMMAND ${expect} 1 "nothing moves" ${viewer} --headless --frames 3 --size 160x90 --speed 0 --out ${vout}/still --check)

@@ -91,9 +91,9 @@ void Controls::onKey(GLFWwindow* w, int key, int, int action, int) {
         case GLFW_KEY_UP: c.maxSteps = c.maxSteps ? std::min(1u << 24, c.maxSteps * 2) : 0; break;
         case GLFW_KEY_DOWN: c.maxSteps = c.maxSteps ? std::max(1u, c.maxSteps / 2) : 1u << 12; break;
         case GLFW_KEY_EQUAL:
-        case GLFW_KEY_KP_ADD: c.resolution = std::min(2048u, c.resolution * 2); break;
+        case GLFW_KEY_KP_ADD: c.resolution = c.resolution ? std::min(2048u, c.resolution * 2) : 512u; break;
         case GLFW_KEY_MINUS:
-        case GLFW_KEY_KP_SUBTRACT: c.resolution = std::max(16u, c.resolution / 2); break;
+        case GLFW_KEY_KP_SUBTRACT: c.resolution = c.resolution ? std::max(16u, c.resolution / 2) : 128u; break;
         case GLFW_KEY_PAGE_UP: c.renderScale = std::min(1.0f, c.renderScale * 2.0f), c.mResize = true; break;
         case GLFW_KEY_PAGE_DOWN: c.renderScale = std::max(0.125f, c.renderScale * 0.5f), c.mResize = true; break;
         case GLFW_KEY_O: c.aoSamples = (c.aoSamples + 1) % (MAX_AO_SAMPLES + 1); break;

@@ -44,6 +44,10 @@ struct FrameRecord {  // what the viewer keeps of a frame until its slot's fence
     bvx::Brickmap cpu;       // the CPU twin's build of the same frame (--check)
 };
 
+bvx::GridSpec gridSpec(std::uint32_t resolution) {
+    return resolution ? bvx::GridSpec::fit(resolution) : bvx::GridSpec::autoSized();
+}
+
 std::string fmtMs(double ms) {
     char b[32];
     std::snprintf(b, sizeof(b), "%.2f", ms);
@@ -130,7 +134,7 @@ bvx::Status App::setup() {
     // One build at load time (submitted and waited for, before any frame is recorded) sizes the
     // buffers, so the recorded frames start complete; later growth happens a ring's length late.
     if (auto s = mSource->update(mOpt.startTime, mControls.animation); !s) return s;
-    if (auto s = mScene->build(bvx::GridSpec::fit(mOpt.resolution)); !s) return s;
+    if (auto s = mScene->build(gridSpec(mOpt.resolution)); !s) return s;
     mLatestBuild = mScene->builder().stats();
     mRenderer = std::make_unique<Renderer>(mGpu);
     if (auto s = mRenderer->create(kSlots, mOpt.check); !s) return s;
@@ -178,9 +182,10 @@ std::vector<std::string> App::overlayLines() const {
     std::snprintf(b, sizeof(b), "render: G-buffer %s  shadow %s  AO %s  reflect %s  composite %s ms", fmtMs(p.raster).c_str(),
                   fmtMs(p.shadow).c_str(), fmtMs(p.ao).c_str(), fmtMs(p.reflect).c_str(), fmtMs(p.composite).c_str());
     l.push_back(b);
-    std::snprintf(b, sizeof(b), "%s triangles  %s cells  %s bricks  %s list entries  %.1f MB  grid %u", withCommas(mScene->triangleCount()).c_str(),
+    const std::string grid = c.resolution ? std::to_string(c.resolution) : "auto, sub-cell " + std::to_string(st.autoGrid.subCellSize);
+    std::snprintf(b, sizeof(b), "%s triangles  %s cells  %s bricks  %s list entries  %.1f MB  grid %s", withCommas(mScene->triangleCount()).c_str(),
                   withCommas(st.occupiedCells).c_str(), withCommas(st.bricks).c_str(), withCommas(st.cellEntries + st.subCellEntries).c_str(),
-                  double(st.bytes) / 1e6, c.resolution);
+                  double(st.bytes) / 1e6, grid.c_str());
     l.push_back(b);
     const RayCounters& r = p.rays;
     const std::uint64_t rays = std::uint64_t(r.shadowRays) + r.aoRays + r.reflectRays;
@@ -224,7 +229,7 @@ bvx::Status App::renderFrame(int f) {
     rec.frame = f;
     rec.time = mControls.time;
     if (auto s = mSource->update(mControls.time, mControls.animation); !s) return s;
-    const bvx::GridSpec spec = bvx::GridSpec::fit(mControls.resolution);
+    const bvx::GridSpec spec = gridSpec(mControls.resolution);
     if (mCpuScene) {
         if (auto s = mCpuScene->build(spec); !s) return s;
         rec.cpu = mCpuScene->builder().result();

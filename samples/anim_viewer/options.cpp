@@ -38,7 +38,7 @@ const char* viewName(std::uint32_t v) { return v < VIEW_COUNT ? kViewNames[v] : 
 const char* usage() {
     return "usage: brickvox-viewer [SCENE] [--headless --frames N [--fps F] --out DIR [--json] [--check]]\n"
            "                       [--size WxH] [--frames N] [--animation NAME|INDEX] [--speed X] [--time T]\n"
-           "                       [--resolution N] [--max-steps N] [--ao-samples N] [--view MODE] [--no-vsync]\n"
+           "                       [--resolution N|auto] [--max-steps N] [--ao-samples N] [--view MODE] [--no-vsync]\n"
            "                       [--no-overlay] [--vk-validation] [--device N] [--help]\n"
            "\n"
            "Plays an animated scene with a hybrid renderer on the brickmap that brickvox rebuilds every frame on\n"
@@ -58,7 +58,8 @@ const char* usage() {
            "                     and that change from frame to frame. Exit 1 when a check fails.\n"
            "  --animation A      animation by name or index (an unknown one lists those that exist)\n"
            "  --speed X, --time T  playback speed (default 1) and start time in seconds (default 0)\n"
-           "  --resolution N     sub-cells along the grid's longest axis (16..2048, default 256)\n"
+           "  --resolution N|auto  sub-cells along the grid's longest axis (16..2048, default 256), or auto:\n"
+           "                     sized by the triangles (GridSpec::autoSized, 512 MB budget)\n"
            "  --max-steps N      traversal step cap per ray (0 = none, default 512)\n"
            "  --ao-samples N     ambient-occlusion rays per pixel (0..8, default 2)\n"
            "  --view MODE        lit, normals, ao, shadows, reflections, heat, cells, bricks\n"
@@ -127,8 +128,13 @@ bool parseOptions(int argc, char** argv, Options& o, std::string& error, bool& h
         } else if (a == "--time") {
             if (!value(v) || !parseDouble(v, -1e6, 1e6, o.startTime)) return error = "--time: expected seconds in -1e6..1e6", false;
         } else if (a == "--resolution") {
-            if (!value(v) || !parseUint(v, 16, 2048, u)) return error = "--resolution: expected 16..2048", false;
-            o.resolution = std::uint32_t(u);
+            if (!value(v)) return false;
+            if (std::string(v) == "auto") {
+                o.resolution = 0;
+            } else {
+                if (!parseUint(v, 16, 2048, u)) return error = "--resolution: expected 16..2048 or auto", false;
+                o.resolution = std::uint32_t(u);
+            }
         } else if (a == "--max-steps") {
             if (!value(v) || !parseUint(v, 0, 1u << 24, u)) return error = "--max-steps: expected 0..16777216", false;
             o.maxSteps = std::uint32_t(u);

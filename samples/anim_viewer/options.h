@@ -16,7 +16,7 @@ struct Options {
     std::string animation;  // name or index; empty: the first
     double speed = 1.0;
     double startTime = 0.0;
-    std::uint32_t resolution = 256;
+    std::uint32_t resolution = 256;  // 0: automatic (GridSpec::autoSized)
     std::uint32_t maxSteps = 512;
     std::uint32_t aoSamples = 2;
     std::uint32_t view = 0;

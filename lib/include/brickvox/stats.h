@@ -14,8 +14,8 @@ struct StageTime {
 // How an automatic grid (GridSpec::autoSized) was chosen: see bvx::autoGrid.
 struct AutoGridStats {
     bool used = false;
-    int medianBin = -1;        // the edge histogram's median bin (biased exponent of the squared longest edge)
-    float medianEdge = 0;      // L: the power of two at or below the median longest edge
+    int medianBin = -1;        // the edge histogram's median bin (biased exponent of the squared shortest edge)
+    float medianEdge = 0;      // L: the power of two at or below the median shortest edge
     float subCellSize = 0;     // the chosen sub-cell size (L / 2, doubled `doublings` times)
     std::uint32_t doublings = 0;  // doublings for the axis limit, the cell limit or the memory budget
     std::uint64_t estimateBytes = 0;

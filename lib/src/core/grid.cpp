@@ -236,7 +236,7 @@ Result<AutoGrid> autoGrid(const Bounds& b, const EdgeHistogram& edges, std::uint
         }
         if (!fits || cells > kMaxCells || h < -38) continue;
         const float est = estimateGridBytes(cells, edges, h);
-        a.estimateBytes = std::uint64_t(est);
+        a.estimateBytes = est < 1.8e19f ? std::uint64_t(est) : UINT64_MAX;
         if (est <= float(budget)) break;
     }
     const float H = std::ldexp(1.0f, h);
