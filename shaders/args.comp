@@ -5,7 +5,8 @@
 // that follow, so every pass costs what the frame holds, not what the buffers can hold.
 // mode 0: after the grid (cell passes); 1: after the coarse count (big and many-cell triangles); 2: after the
 // cell scan (entries); 3: after the brick scan (bricks, sub-cells); 4: after the fine scans;
-// 5: after setup (triangles to clip).
+// 5: after setup (triangles to clip); 6: after the mask scan (brickSubBegin): checks the occupied
+// sub-cells against subTriBegin's capacity and writes its last entry, the sub-cell entries' total.
 layout(local_size_x = 1) in;
 #include "frame.glsl"
 
@@ -35,6 +36,10 @@ void main() {
         info.brickArgs = argsFor(brickCount(), 64u);
     } else if (pc.mode == 5u) {
         info.clipArgs = argsFor(info.clipCount, 64u);
+    } else if (pc.mode == 6u) {
+        // occupiedSubCells <= subCellEntries: an overflow here means the entries overflowed too.
+        if (info.occupiedSubCells > subCellCap()) info.status |= BVX_STATUS_SUB_ENTRIES;
+        else subTriBegin[info.occupiedSubCells] = brickTriBegin[brickCount() * 64u];
     } else {
         if (info.subCellEntries > pc.subCap) info.status |= BVX_STATUS_SUB_ENTRIES;
         info.subEntriesValid = (info.status & (BVX_STATUS_CELLS | BVX_STATUS_CELL_ENTRIES | BVX_STATUS_BRICKS | BVX_STATUS_CLIPPED)) == 0u ? 1u : 0u;

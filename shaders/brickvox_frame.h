@@ -32,7 +32,7 @@ BVX_CONST uint BVX_B_BRICK_CELL = 12u;      // result
 BVX_CONST uint BVX_B_BRICK_MASK = 13u;      // result
 BVX_CONST uint BVX_B_ENTRY_MASK = 14u;      // sub-cell mask of each coarse entry
 BVX_CONST uint BVX_B_SUB_COUNT = 15u;       // entries per sub-cell
-BVX_CONST uint BVX_B_BRICK_TRI_BEGIN = 16u; // CSR offsets over sub-cells (result)
+BVX_CONST uint BVX_B_BRICK_TRI_BEGIN = 16u; // CSR offsets over all bricks * 64 sub-cells (scratch: compacted into subTriBegin)
 BVX_CONST uint BVX_B_BRICK_TRIS = 17u;      // sorted sub-cell lists (result)
 BVX_CONST uint BVX_B_PAIR_KEYS = 18u;       // coarse (cell, triangle) pairs in triangle order, before the sort
 BVX_CONST uint BVX_B_PAIR_VALUES = 19u;
@@ -46,7 +46,10 @@ BVX_CONST uint BVX_B_CELL_FLAGS = 26u;      // 1 per occupied cell, scanned into
 BVX_CONST uint BVX_B_TRI_CELLS = 27u;       // BVX_TRI_CELL_CACHE cells per triangle, kept by the coarse count
 BVX_CONST uint BVX_B_CLIP_LIST = 28u;       // triangles reaching past the clip box (setup -> setup_clip)
 BVX_CONST uint BVX_B_CLIP_PIECES = 29u;     // MAX_PIECES pieces (9 int32) per clipped triangle
-BVX_CONST uint BVX_FRAME_BINDINGS = 30u;
+BVX_CONST uint BVX_B_BRICK_SUB_BEGIN = 30u; // first occupied sub-cell of each brick: scan of the masks' popcounts, bricks + 1 (result)
+BVX_CONST uint BVX_B_SUB_TRI_BEGIN = 31u;   // CSR offsets over the occupied sub-cells, occupiedSubCells + 1 (result)
+// 32 storage buffers: lavapipe's maxPerStageDescriptorStorageBuffers. A further buffer must share a binding.
+BVX_CONST uint BVX_FRAME_BINDINGS = 32u;
 // The FrameInfo buffer (BVX_B_INFO) holds, after FrameInfo, the automatic grid's edge histograms
 // (bvx::EdgeHistogram): BVX_EDGE_BINS uints of the shortest, then BVX_EDGE_BINS of the longest
 // squared edges, one bin per biased float exponent; zeroed every frame, counted by the bounds
@@ -66,7 +69,8 @@ BVX_CONST uint BVX_TRI_CELLS_MANY = 0xFFFFFFFFu;
 BVX_CONST uint BVX_STATUS_CELLS = 1u;         // the grid needs more cells than the cell buffers hold (grid replaced by 1x1x1)
 BVX_CONST uint BVX_STATUS_CELL_ENTRIES = 2u;  // coarse list entries exceed their capacity
 BVX_CONST uint BVX_STATUS_BRICKS = 4u;        // occupied cells exceed the brick capacity
-BVX_CONST uint BVX_STATUS_SUB_ENTRIES = 8u;   // sub-cell list entries exceed their capacity
+BVX_CONST uint BVX_STATUS_SUB_ENTRIES = 8u;   // sub-cell list entries exceed their capacity (or the occupied sub-cells,
+                                              // never more than the entries, exceed subTriBegin's: min(brickCap * 64, subCap))
 BVX_CONST uint BVX_STATUS_GRID = 16u;         // the fitted / anchored grid is invalid (e.g. too many sub-cells per axis),
                                               // or no automatic cell size up to 2^62 fits the memory budget
 BVX_CONST uint BVX_STATUS_CLIPPED = 32u;      // triangles to clip exceed the clip capacity
@@ -101,7 +105,7 @@ struct FrameInfo {
     uint cellEntries;        // 80: coarse list entries (the total, also when over capacity)
     uint bricks;             // 84: occupied cells = bricks
     uint subCellEntries;     // 88: sub-cell list entries
-    uint occupiedSubCells;   // 92
+    uint occupiedSubCells;   // 92: set sub-cell mask bits of the bricks that fit (= brickSubBegin[bricks])
     uint rejected;           // 96: triangles with a non-finite coordinate
     uint clipped;            // 100: triangles clipped to the grid
     uint outside;            // 104: triangles wholly outside the grid

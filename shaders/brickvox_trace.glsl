@@ -16,12 +16,16 @@
 //   #include "brickvox_trace.glsl"
 // (glslangValidator -I<dir holding these headers>; installed under <prefix>/include.)
 //
-// Bindings: the eight result buffers of VulkanBrickmapBuffers (lib/include/brickvox/vulkan.h) at
-// eight consecutive bindings of set BVX_TRACE_SET, in that struct's order: b = BVX_TRACE_BINDING,
+// Bindings: the nine result buffers of VulkanBrickmapBuffers (lib/include/brickvox/vulkan.h) at
+// nine consecutive bindings of set BVX_TRACE_SET, in that struct's order: b = BVX_TRACE_BINDING,
 //   b+0 cellBrick   b+1 cellTriBegin   b+2 cellTris   b+3 brickCell
-//   b+4 brickMask   b+5 brickTriBegin  b+6 brickTris  b+7 triangleRecords (TriRecord)
-// This header declares (readonly, scalar) only the five the walk reads: b+0, b+4, b+5, b+6, b+7.
+//   b+4 brickMask   b+5 brickSubBegin  b+6 brickTris  b+7 triangleRecords (TriRecord)
+//   b+8 subTriBegin
+// This header declares (readonly, scalar) only the six the walk reads: b+0, b+4 .. b+8.
 // b+1..b+3 may be left out of the engine's descriptor set layout, or bound and left unused.
+// Sub-cell s (bvxSubIndex) of brick b, when bit s of its mask is set, is occupied sub-cell
+// i = brickSubBegin[b] + (set mask bits below s); its triangles are brickTris[subTriBegin[i] ..
+// subTriBegin[i + 1]).
 // Names: every global, block and function here starts with bvx / Bvx / BVX_ (with brickvox_frame.h,
 // fdiv.glsl adds fdivRn and bvxFdivUnpack).
 //
@@ -60,9 +64,10 @@
 
 layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 0) readonly buffer BvxTraceCellBrick { uint bvxCellBrick[]; };
 layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 4) readonly buffer BvxTraceBrickMask { uvec2 bvxBrickMask[]; };
-layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 5) readonly buffer BvxTraceBrickTriBegin { uint bvxBrickTriBegin[]; };
+layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 5) readonly buffer BvxTraceBrickSubBegin { uint bvxBrickSubBegin[]; };
 layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 6) readonly buffer BvxTraceBrickTris { uint bvxBrickTris[]; };
 layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 7) readonly buffer BvxTraceTriangles { TriRecord bvxTriangles[]; };
+layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 8) readonly buffer BvxTraceSubTriBegin { uint bvxSubTriBegin[]; };
 
 struct BvxTraceGrid {
     vec3 origin;     // GridDesc
@@ -181,9 +186,10 @@ Hit bvxMissHit(uint flags) {
 
 bool bvxCapped(uint maxSteps) { return maxSteps != 0u && bvxSteps >= maxSteps; }
 
-// Tests the triangles of sub-cell `sub`; true when a hit was accepted (written to hit).
+// Tests the triangles of occupied sub-cell `sub` (its index in subTriBegin); true when a hit was
+// accepted (written to hit).
 bool bvxTestSubCell(BvxTraceGrid g, Ray r, bool anyHit, uint sub, float lo, float hi, inout Hit hit) {
-    uint begin = bvxBrickTriBegin[sub], end = bvxBrickTriBegin[sub + 1u];
+    uint begin = bvxSubTriBegin[sub], end = bvxSubTriBegin[sub + 1u];
     float bestT = BVX_TRACE_INF, bestU = 0.0, bestV = 0.0;
     uint best = 0xFFFFFFFFu;
     for (uint i = begin; i < end; ++i) {
@@ -235,7 +241,9 @@ bool bvxWalkBrick(BvxTraceGrid g, Ray r, bool anyHit, uint maxSteps, uint b, ive
         if (bit != 0u) {
             precise float lo = tSub - bvxWeps;
             precise float hi = tSubExit + bvxWeps;
-            if (bvxTestSubCell(g, r, anyHit, b * BVX_BRICK_CELLS + s, lo, hi, hit)) return true;
+            // Rank of s among the brick's occupied sub-cells: the set mask bits below it.
+            int below = s < 32u ? bitCount(mask.x & ((1u << s) - 1u)) : bitCount(mask.x) + bitCount(mask.y & ((1u << (s - 32u)) - 1u));
+            if (bvxTestSubCell(g, r, anyHit, bvxBrickSubBegin[b] + uint(below), lo, hi, hit)) return true;
         }
         if (tSubExit >= bvxT1) return true;
         int a = bvxArgMin3(tMaxF);

@@ -60,6 +60,8 @@ layout(scalar, binding = BVX_B_CELL_FLAGS) buffer CellFlags { uint cellFlags[]; 
 layout(scalar, binding = BVX_B_TRI_CELLS) buffer TriCells { uint triCells[]; };
 layout(scalar, binding = BVX_B_CLIP_LIST) buffer ClipList { uint clipList[]; };
 layout(scalar, binding = BVX_B_CLIP_PIECES) buffer ClipPieces { ClipPiece clipPieces[]; };
+layout(scalar, binding = BVX_B_BRICK_SUB_BEGIN) buffer BrickSubBegin { uint brickSubBegin[]; };
+layout(scalar, binding = BVX_B_SUB_TRI_BEGIN) buffer SubTriBegin { uint subTriBegin[]; };
 
 layout(push_constant, scalar) uniform Push { FramePush pc; };
 
@@ -72,3 +74,6 @@ uint linearThread() { return linearGroup() * gl_WorkGroupSize.x + gl_LocalInvoca
 uint entryCount() { return min(info.cellEntries, pc.cellCap); }
 // Bricks of this frame that fit their buffers.
 uint brickCount() { return min(info.bricks, pc.brickCap); }
+// Occupied sub-cells subTriBegin holds (its last entry, the total, at this index at most): one
+// sub-cell has at least one entry, a brick at most 64 sub-cells.
+uint subCellCap() { return min(pc.brickCap * BVX_BRICK_CELLS, pc.subCap); }

@@ -7,6 +7,8 @@
 // min(n, counters[countSlot] * countScale) elements, a count produced earlier on the GPU, so a
 // frame costs what it holds, not what the buffers can hold. totalSlot != ~0 also stores the total
 // in counters[totalSlot] for the host.
+// BVX_SCAN_MASKS (the variant scan_masks): the input holds uvec2 sub-cell masks, element i is
+// their popcount (bitCount of words 2i and 2i + 1): the occupied sub-cells per brick.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_scalar_block_layout : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
@@ -17,6 +19,12 @@ layout(scalar, binding = 1) buffer Out { uint outData[]; };
 layout(scalar, binding = 2) buffer Partials { uint partials[]; };
 layout(scalar, binding = 3) buffer Counters { uint counters[]; };
 layout(push_constant, scalar) uniform Push { ScanPush pc; };
+
+#ifdef BVX_SCAN_MASKS
+uint load(uint i) { return bitCount(inData[2u * i]) + bitCount(inData[2u * i + 1u]); }
+#else
+uint load(uint i) { return inData[i]; }
+#endif
 
 uint elementCount() {
     if (pc.countSlot == 0xFFFFFFFFu) return pc.n;
@@ -71,7 +79,7 @@ void main() {
     uint v[PER_THREAD];
     uint local = 0u;
     for (uint k = 0u; k < PER_THREAD; ++k) {
-        v[k] = first + k < n ? inData[first + k] : 0u;
+        v[k] = first + k < n ? load(first + k) : 0u;
         local += v[k];
     }
     uint total;

@@ -2,17 +2,17 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_scalar_block_layout : require
 // Stage `trace`: one thread per ray, over the public traversal header brickvox_trace.glsl (the
-// same walk as lib/src/trace/trace_cpu.cpp, bit for bit). Bindings: the builder's eight result
-// buffers at 0..7 (no copies; the header reads 0, 4, 5, 6, 7), then rays, hits and optional costs.
+// same walk as lib/src/trace/trace_cpu.cpp, bit for bit). Bindings: the builder's nine result
+// buffers at 0..8 (no copies; the header reads 0, 4..8), then rays, hits and optional costs.
 layout(local_size_x = 64) in;
 #include "brickvox_layout.h"
 #define BVX_TRACE_SET 0
 #define BVX_TRACE_BINDING 0
 #include "brickvox_trace.glsl"
 
-layout(scalar, binding = 8) readonly buffer Rays { Ray rays[]; };
-layout(scalar, binding = 9) writeonly buffer Hits { Hit hits[]; };
-layout(scalar, binding = 10) writeonly buffer Costs { uvec4 costs[]; };  // cells, sub-cells, tests, 0
+layout(scalar, binding = 9) readonly buffer Rays { Ray rays[]; };
+layout(scalar, binding = 10) writeonly buffer Hits { Hit hits[]; };
+layout(scalar, binding = 11) writeonly buffer Costs { uvec4 costs[]; };  // cells, sub-cells, tests, 0
 
 const uint TRACE_ANY_HIT = 1u;
 const uint TRACE_WRITE_COSTS = 2u;

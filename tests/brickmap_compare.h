@@ -17,7 +17,7 @@ inline std::string firstDifference(const bvx::Brickmap& a, const bvx::Brickmap& 
     };
     for (auto s : {cmp(a.cellBrick, b.cellBrick, "cellBrick"), cmp(a.cellTriBegin, b.cellTriBegin, "cellTriBegin"),
                    cmp(a.cellTris, b.cellTris, "cellTris"), cmp(a.brickCell, b.brickCell, "brickCell"),
-                   cmp(a.brickMask, b.brickMask, "brickMask"), cmp(a.brickTriBegin, b.brickTriBegin, "brickTriBegin"),
+                   cmp(a.brickMask, b.brickMask, "brickMask"), cmp(a.brickSubBegin, b.brickSubBegin, "brickSubBegin"), cmp(a.subTriBegin, b.subTriBegin, "subTriBegin"),
                    cmp(a.brickTris, b.brickTris, "brickTris"), cmp(a.triangles, b.triangles, "triangles")})
         if (!s.empty()) return s;
     return {};

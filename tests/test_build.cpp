@@ -47,9 +47,15 @@ void checkStructure(const Brickmap& m) {
     ASSERT_EQ(m.cellBrick.size(), cells);
     ASSERT_EQ(m.cellTriBegin.size(), cells + 1);
     ASSERT_EQ(m.cellTriBegin.back(), m.cellTris.size());
-    ASSERT_EQ(m.brickTriBegin.size(), m.brickCount() * kBrickCells + 1);
-    ASSERT_EQ(m.brickTriBegin.back(), m.brickTris.size());
     ASSERT_EQ(m.brickMask.size(), m.brickCount());
+    ASSERT_EQ(m.brickSubBegin.size(), m.brickCount() + 1);
+    ASSERT_EQ(m.brickSubBegin.front(), 0u);
+    ASSERT_EQ(m.brickSubBegin.back(), m.occupiedSubCells());
+    ASSERT_EQ(m.subTriBegin.size(), m.occupiedSubCells() + 1);
+    ASSERT_EQ(m.subTriBegin.back(), m.brickTris.size());
+    for (size_t b = 0; b < m.brickCount(); ++b)  // one offset per brick: the popcounts' prefixes
+        ASSERT_EQ(m.brickSubBegin[b + 1] - m.brickSubBegin[b], std::uint32_t(std::popcount(m.brickMask[b])));
+    for (size_t i = 0; i + 1 < m.subTriBegin.size(); ++i) ASSERT_LT(m.subTriBegin[i], m.subTriBegin[i + 1]) << "an empty occupied list";
     for (std::uint64_t c = 0; c < cells; ++c) {
         const bool occupied = m.cellTriBegin[c + 1] > m.cellTriBegin[c];
         ASSERT_EQ(m.cellBrick[c] != kEmpty, occupied);
@@ -61,7 +67,8 @@ void checkStructure(const Brickmap& m) {
     for (size_t b = 0; b < m.brickCount(); ++b) {
         ASSERT_NE(m.brickMask[b], 0u) << "an occupied cell has an empty brick";
         for (std::uint32_t s = 0; s < kBrickCells; ++s) {
-            const auto lo = m.brickTriBegin[b * kBrickCells + s], hi = m.brickTriBegin[b * kBrickCells + s + 1];
+            const auto list = m.subCellList(b, s);
+            const auto lo = list.first, hi = list.last;
             ASSERT_EQ((m.brickMask[b] >> s & 1) != 0, hi > lo);
             for (auto e = lo + 1; e < hi; ++e) ASSERT_LT(m.brickTris[e - 1], m.brickTris[e]);
         }
@@ -70,7 +77,7 @@ void checkStructure(const Brickmap& m) {
 
 bool sameMap(const Brickmap& a, const Brickmap& b) {
     return a.cellBrick == b.cellBrick && a.cellTriBegin == b.cellTriBegin && a.cellTris == b.cellTris &&
-           a.brickCell == b.brickCell && a.brickMask == b.brickMask && a.brickTriBegin == b.brickTriBegin &&
+           a.brickCell == b.brickCell && a.brickMask == b.brickMask && a.brickSubBegin == b.brickSubBegin && a.subTriBegin == b.subTriBegin &&
            a.brickTris == b.brickTris;
 }
 }  // namespace
@@ -93,7 +100,8 @@ TEST(Build, ListsHoldExactlyTheOverlappedCells) {
         const glm::uvec3 cc(c % m.grid.dims.x, (c / m.grid.dims.x) % m.grid.dims.y, c / (m.grid.dims.x * m.grid.dims.y));
         for (std::uint32_t sidx = 0; sidx < kBrickCells; ++sidx) {
             const glm::uvec3 sc = cc * kBrickDim + layout::bvxSubCoord(sidx);
-            for (auto e = m.brickTriBegin[br * 64 + sidx]; e < m.brickTriBegin[br * 64 + sidx + 1]; ++e)
+            const auto list = m.subCellList(br, sidx);
+            for (auto e = list.first; e < list.last; ++e)
                 subsOf[m.brickTris[e]].insert(sc.x + std::uint64_t(sd.x) * (sc.y + std::uint64_t(sd.y) * sc.z));
         }
     }

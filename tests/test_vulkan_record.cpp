@@ -4,6 +4,7 @@
 // world-anchored grid keeping a static mesh's voxels still; automatic grids recorded (recordBuild
 // and DynamicScene::record), their statistics arriving lagged. Validation (with synchronization
 // validation in the frames-in-flight and automatic-grid tests) must stay silent.
+#include <bit>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -557,8 +558,10 @@ TEST_F(VulkanRecord, AnchoredGridKeepsStaticVoxels) {
             const std::uint32_t c = m.brickCell[b];
             const long cx = c % m.grid.dims.x, cy = (c / m.grid.dims.x) % m.grid.dims.y, cz = c / (m.grid.dims.x * m.grid.dims.y);
             for (std::uint32_t s = 0; s < 64; ++s) {
+                if (!(m.brickMask[b] >> s & 1)) continue;
+                const std::uint32_t i = m.brickSubBegin[b] + std::uint32_t(std::popcount(m.brickMask[b] & ((std::uint64_t(1) << s) - 1)));
                 bool staticTri = false;
-                for (std::uint32_t e = m.brickTriBegin[b * 64 + s]; e < m.brickTriBegin[b * 64 + s + 1]; ++e)
+                for (std::uint32_t e = m.subTriBegin[i]; e < m.subTriBegin[i + 1]; ++e)
                     staticTri = staticTri || m.triangles[m.brickTris[e]].meshId == 0;
                 if (staticTri)
                     voxels.insert({(k[0] + cx) * 4 + (s & 3), (k[1] + cy) * 4 + ((s >> 2) & 3), (k[2] + cz) * 4 + (s >> 4)});

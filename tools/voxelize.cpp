@@ -92,8 +92,8 @@ ListLengths listLengths(const bvx::Brickmap& m) {
     for (std::size_t b = 0; b < m.brickMask.size(); ++b)
         for (std::uint32_t s = 0; s < 64; ++s)
             if (m.brickMask[b] >> s & 1) {
-                const std::size_t i = b * 64 + s;
-                const std::uint32_t n = m.brickTriBegin[i + 1] - m.brickTriBegin[i];
+                const bvx::Brickmap::ListRange r = m.subCellList(b, s);
+                const std::uint32_t n = r.last - r.first;
                 ++lists;
                 entries += n;
                 l.max = std::max(l.max, n);
@@ -245,7 +245,7 @@ int runVoxelize(int argc, char** argv) {
                 if (bvx::Status s = cpuFrames->scene().build(spec); !s) return fail("CPU reference build failed: " + s.message());
                 const bvx::Brickmap& ref = cpuFrames->scene().builder().result();
                 gpuEqualsCpu = ref.cellBrick == map.cellBrick && ref.cellTriBegin == map.cellTriBegin && ref.cellTris == map.cellTris &&
-                               ref.brickMask == map.brickMask && ref.brickTriBegin == map.brickTriBegin && ref.brickTris == map.brickTris;
+                               ref.brickMask == map.brickMask && ref.brickSubBegin == map.brickSubBegin && ref.subTriBegin == map.subTriBegin && ref.brickTris == map.brickTris;
                 checked.triangles = ref.triangles;
             }
             auto r = bvx::validateOccupancy(checked);

@@ -328,8 +328,9 @@ bvx::Status Renderer::createTargets() {
 void Renderer::writeSets(Slot& s, const bvx::VulkanBrickmapBuffers& map) {
     std::vector<VkDescriptorBufferInfo> buffers;
     buffers.reserve(VB_BINDINGS + 1);
-    const bvx::VulkanBufferRange* ranges[8] = {&map.cellBrick, &map.cellTriBegin, &map.cellTris,     &map.brickCell,
-                                               &map.brickMask, &map.brickTriBegin, &map.brickTris, &map.triangleRecords};
+    const bvx::VulkanBufferRange* ranges[VB_MAP_BINDINGS] = {&map.cellBrick,     &map.cellTriBegin, &map.cellTris,
+                                                             &map.brickCell,     &map.brickMask,    &map.brickSubBegin,
+                                                             &map.brickTris,     &map.triangleRecords, &map.subTriBegin};
     std::vector<VkWriteDescriptorSet> writes;
     auto addBuffer = [&](VkDescriptorSet set, std::uint32_t binding, VkDescriptorBufferInfo info) {
         buffers.push_back(info);
@@ -341,7 +342,7 @@ void Renderer::writeSets(Slot& s, const bvx::VulkanBrickmapBuffers& map) {
         w.pBufferInfo = &buffers.back();
         writes.push_back(w);
     };
-    for (std::uint32_t i = 0; i < 8; ++i) addBuffer(s.computeSet, i, bufferInfo(*ranges[i]));
+    for (std::uint32_t i = 0; i < VB_MAP_BINDINGS; ++i) addBuffer(s.computeSet, i, bufferInfo(*ranges[i]));
     addBuffer(s.computeSet, VB_FRAME_INFO, bufferInfo(map.frameInfo));
     addBuffer(s.computeSet, VB_PIXELS, {mPixels.buffer, 0, VK_WHOLE_SIZE});
     addBuffer(s.computeSet, VB_OVERLAY, {s.overlay.buffer, 0, VK_WHOLE_SIZE});

@@ -1,5 +1,6 @@
 // The build result: the brickmap buffers of the layout table, on the host.
 #pragma once
+#include <bit>
 #include <cstdint>
 #include <vector>
 
@@ -15,14 +16,32 @@ struct Brickmap {
     std::vector<std::uint32_t> cellTris;      // triangle indices (into `triangles`)
     std::vector<std::uint32_t> brickCell;     // per brick: linear coarse cell index
     std::vector<std::uint64_t> brickMask;     // per brick: bit bvxSubIndex(s) set if occupied
-    std::vector<std::uint32_t> brickTriBegin; // CSR offsets over brick sub-cells, bricks*64 + 1
-    std::vector<std::uint32_t> brickTris;     // triangle indices per sub-cell
+    // Occupied sub-cells only, numbered brick by brick in sub-cell index order: brick b's are
+    // brickSubBegin[b] .. brickSubBegin[b + 1] - 1 (bricks + 1 entries: prefixes of the masks'
+    // popcounts); occupied sub-cell i lists brickTris[subTriBegin[i] .. subTriBegin[i + 1])
+    // (occupiedSubCells + 1 entries). One offset per brick and popcount ranks inside it, instead
+    // of 65 offsets per brick.
+    std::vector<std::uint32_t> brickSubBegin;
+    std::vector<std::uint32_t> subTriBegin;
+    std::vector<std::uint32_t> brickTris;     // triangle indices per occupied sub-cell
     std::vector<TriRecord> triangles;         // every input triangle, in input order; a rejected
                                               // (non-finite) one has NaN coordinates and no cell
 
     std::size_t brickCount() const { return brickCell.size(); }
     std::uint64_t occupiedSubCells() const;
     std::uint64_t byteSize() const;
+    // The list of sub-cell `sub` (bvxSubIndex, 0..63) of brick `brick`: brickTris[first, last);
+    // empty when the sub-cell is not occupied. The rank of the sub-cell among the brick's occupied
+    // ones is the popcount of the mask's lower bits.
+    struct ListRange {
+        std::uint32_t first = 0, last = 0;
+    };
+    ListRange subCellList(std::size_t brick, std::uint32_t sub) const {
+        const std::uint64_t mask = brickMask[brick];
+        if (!(mask >> sub & 1)) return {};
+        const std::uint32_t i = brickSubBegin[brick] + std::uint32_t(std::popcount(mask & ((std::uint64_t(1) << sub) - 1)));
+        return {subTriBegin[i], subTriBegin[i + 1]};
+    }
     // True when sub-cell (x,y,z) of the whole grid (x in 0..4*dims.x-1) is occupied.
     bool subCellOccupied(std::uint32_t x, std::uint32_t y, std::uint32_t z) const;
 };

@@ -16,7 +16,7 @@ std::uint64_t Brickmap::occupiedSubCells() const {
 std::uint64_t Brickmap::byteSize() const {
     auto bytes = [](const auto& v) { return std::uint64_t(v.size()) * sizeof(v[0]); };
     return sizeof(GridDesc) + bytes(cellBrick) + bytes(cellTriBegin) + bytes(cellTris) + bytes(brickCell) +
-           bytes(brickMask) + bytes(brickTriBegin) + bytes(brickTris) + bytes(triangles);
+           bytes(brickMask) + bytes(brickSubBegin) + bytes(subTriBegin) + bytes(brickTris) + bytes(triangles);
 }
 
 bool Brickmap::subCellOccupied(std::uint32_t x, std::uint32_t y, std::uint32_t z) const {

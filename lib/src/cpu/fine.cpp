@@ -53,13 +53,20 @@ Status stageFine(const FrameTriangles& tris, unsigned threads, Brickmap& out) {
     for (const auto& l : lists) entries += l.size();
     if (entries > 0xFFFFFFFFull)
         return Status(ErrorCode::OutOfMemory, "fine stage: " + std::to_string(entries) + " sub-cell entries exceed 2^32-1");
-    out.brickTriBegin.assign(bricks * kBrickCells + 1, 0);
+    // Offsets for the occupied sub-cells only, brick by brick in sub-cell order.
+    out.brickSubBegin.assign(bricks + 1, 0);
+    out.subTriBegin.clear();
     std::uint32_t sum = 0;
-    for (std::size_t i = 0; i < bricks * kBrickCells; ++i) {
-        out.brickTriBegin[i] = sum;
-        sum += subCount[i];
+    for (std::size_t b = 0; b < bricks; ++b) {
+        out.brickSubBegin[b] = std::uint32_t(out.subTriBegin.size());
+        for (std::uint32_t s = 0; s < kBrickCells; ++s)
+            if (out.brickMask[b] >> s & 1) {
+                out.subTriBegin.push_back(sum);
+                sum += subCount[b * kBrickCells + s];
+            }
     }
-    out.brickTriBegin[bricks * kBrickCells] = sum;
+    out.brickSubBegin[bricks] = std::uint32_t(out.subTriBegin.size());
+    out.subTriBegin.push_back(sum);
     out.brickTris.clear();
     out.brickTris.reserve(entries);
     for (const auto& l : lists) out.brickTris.insert(out.brickTris.end(), l.begin(), l.end());

@@ -38,7 +38,7 @@ Result<std::uint64_t> stageCoarse(const FrameTriangles& tris, const GridDesc& gr
 void stageBricks(Brickmap& out);
 
 // fine: rasterizes each (cell, triangle) pair into the cell's 4x4x4 sub-cells: brickMask and
-// brickTriBegin / brickTris sorted by triangle.
+// brickSubBegin / subTriBegin / brickTris sorted by triangle.
 Status stageFine(const FrameTriangles& tris, unsigned threads, Brickmap& out);
 
 }  // namespace bvx::cpu

@@ -181,7 +181,8 @@ private:
 
     // Tests the triangles of sub-cell `sub`; true when a hit was accepted (written to res).
     bool testSubCell(const Ray& r, std::uint64_t sub, float lo, float hi, RayResult& res) const {
-        const std::uint32_t begin = mMap.brickTriBegin[sub], end = mMap.brickTriBegin[sub + 1];
+        const Brickmap::ListRange list = mMap.subCellList(std::size_t(sub / layout::BVX_BRICK_CELLS), std::uint32_t(sub % layout::BVX_BRICK_CELLS));
+        const std::uint32_t begin = list.first, end = list.last;
         const float o[3] = {r.origin.x, r.origin.y, r.origin.z}, d[3] = {r.dir.x, r.dir.y, r.dir.z};
         float bestT = kInf, bestU = 0, bestV = 0;
         std::uint32_t best = kNoTriangle;

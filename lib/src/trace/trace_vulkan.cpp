@@ -25,7 +25,8 @@ struct TracePush {
 static_assert(sizeof(TracePush) == 52);
 constexpr std::uint32_t kAnyHit = 1u, kWriteCosts = 2u;  // TRACE_* of the shader
 
-constexpr std::uint32_t kBindings = 11;   // 8 brickmap buffers, rays, hits, costs
+constexpr std::uint32_t kMapBindings = 9;  // the brickmap buffers (VulkanBrickmapBuffers order), then rays, hits, costs
+constexpr std::uint32_t kBindings = kMapBindings + 3;
 constexpr std::uint32_t kRingSets = VulkanTracer::kRecordSlots;  // descriptor sets record() rotates through
 constexpr std::uint32_t kGroup = 64;      // local_size_x of the shader
 constexpr std::uint32_t kMaxGroups = 65535;
@@ -118,14 +119,18 @@ struct VulkanTracer::Impl {
                       const VulkanBufferRange& hitR, std::uint32_t n, const TraceOptions& o, const VulkanBufferRange* costR) {
         if (cmd == VK_NULL_HANDLE) return bad("command buffer is VK_NULL_HANDLE");
         if (Status s = validateGrid(map.grid); !s) return bad("brickmap grid: " + s.message());
-        const VulkanBufferRange* parts[8] = {&map.cellBrick, &map.cellTriBegin, &map.cellTris, &map.brickCell,
-                                             &map.brickMask, &map.brickTriBegin, &map.brickTris, &map.triangleRecords};
-        const char* names[8] = {"cellBrick", "cellTriBegin", "cellTris", "brickCell", "brickMask", "brickTriBegin", "brickTris", "triangles"};
+        const VulkanBufferRange* parts[kMapBindings] = {&map.cellBrick, &map.cellTriBegin, &map.cellTris,
+                                                        &map.brickCell, &map.brickMask,    &map.brickSubBegin,
+                                                        &map.brickTris, &map.triangleRecords, &map.subTriBegin};
+        const char* names[kMapBindings] = {"cellBrick", "cellTriBegin", "cellTris", "brickCell", "brickMask",
+                                           "brickSubBegin", "brickTris", "triangles", "subTriBegin"};
         const std::uint64_t cells = cellCount(map.grid);
-        const VkDeviceSize need[8] = {cells * 4, (cells + 1) * 4, VkDeviceSize(map.cellEntries) * 4, VkDeviceSize(map.bricks) * 4,
-                                      VkDeviceSize(map.bricks) * 8, (VkDeviceSize(map.bricks) * kBrickCells + 1) * 4,
-                                      VkDeviceSize(map.subCellEntries) * 4, VkDeviceSize(map.triangles) * sizeof(TriRecord)};
-        for (int i = 0; i < 8; ++i)
+        const VkDeviceSize need[kMapBindings] = {cells * 4, (cells + 1) * 4, VkDeviceSize(map.cellEntries) * 4,
+                                                 VkDeviceSize(map.bricks) * 4, VkDeviceSize(map.bricks) * 8,
+                                                 (VkDeviceSize(map.bricks) + 1) * 4, VkDeviceSize(map.subCellEntries) * 4,
+                                                 VkDeviceSize(map.triangles) * sizeof(TriRecord),
+                                                 (VkDeviceSize(map.occupiedSubCells) + 1) * 4};
+        for (std::uint32_t i = 0; i < kMapBindings; ++i)
             if (Status s = checkRange(*parts[i], need[i], names[i], true); !s) return s;
         if (Status s = checkRange(rayR, VkDeviceSize(n) * sizeof(Ray), "rays", true); !s) return s;
         if (Status s = checkRange(hitR, VkDeviceSize(n) * sizeof(Hit), "hits", true); !s) return s;
@@ -138,10 +143,10 @@ struct VulkanTracer::Impl {
             // An empty list is still bound (the shader never reads it): bind the buffer whole.
             info[i] = {r.buffer, r.offset, r.size == 0 ? VK_WHOLE_SIZE : r.size};
         };
-        for (std::uint32_t i = 0; i < 8; ++i) put(i, *parts[i]);
-        put(8, rayR);
-        put(9, hitR);
-        put(10, withCosts ? *costR : VulkanBufferRange{dummy.buffer, 0, VK_WHOLE_SIZE});
+        for (std::uint32_t i = 0; i < kMapBindings; ++i) put(i, *parts[i]);
+        put(kMapBindings, rayR);
+        put(kMapBindings + 1, hitR);
+        put(kMapBindings + 2, withCosts ? *costR : VulkanBufferRange{dummy.buffer, 0, VK_WHOLE_SIZE});
         VkWriteDescriptorSet w[kBindings];
         for (std::uint32_t i = 0; i < kBindings; ++i) {
             w[i] = {};

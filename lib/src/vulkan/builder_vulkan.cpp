@@ -22,6 +22,9 @@ using namespace layout;
 
 namespace {
 
+// Occupied sub-cells subTriBegin holds: the shaders' subCellCap() (frame.glsl).
+std::uint64_t subCellCap(const FrameSizes& c) { return std::min(c.brickCap * kBrickCells, c.subCap); }
+
 std::string statusText(std::uint32_t status) {
     std::string s;
     auto add = [&](std::uint32_t bit, const char* what) {
@@ -326,8 +329,11 @@ private:
         st.cellEntries = I.cellEntries;
         st.subCellEntries = I.subCellEntries;
         st.occupiedSubCells = I.occupiedSubCells;
+        // Brickmap::byteSize(): cellBrick + cellTriBegin, cellTris, brickCell + brickMask + brickSubBegin,
+        // subTriBegin, brickTris, triangles.
         st.bytes = sizeof(GridDesc) + std::uint64_t(I.cells) * 8 + 4 + std::uint64_t(I.cellEntries) * 4 +
-                   std::uint64_t(I.bricks) * (4 + 8 + 64 * 4) + 4 + std::uint64_t(I.subCellEntries) * 4 + std::uint64_t(f.triangles) * 48;
+                   std::uint64_t(I.bricks) * (4 + 8 + 4) + 4 + (std::uint64_t(I.occupiedSubCells) + 1) * 4 +
+                   std::uint64_t(I.subCellEntries) * 4 + std::uint64_t(f.triangles) * 48;
         st.complete = I.status == 0;
         if (f.gridMode == BVX_GRID_AUTO) {  // how the grid pass chose the grid (bvx::autoGrid's AutoGrid)
             AutoGridStats& a = st.autoGrid;
@@ -398,19 +404,22 @@ private:
             const std::uint64_t bricks = std::min<std::uint64_t>(I.bricks, f.capacity.brickCap);
             const std::uint64_t entries = std::min<std::uint64_t>(I.cellEntries, f.capacity.cellCap);
             const std::uint64_t subs = std::min<std::uint64_t>(I.subCellEntries, f.capacity.subCap);
+            const std::uint64_t occupied = std::min<std::uint64_t>(I.occupiedSubCells, subCellCap(f.capacity));
             mBuffers.grid = I.grid;
             mBuffers.bricks = std::uint32_t(bricks);
             mBuffers.cellEntries = std::uint32_t(entries);
             mBuffers.subCellEntries = std::uint32_t(subs);
+            mBuffers.occupiedSubCells = std::uint32_t(occupied);
             mBuffers.triangles = f.triangles;
             mBuffers.cellBrick = range(BVX_B_CELL_BRICK, cells * 4);
             mBuffers.cellTriBegin = range(BVX_B_CELL_TRI_BEGIN, (cells + 1) * 4);
             mBuffers.cellTris = range(BVX_B_CELL_TRIS, entries * 4);
             mBuffers.brickCell = range(BVX_B_BRICK_CELL, bricks * 4);
             mBuffers.brickMask = range(BVX_B_BRICK_MASK, bricks * 8);
-            mBuffers.brickTriBegin = range(BVX_B_BRICK_TRI_BEGIN, (bricks * kBrickCells + 1) * 4);
+            mBuffers.brickSubBegin = range(BVX_B_BRICK_SUB_BEGIN, (bricks + 1) * 4);
             mBuffers.brickTris = range(BVX_B_BRICK_TRIS, subs * 4);
             mBuffers.triangleRecords = range(BVX_B_TRIANGLES, std::uint64_t(f.triangles) * 48);
+            mBuffers.subTriBegin = range(BVX_B_SUB_TRI_BEGIN, (occupied + 1) * 4);
             return;
         }
         const FrameSizes& c = f.capacity;
@@ -420,9 +429,10 @@ private:
         mBuffers.cellTris = range(BVX_B_CELL_TRIS, c.cellCap * 4);
         mBuffers.brickCell = range(BVX_B_BRICK_CELL, c.brickCap * 4);
         mBuffers.brickMask = range(BVX_B_BRICK_MASK, c.brickCap * 8);
-        mBuffers.brickTriBegin = range(BVX_B_BRICK_TRI_BEGIN, (c.brickCap * kBrickCells + 1) * 4);
+        mBuffers.brickSubBegin = range(BVX_B_BRICK_SUB_BEGIN, (c.brickCap + 1) * 4);
         mBuffers.brickTris = range(BVX_B_BRICK_TRIS, c.subCap * 4);
         mBuffers.triangleRecords = range(BVX_B_TRIANGLES, std::uint64_t(f.triangles) * 48);
+        mBuffers.subTriBegin = range(BVX_B_SUB_TRI_BEGIN, (subCellCap(c) + 1) * 4);
     }
 
     // Copies the current frame's result buffers to mResult through one staging buffer. On the
@@ -433,10 +443,12 @@ private:
             harvest(f, true);
             publish(std::uint32_t(mCurrent));
         }
-        const VulkanBufferRange* parts[] = {&mBuffers.cellBrick, &mBuffers.cellTriBegin, &mBuffers.cellTris, &mBuffers.brickCell,
-                                            &mBuffers.brickMask, &mBuffers.brickTriBegin, &mBuffers.brickTris, &mBuffers.triangleRecords};
-        VkDeviceSize total = 0, offsets[8];
-        for (int i = 0; i < 8; ++i) {
+        const VulkanBufferRange* parts[] = {&mBuffers.cellBrick,     &mBuffers.cellTriBegin, &mBuffers.cellTris,
+                                            &mBuffers.brickCell,     &mBuffers.brickMask,    &mBuffers.brickSubBegin,
+                                            &mBuffers.brickTris,     &mBuffers.triangleRecords, &mBuffers.subTriBegin};
+        constexpr int kParts = int(std::size(parts));
+        VkDeviceSize total = 0, offsets[kParts];
+        for (int i = 0; i < kParts; ++i) {
             offsets[i] = total;
             total += (parts[i]->size + 15) / 16 * 16;
         }
@@ -448,7 +460,7 @@ private:
         }
         VkCommandBuffer cmd = mSubmitter->begin();
         if (cmd == VK_NULL_HANDLE) return Status(ErrorCode::DeviceError, "the builder's command buffer is still in use");
-        for (int i = 0; i < 8; ++i) {
+        for (int i = 0; i < kParts; ++i) {
             if (parts[i]->size == 0) continue;
             VkBufferCopy c{parts[i]->offset, offsets[i], parts[i]->size};
             vkCmdCopyBuffer(cmd, parts[i]->buffer, mStaging.buffer, 1, &c);
@@ -468,9 +480,10 @@ private:
         take(m.cellTris, 2);
         take(m.brickCell, 3);
         take(m.brickMask, 4);
-        take(m.brickTriBegin, 5);
+        take(m.brickSubBegin, 5);
         take(m.brickTris, 6);
         take(m.triangles, 7);
+        take(m.subTriBegin, 8);
         mResult = std::move(m);
         mDownloaded = true;
         return Status::ok();

@@ -12,15 +12,17 @@ constexpr const char* kBindingNames[BVX_FRAME_BINDINGS] = {
     "inTris", "snapped", "triangles", "frameInfo", "bigList", "cellCount", "cellTriBegin", "triEntries", "cellTris",
     "entryCell", "brickScan", "cellBrick", "brickCell", "brickMask", "entryMask", "subCount", "brickTriBegin", "brickTris",
     "pairKeys", "pairValues", "triEntryBegin", "entrySubs", "entrySubBegin", "fineKeys", "fineValues", "fineKeysSorted",
-    "cellFlags", "triCells", "clipList", "clipPieces"};
+    "cellFlags", "triCells", "clipList", "clipPieces", "brickSubBegin", "subTriBegin"};
 constexpr VkDeviceSize kScanChunk = 1024;
 // (input, output) of the five scans: cells -> list offsets, triangles -> pair offsets, occupied
-// flags -> brick ids, sub-cells -> list offsets, entries -> fine pair offsets.
+// flags -> brick ids, sub-cells -> list offsets (scratch), entries -> fine pair offsets, brick masks
+// (their popcounts, pipeline scanMasks) -> the bricks' first occupied sub-cells.
 constexpr std::uint32_t kScanIo[kScanSets][2] = {{BVX_B_CELL_COUNT, BVX_B_CELL_TRI_BEGIN},
                                                  {BVX_B_TRI_ENTRIES, BVX_B_TRI_ENTRY_BEGIN},
                                                  {BVX_B_CELL_FLAGS, BVX_B_BRICK_SCAN},
                                                  {BVX_B_SUB_COUNT, BVX_B_BRICK_TRI_BEGIN},
-                                                 {BVX_B_ENTRY_SUBS, BVX_B_ENTRY_SUB_BEGIN}};
+                                                 {BVX_B_ENTRY_SUBS, BVX_B_ENTRY_SUB_BEGIN},
+                                                 {BVX_B_BRICK_MASK, BVX_B_BRICK_SUB_BEGIN}};
 }  // namespace
 
 const char* bindingName(std::uint32_t b) { return b < BVX_FRAME_BINDINGS ? kBindingNames[b] : "?"; }
@@ -45,6 +47,9 @@ VkDeviceSize bindingBytes(std::uint32_t b, const FrameSizes& s) {
         case BVX_B_BRICK_MASK: return s.brickCap * 8;
         case BVX_B_SUB_COUNT: return subs * u;
         case BVX_B_BRICK_TRI_BEGIN: return (subs + 1) * u;
+        case BVX_B_BRICK_SUB_BEGIN: return (s.brickCap + 1) * u;
+        // Occupied sub-cells are at most bricks * 64 and at most the sub-cell entries (the shaders' subCellCap()).
+        case BVX_B_SUB_TRI_BEGIN: return (std::min(subs, s.subCap) + 1) * u;
         case BVX_B_BRICK_TRIS: case BVX_B_FINE_KEYS: case BVX_B_FINE_VALUES: case BVX_B_FINE_KEYS_SORTED: return s.subCap * u;
         default: return 0;
     }

@@ -33,7 +33,7 @@ inline constexpr const char* kPassNames[kStamps - 1] = {"grid", "setup", "coarse
 // is made: a guard band that no pass may touch (checked by the tests after overflowing frames).
 inline constexpr VkDeviceSize kGuardBytes = 64;
 inline constexpr std::uint32_t kGuardWord = 0xB0B0B0B0u;  // start, after setup, coarse, bricks, fine
-inline constexpr std::uint32_t kScanSets = 5;
+inline constexpr std::uint32_t kScanSets = 6;  // kScanIo in frame.cpp; the last runs scanMasks
 // The FrameInfo buffer: FrameInfo, then the automatic grid's two edge histograms (brickvox_frame.h).
 inline constexpr VkDeviceSize kInfoBytes = sizeof(layout::FrameInfo) + 2 * VkDeviceSize(layout::BVX_EDGE_BINS) * 4;
 

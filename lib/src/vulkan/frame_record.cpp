@@ -164,14 +164,16 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
         passBarrier(cmd);
     };
     // Exclusive scan of up to `bound` elements (count from FrameInfo word countSlot when given),
-    // with the chunk passes sized by the DispatchArgs at `indirect` when given.
+    // with the chunk passes sized by the DispatchArgs at `indirect` when given (at least one group
+    // per 1024 elements; surplus groups return at once); `pipe`: a variant of scan.comp (scanMasks).
     auto scan = [&](std::uint32_t set, std::uint64_t bound, std::uint32_t totalSlot, std::uint32_t countSlot,
-                    std::uint32_t countScale, long indirect) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, P.scan.pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, P.scan.layout, 0, 1, &f.scanSets[set], 0, nullptr);
+                    std::uint32_t countScale, long indirect, const Pipeline* pipe = nullptr) {
+        const Pipeline& sp0 = pipe ? *pipe : P.scan;
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, sp0.pipeline);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, sp0.layout, 0, 1, &f.scanSets[set], 0, nullptr);
         for (std::uint32_t mode = 0; mode < 3; ++mode) {
             ScanPush sp{std::uint32_t(bound), mode, countSlot, countScale, totalSlot};
-            vkCmdPushConstants(cmd, P.scan.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof sp, &sp);
+            vkCmdPushConstants(cmd, sp0.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof sp, &sp);
             if (mode == 1) vkCmdDispatch(cmd, 1, 1, 1);
             else if (indirect >= 0) vkCmdDispatchIndirect(cmd, info, VkDeviceSize(indirect));
             else dispatchLinear(cmd, groupsFor(bound, 1024));
@@ -231,8 +233,15 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
          offsetof(FrameInfo, subScanArgs));
     scan(4, cap.cellCap, kNoSlot, BVX_INFO_SLOT(cellEntries), 1, offsetof(FrameInfo, entryScanArgs));
     args(4);
+    // The compact sub-cell index: the masks' popcounts scanned into brickSubBegin (the total,
+    // occupiedSubCells, at [bricks]); subTriBegin's last entry and its capacity check (args 6).
+    scan(5, cap.brickCap, BVX_INFO_SLOT(occupiedSubCells), BVX_INFO_SLOT(bricks), 1, offsetof(FrameInfo, brickArgs), &P.scanMasks);
+    args(6);
     stamp(9);
+    // The fine pairs, and the occupied sub-cells' list offsets compacted from the per-sub-cell scan
+    // into subTriBegin (independent: one barrier).
     run(P.fineFill, 0, 0, offsetof(FrameInfo, entryArgs));
+    run(P.bricksCompact, 0, 0, offsetof(FrameInfo, brickArgs));
     passBarrier(cmd);
     stamp(10);
     f.fineSort.record(cmd, keyBitsFor(cap.brickCap * kBrickCells));

@@ -4,6 +4,7 @@
 
 #include "args_spv.h"
 #include "bounds_spv.h"
+#include "bricks_compact_spv.h"
 #include "bricks_spv.h"
 #include "coarse_count_big_spv.h"
 #include "coarse_copy_spv.h"
@@ -14,6 +15,7 @@
 #include "fine_fill_spv.h"
 #include "gather_spv.h"
 #include "grid_spv.h"
+#include "scan_masks_spv.h"
 #include "scan_spv.h"
 #include "setup_clip_spv.h"
 #include "setup_spv.h"
@@ -39,9 +41,11 @@ Status Pipelines::create(const Context& ctx) {
         {&coarseFillBig, coarse_fill_big_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "coarse_fill_big"},
         {&coarseCopy, coarse_copy_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "coarse_copy"},
         {&bricks, bricks_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "bricks"},
+        {&bricksCompact, bricks_compact_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "bricks_compact"},
         {&fineCount, fine_count_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "fine_count"},
         {&fineFill, fine_fill_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "fine_fill"},
         {&scan, scan_spv, 4, sizeof(ScanPush), "scan"},
+        {&scanMasks, scan_masks_spv, 4, sizeof(ScanPush), "scan_masks"},  // scan's set layout (scan set 5)
         {&bounds, bounds_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "bounds"},
         {&grid, grid_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "grid"},
         {&args, args_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "args"},
@@ -63,7 +67,7 @@ Status Pipelines::create(const Context& ctx) {
 }
 
 void Pipelines::destroy(const Context& ctx) {
-    for (Pipeline* p : {&setup, &setupClip, &coarseCount, &coarseFill, &coarseCountBig, &coarseFillBig, &coarseCopy, &bricks, &fineCount, &fineFill, &scan, &bounds, &grid, &args, &gather})
+    for (Pipeline* p : {&setup, &setupClip, &coarseCount, &coarseFill, &coarseCountBig, &coarseFillBig, &coarseCopy, &bricks, &bricksCompact, &fineCount, &fineFill, &scan, &scanMasks, &bounds, &grid, &args, &gather})
         destroyPipeline(ctx, *p);
     radix.destroy(ctx);
 }

@@ -15,7 +15,8 @@ using layout::ScanPush;
 inline constexpr std::uint32_t kNoSlot = 0xFFFFFFFFu;
 
 struct Pipelines {
-    Pipeline setup, setupClip, coarseCount, coarseFill, coarseCountBig, coarseFillBig, coarseCopy, bricks, fineCount, fineFill, scan, bounds, grid, args, gather;
+    Pipeline setup, setupClip, coarseCount, coarseFill, coarseCountBig, coarseFillBig, coarseCopy, bricks, bricksCompact, fineCount, fineFill, scan, scanMasks, bounds,
+        grid, args, gather;
     RadixSortPipelines radix;
     Status create(const Context& ctx);
     void destroy(const Context& ctx);
