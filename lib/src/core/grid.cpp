@@ -15,26 +15,35 @@ void Bounds::extend(const glm::vec3& p) {
     hi = glm::max(hi, p);
 }
 
-Bounds computeBounds(std::span<const MeshView> meshes) {
-    Bounds b;
+namespace {
+// Calls f(p0, p1, p2) for every triangle whose indices are in range and whose vertices are finite:
+// the triangles the bounds and the automatic grid's histograms count (the GPU's bounds pass too).
+template <typename F>
+void forEachFiniteTriangle(std::span<const MeshView> meshes, F&& f) {
     for (const MeshView& m : meshes) {
         if (!m.positions) continue;
         for (std::size_t t = 0; t < m.triangleCount; ++t) {
             glm::vec3 p[3];
             bool ok = true;
-            for (int c = 0; c < 3; ++c) {
-                std::uint32_t i = detail::readIndex(m, t, c);
-                if (i >= m.vertexCount) {
-                    ok = false;
-                    break;
-                }
-                p[c] = detail::readPosition(m, i);
+            for (int c = 0; c < 3 && ok; ++c) {
+                const std::uint32_t i = detail::readIndex(m, t, c);
+                ok = i < m.vertexCount;
+                if (ok) p[c] = detail::readPosition(m, i);
                 ok = ok && std::isfinite(p[c].x) && std::isfinite(p[c].y) && std::isfinite(p[c].z);
             }
-            if (ok)
-                for (const auto& q : p) b.extend(q);
+            if (ok) f(p[0], p[1], p[2]);
         }
     }
+}
+}  // namespace
+
+Bounds computeBounds(std::span<const MeshView> meshes) {
+    Bounds b;
+    forEachFiniteTriangle(meshes, [&](const glm::vec3& a, const glm::vec3& c, const glm::vec3& d) {
+        b.extend(a);
+        b.extend(c);
+        b.extend(d);
+    });
     return b;
 }
 
@@ -167,20 +176,7 @@ int EdgeHistogram::medianBin() const {
 
 EdgeHistogram edgeHistogram(std::span<const MeshView> meshes) {
     EdgeHistogram h;
-    for (const MeshView& m : meshes) {
-        if (!m.positions) continue;
-        for (std::size_t t = 0; t < m.triangleCount; ++t) {
-            glm::vec3 p[3];
-            bool ok = true;
-            for (int c = 0; c < 3 && ok; ++c) {
-                const std::uint32_t i = detail::readIndex(m, t, c);
-                ok = i < m.vertexCount;
-                if (ok) p[c] = detail::readPosition(m, i);
-                ok = ok && std::isfinite(p[c].x) && std::isfinite(p[c].y) && std::isfinite(p[c].z);
-            }
-            if (ok) h.add(p[0], p[1], p[2]);
-        }
-    }
+    forEachFiniteTriangle(meshes, [&](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) { h.add(a, b, c); });
     return h;
 }
 
