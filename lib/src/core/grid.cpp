@@ -201,6 +201,13 @@ float estimateGridBytes(std::uint64_t cells, const EdgeHistogram& edges, int cel
     return (((dense + tris) + lists) + perBrick) + perSub;
 }
 
+Status autoGridBudgetError(std::uint64_t budget, std::uint64_t triangles) {
+    return Status(ErrorCode::OutOfMemory, "automatic grid: no cell size fits the memory budget of " + std::to_string(budget) +
+                                              " bytes: for " + std::to_string(triangles) +
+                                              " triangles every grid's estimate (48 bytes a triangle, plus its cells, bricks and "
+                                              "lists) is larger; raise the budget");
+}
+
 Result<AutoGrid> autoGrid(const Bounds& b, const EdgeHistogram& edges, std::uint64_t budget) {
     AutoGrid a;
     a.medianBin = edges.medianBin();
@@ -213,9 +220,7 @@ Result<AutoGrid> autoGrid(const Bounds& b, const EdgeHistogram& edges, std::uint
     const std::int64_t maxDim = layout::BVX_MAX_SUBCELLS_PER_AXIS / kBrickDim;
     for (;; ++h, ++a.doublings) {
         if (h > 62)
-            return Status(ErrorCode::OutOfMemory, "automatic grid: no cell size fits the memory budget of " + std::to_string(budget) +
-                                                      " bytes (" + std::to_string(edges.total) + " triangles need at least " +
-                                                      std::to_string(48 * edges.total + 8) + " bytes for their records alone)");
+            return autoGridBudgetError(budget, edges.total);
         const float H = std::ldexp(1.0f, h);
         // The anchored grid's dims for H, as anchorGrid computes them, without its errors.
         std::uint64_t cells = 1;

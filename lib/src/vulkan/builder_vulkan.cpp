@@ -285,10 +285,7 @@ private:
             const std::uint32_t status = f.info.status;
             if ((status & BVX_STATUS_GRID) && spec.automatic()) {  // autoGrid's error (the only one an automatic grid has)
                 const std::uint64_t accepted = f.triangles - std::min(f.triangles, f.info.rejected);
-                return Status(ErrorCode::OutOfMemory, "automatic grid: no cell size fits the memory budget of " +
-                                                          std::to_string(spec.memoryBudget) + " bytes (" + std::to_string(accepted) +
-                                                          " triangles need at least " + std::to_string(48 * accepted + 8) +
-                                                          " bytes for their records alone)");
+                return autoGridBudgetError(spec.memoryBudget, accepted);
             }
             if (status & BVX_STATUS_GRID)
                 return Status(ErrorCode::InvalidArgument, "grid: the frame's " + std::string(spec.anchored() ? "anchored" : "fitted") +
