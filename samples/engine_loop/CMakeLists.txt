@@ -1,6 +1,7 @@
 add_executable(engine_loop main.cpp)
 target_link_libraries(engine_loop PRIVATE brickvox::brickvox)
-target_compile_options(engine_loop PRIVATE -Wall -Wextra)
+# Vulkan structs are value-initialized from their sType only ({VK_STRUCTURE_TYPE_...}), on purpose.
+target_compile_options(engine_loop PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 if(BRICKVOX_BUILD_TESTS)
   # The integration example runs 100 frames of a 57k-triangle animated scene on the Vulkan backend.
   add_test(NAME Sample.EngineLoop100Frames COMMAND engine_loop --backend vulkan --frames 100 --instances 9 --resolution 128 --assets ${BRICKVOX_ASSETS})
