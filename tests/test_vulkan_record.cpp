@@ -350,7 +350,9 @@ TEST_F(VulkanRecord, AutomaticGridStatsArriveLagged) {
             if (k >= int(n)) {  // frame k - n's statistics, harvested when frame k was recorded
                 const BuildStats& st = vk->stats();
                 ASSERT_EQ(st.frameIndex, std::uint64_t(k) - n);
-                if (k >= kFrames - 2) EXPECT_TRUE(st.complete) << st.capacityNote;  // grown by then
+                if (k >= kFrames - 2) {
+                    EXPECT_TRUE(st.complete) << st.capacityNote;  // grown by then
+                }
                 const AutoGridStats& want = (k - n) % 2 ? tight : wide;
                 EXPECT_TRUE(sameAuto(st.autoGrid, want)) << "frame " << k - n << ": " << autoText(st.autoGrid) << " vs " << autoText(want);
             }

@@ -188,6 +188,15 @@ std::uint32_t Gpu::memoryType(std::uint32_t bits, VkMemoryPropertyFlags want) co
     return UINT32_MAX;
 }
 
+bvx::Status Gpu::allocate(const VkMemoryRequirements& req, VkMemoryPropertyFlags want, const char* what, VkDeviceMemory& out) const {
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    ai.allocationSize = req.size;
+    ai.memoryTypeIndex = memoryType(req.memoryTypeBits, want);
+    if (ai.memoryTypeIndex == UINT32_MAX) return bvx::Status(bvx::ErrorCode::DeviceError, std::string("no suitable memory type for ") + what);
+    if (VkResult r = vkAllocateMemory(device, &ai, nullptr, &out); r != VK_SUCCESS) return vkError("vkAllocateMemory", r);
+    return bvx::Status::ok();
+}
+
 bvx::Status Gpu::createBuffer(VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible, Buffer& out) const {
     out = {};
     VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
@@ -198,11 +207,7 @@ bvx::Status Gpu::createBuffer(VkDeviceSize size, VkBufferUsageFlags usage, bool 
     vkGetBufferMemoryRequirements(device, out.buffer, &req);
     const VkMemoryPropertyFlags want = hostVisible ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
                                                    : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
-    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    ai.allocationSize = req.size;
-    ai.memoryTypeIndex = memoryType(req.memoryTypeBits, want);
-    if (ai.memoryTypeIndex == UINT32_MAX) return bvx::Status(bvx::ErrorCode::DeviceError, "no suitable memory type for a buffer");
-    if (VkResult r = vkAllocateMemory(device, &ai, nullptr, &out.memory); r != VK_SUCCESS) return vkError("vkAllocateMemory", r);
+    if (auto s = allocate(req, want, "a buffer", out.memory); !s) return s;
     vkBindBufferMemory(device, out.buffer, out.memory, 0);
     out.size = size;
     if (hostVisible)
@@ -233,11 +238,7 @@ bvx::Status Gpu::createImage(std::uint32_t w, std::uint32_t h, VkFormat format, 
     if (VkResult r = vkCreateImage(device, &ii, nullptr, &out.image); r != VK_SUCCESS) return vkError("vkCreateImage", r);
     VkMemoryRequirements req;
     vkGetImageMemoryRequirements(device, out.image, &req);
-    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    ai.allocationSize = req.size;
-    ai.memoryTypeIndex = memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-    if (ai.memoryTypeIndex == UINT32_MAX) return bvx::Status(bvx::ErrorCode::DeviceError, "no device-local memory for an image");
-    if (VkResult r = vkAllocateMemory(device, &ai, nullptr, &out.memory); r != VK_SUCCESS) return vkError("vkAllocateMemory", r);
+    if (auto s = allocate(req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "an image", out.memory); !s) return s;
     vkBindImageMemory(device, out.image, out.memory, 0);
     VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     vi.image = out.image;

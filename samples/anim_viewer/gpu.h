@@ -70,6 +70,7 @@ public:
 private:
     VkDebugUtilsMessengerEXT mMessenger = VK_NULL_HANDLE;
     std::uint32_t memoryType(std::uint32_t bits, VkMemoryPropertyFlags want) const;
+    bvx::Status allocate(const VkMemoryRequirements& req, VkMemoryPropertyFlags want, const char* what, VkDeviceMemory& out) const;
 };
 
 bvx::Status vkError(const char* what, VkResult r);

@@ -37,7 +37,6 @@ constexpr std::uint32_t kSlots = 2;  // frames in flight
 struct FrameRecord {  // what the viewer keeps of a frame until its slot's fence
     int frame = -1;
     double time = 0;
-    std::uint64_t builderFrame = 0;
     ViewPush push{};
     bool readback = false, check = false;
     std::string screenshot;  // windowed P key: where to write
@@ -89,7 +88,7 @@ private:
     std::vector<Rgba8Image> mThumbs;                  // headless: the contact sheet's thumbnails
     Rgba8Image mLastImage;
     std::vector<vec4> mLastPositions;                 // --check: the previous frame's G-buffer positions
-    FrameReport mLatest;  // the newest completed frame (the overlay shows it)
+    PassTimes mLatestPasses;  // of the newest completed frame (the overlay shows them)
     bvx::BuildStats mLatestBuild;
     int mLatestBuildFrame = -1;  // the viewer frame mLatestBuild is of (-1: the load-time build)
     double mFps = 0;
@@ -178,7 +177,7 @@ std::vector<std::string> App::overlayLines() const {
     std::snprintf(b, sizeof(b), "build (GPU, %s%s): %s ms =%s", of.c_str(),
                   st.complete ? "" : ", INCOMPLETE: buffers grow", fmtMs(st.totalMs).c_str(), stages.c_str());
     l.push_back(b);
-    const PassTimes& p = mLatest.passes;
+    const PassTimes& p = mLatestPasses;
     std::snprintf(b, sizeof(b), "render: G-buffer %s  shadow %s  AO %s  reflect %s  composite %s ms", fmtMs(p.raster).c_str(),
                   fmtMs(p.shadow).c_str(), fmtMs(p.ao).c_str(), fmtMs(p.reflect).c_str(), fmtMs(p.composite).c_str());
     l.push_back(b);
@@ -243,7 +242,6 @@ bvx::Status App::renderFrame(int f) {
     if (VkResult r = vkBeginCommandBuffer(cmd, &bi); r != VK_SUCCESS) return vkError("vkBeginCommandBuffer", r);
     auto recorded = mScene->record(cmd, spec);
     if (!recorded) return recorded.status();
-    rec.builderFrame = recorded->frameIndex;
     // Statistics of an older frame arrive with each record (no wait).
     const bvx::BuildStats& st = mScene->builder().stats();
     if (auto it = mBuilderToViewer.find(st.frameIndex); it != mBuilderToViewer.end()) {
@@ -339,7 +337,7 @@ void App::harvest(std::uint32_t slot) {
     if (rec.frame < 0) return;
     FrameReport& rep = mReports[rec.frame];
     rep.passes = mRenderer->times(slot);
-    mLatest.passes = rep.passes;
+    mLatestPasses = rep.passes;
     const auto now = std::chrono::steady_clock::now();
     const double dt = std::chrono::duration<double>(now - mLastFrameClock).count();
     mLastFrameClock = now;

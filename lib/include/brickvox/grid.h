@@ -111,6 +111,8 @@ struct AutoGrid {
     std::uint64_t estimateBytes = 0;
 };
 Result<AutoGrid> autoGrid(const Bounds& bounds, const EdgeHistogram& edges, std::uint64_t memoryBudget);
+// The same for the frame's meshes: bounds and histograms in one pass over their triangles.
+Result<AutoGrid> autoGrid(std::span<const MeshView> meshes, std::uint64_t memoryBudget);
 // The error of an automatic grid that no cell size fits (OutOfMemory, naming the budget); the
 // same on both backends.
 Status autoGridBudgetError(std::uint64_t memoryBudget, std::uint64_t triangles);

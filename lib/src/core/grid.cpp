@@ -248,6 +248,18 @@ Result<AutoGrid> autoGrid(const Bounds& b, const EdgeHistogram& edges, std::uint
     return a;
 }
 
+Result<AutoGrid> autoGrid(std::span<const MeshView> meshes, std::uint64_t budget) {
+    Bounds b;
+    EdgeHistogram h;
+    forEachFiniteTriangle(meshes, [&](const glm::vec3& p0, const glm::vec3& p1, const glm::vec3& p2) {
+        b.extend(p0);
+        b.extend(p1);
+        b.extend(p2);
+        h.add(p0, p1, p2);
+    });
+    return autoGrid(b, h, budget);
+}
+
 Result<FrameGrid> resolveFrameGrid(const GridSpec& spec, const Bounds& b) {
     if (spec.automatic())
         return Status(ErrorCode::InvalidArgument, "grid: an automatic grid needs the triangles, not only the bounds");
@@ -264,7 +276,7 @@ Result<FrameGrid> resolveFrameGrid(const GridSpec& spec, const Bounds& b) {
 
 Result<FrameGrid> resolveFrameGrid(const GridSpec& spec, std::span<const MeshView> meshes) {
     if (spec.automatic()) {
-        Result<AutoGrid> a = autoGrid(computeBounds(meshes), edgeHistogram(meshes), spec.memoryBudget);
+        Result<AutoGrid> a = autoGrid(meshes, spec.memoryBudget);
         if (!a) return a.status();
         return a->frame;
     }

@@ -24,7 +24,7 @@ public:
         };
         Result<FrameGrid> grid = FrameGrid{};
         if (spec.automatic()) {
-            Result<AutoGrid> a = autoGrid(computeBounds(meshes), edgeHistogram(meshes), spec.memoryBudget);
+            Result<AutoGrid> a = autoGrid(meshes, spec.memoryBudget);
             if (!a) return a.status();
             grid = a->frame;
             st.autoGrid = {true, a->medianBin, a->medianEdge, a->subCellSize, a->doublings, a->estimateBytes, spec.memoryBudget};
