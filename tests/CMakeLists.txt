@@ -148,3 +148,10 @@ if(BRICKVOX_BUILD_TOOLS)
       FAIL_REGULAR_EXPRESSION "\"missed\": [1-9]|\"spurious\": [1-9]|gpu_equals_cpu\": false")
   endforeach()
 endif()
+
+# brickvox bench's naive exact voxelizer equals the CPU build, sub-cell for sub-cell.
+if(BRICKVOX_BUILD_TOOLS)
+  brickvox_test(test_naive_voxelizer ${PROJECT_SOURCE_DIR}/tools/naive_voxelizer.cpp)
+  target_include_directories(test_naive_voxelizer PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/tools/naive_voxelizer.cpp DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+endif()

@@ -125,6 +125,9 @@ bvx::Scene smallTriangles(const std::string& name, unsigned n, glm::vec3 lo, flo
 }  // namespace
 
 int runBench(int argc, char** argv) {
+    // --scene selects the comparison with the peers (bench_compare.cpp); without it, the per-stage suite.
+    for (int i = 2; i < argc; ++i)
+        if (std::string(argv[i]) == "--scene" || std::string(argv[i]).rfind("--scene=", 0) == 0) return runBenchScene(argc, argv);
     Args args;
     if (std::string e = args.parse(argc, argv, 2, {"assets", "backends", "resolution", "instances", "repeat", "device"}, {"json", "help", "no-animated", "no-dense", "passes"});
         !e.empty()) {

@@ -4,4 +4,5 @@ namespace bvxtool {
 int runVoxelize(int argc, char** argv);
 int runTrace(int argc, char** argv);
 int runBench(int argc, char** argv);
+int runBenchScene(int argc, char** argv);  // bench --scene: brickvox against Embree, OpenVDB, a naive voxelizer
 }

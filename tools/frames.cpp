@@ -51,8 +51,10 @@ bvx::Result<std::unique_ptr<FrameSource>> FrameSource::create(const FrameOptions
     bvx::Pose pose;
     bvx::evaluatePose(fs->mModel, fs->mAnimation, 0.0, bvx::TimeMode::Loop, pose);
     std::vector<glm::mat4> mats;
-    for (unsigned c = 0; c < std::max(1u, opt.instances); ++c)
-        fs->mPlacement.push_back(glm::translate(glm::mat4(1.0f), glm::vec3(dx * float(c), 0.0f, 0.0f)));
+    const unsigned copies = std::max(1u, opt.instances);
+    const unsigned side = opt.gridLayout ? unsigned(std::ceil(std::sqrt(double(copies)))) : copies;
+    for (unsigned c = 0; c < copies; ++c)
+        fs->mPlacement.push_back(glm::translate(glm::mat4(1.0f), glm::vec3(dx * float(c % side), 0.0f, dx * float(c / side))));
     for (const auto& p : fs->mModel.primitives) {
         bvx::jointMatrices(fs->mModel, p, pose, mats);
         bvx::Result<bvx::MeshHandle> h = p.skin >= 0 ? fs->mScene->addSkinnedMesh(p.positions, p.joints, p.weights,

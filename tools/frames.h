@@ -16,6 +16,7 @@ struct FrameOptions {
     std::string animation;  // name or index; empty = the first
     int subdivLevel = 0;    // OBJ cages: 0 = no subdivision
     unsigned instances = 1;
+    bool gridLayout = false;  // copies on a square grid in x/z (bench's crowd) instead of a row along x
 };
 
 class FrameSource {
