@@ -155,3 +155,20 @@ if(BRICKVOX_BUILD_TOOLS)
   target_include_directories(test_naive_voxelizer PRIVATE ${PROJECT_SOURCE_DIR}/tools)
   set_source_files_properties(${PROJECT_SOURCE_DIR}/tools/naive_voxelizer.cpp DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 endif()
+
+# Rays as data: the ray/hit file format, and `brickvox trace --rays IN --hits OUT` end to end.
+if(BRICKVOX_BUILD_TOOLS)
+  brickvox_test(test_ray_file ${PROJECT_SOURCE_DIR}/tools/ray_file.cpp)
+  target_include_directories(test_ray_file PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+  add_test(NAME Cli.TraceRayFile COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/ray_file_cli.sh $<TARGET_FILE:brickvox_cli>
+           ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb ${CMAKE_CURRENT_BINARY_DIR}/ray-file)
+  set_tests_properties(Cli.TraceRayFile PROPERTIES PASS_REGULAR_EXPRESSION "ok: round trip" TIMEOUT 120)
+  add_test(NAME Cli.BenchBadResolution COMMAND ${bvx} bench --scene builtin --resolution 64)
+  set_tests_properties(Cli.BenchBadResolution PROPERTIES PASS_REGULAR_EXPRESSION "--resolution must be 128..1024, got 64")
+  add_test(NAME Cli.BenchSceneHelp COMMAND ${bvx} bench --scene builtin --help)
+  set_tests_properties(Cli.BenchSceneHelp PROPERTIES PASS_REGULAR_EXPRESSION "usage: brickvox bench --scene crowd.subdiv.builtin.FILE")
+  # The comparison's JSON keys on a small run (the built-in scene, small picture, no OpenVDB: seconds).
+  add_test(NAME Cli.BenchSceneJson COMMAND ${bvx} bench --scene builtin --resolution 128 --repeat 1 --size 128x96 --no-openvdb --json)
+  set_tests_properties(Cli.BenchSceneJson PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION
+    "\"build_ms\": {\"brickvox\": [0-9.e+-]+, \"brickvox_deform\": [0-9.e+-]+, \"embree_low\": .*\"embree_refit\": .*\"embree_sah\": .*\"openvdb_udf\": null, \"naive\": [0-9.e+-]+}.*\"trace_mrays\": {\"brickvox_primary\": .*\"embree_primary\": .*\"brickvox_shadow\": .*\"embree_shadow\": .*\"brickvox_ao\": .*\"embree_ao\": .*\"frame_ms\": {\"brickvox\": .*\"embree\": .*\"ratios\": {\"build_vs_embree_low\": .*\"primary_vs_embree\": .*\"shadow_vs_embree\": .*\"frame_vs_embree\": .*\"build_vs_naive\": .*\"build_vs_openvdb\": .*\"naive_differs\": 0,")
+endif()

@@ -1,5 +1,5 @@
 add_executable(brickvox_cli brickvox.cpp voxelize.cpp frames.cpp bench.cpp trace.cpp render.cpp naive_voxelizer.cpp
-  bench_compare.cpp bench_measure.cpp bench_scenes.cpp bench_plot.cpp bench_stubs.cpp chart.cpp)
+  bench_compare.cpp bench_measure.cpp bench_scenes.cpp bench_plot.cpp bench_stubs.cpp chart.cpp ray_file.cpp)
 # The snap of the naive voxelizer rounds the subtraction and the multiplication separately.
 set_source_files_properties(naive_voxelizer.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 set_target_properties(brickvox_cli PROPERTIES OUTPUT_NAME brickvox)

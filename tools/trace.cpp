@@ -19,6 +19,7 @@
 #include "commands.h"
 #include "frames.h"
 #include "json.h"
+#include "ray_file.h"
 #include "render.h"
 
 namespace bvxtool {
@@ -51,6 +52,11 @@ const char* kHelp =
     "  --time T           animated SCENE (glTF animation, or an OBJ cage with --subdiv): trace the\n"
     "                     frame at T seconds, deformed as `brickvox voxelize --time` does\n"
     "  --subdiv L         OBJ cage: subdivide to level L (with --time)\n"
+    "  --rays IN          trace the rays of the ray file IN instead of a camera's (format: README,\n"
+    "                     tools/ray_file.h) and write one hit record per ray to --hits OUT\n"
+    "  --hits OUT         the hit file of --rays (t, triangle, u, v, flags; a miss has flags 0)\n"
+    "  --any-hit          with --rays: any-hit queries (shadow rays) instead of closest hits\n"
+    "  --write-rays FILE  also write the primary rays of the picture as a ray file\n"
     "  --json             print one JSON object instead of text\n"
     "  --help             this text\n"
     "\n"
@@ -103,13 +109,63 @@ std::uint64_t countMismatches(const bvx::GridDesc& g, std::span<const bvx::Ray> 
 double since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
+
+// --rays IN --hits OUT: traces the file's rays on the chosen backend and writes their hit records.
+int replayRays(const Args& args, const std::vector<bvx::Ray>& rays, const TraceFn& trace, const bvx::Brickmap* map, unsigned threads,
+               const std::string& input, const std::string& backend, const bvx::Builder& bld) {
+    std::string err;
+    const auto maxSteps = args.getUnsigned("max-steps", 0, err);
+    bvx::TraceOptions opt;
+    opt.anyHit = args.has("any-hit");
+    opt.maxSteps = std::uint32_t(maxSteps.value_or(0));
+    std::vector<bvx::Hit> hits(rays.size());
+    bvx::TraceStats st;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (bvx::Status s = trace(rays, hits, opt, &st, {}); !s) return fail("trace failed: " + s.message());
+    const double ms = since(t0);
+    std::uint64_t mismatches = 0;
+    std::string first;
+    if (args.has("check")) {  // brute force: closest hits as countMismatches, any hits by hit/miss
+        std::vector<bvx::Hit> bf(rays.size());
+        bvx::TraceOptions bo = opt;
+        bo.threads = threads;
+        bvx::traceRaysBruteForce(*map, rays, bf, bo);
+        if (!opt.anyHit) {
+            mismatches = countMismatches(map->grid, rays, hits, bf, first);
+        } else {
+            for (std::size_t i = 0; i < rays.size(); ++i)
+                mismatches += !(hits[i].flags & bvx::kCapped) && (hits[i].flags & (bvx::kHit | bvx::kInvalid)) != (bf[i].flags & (bvx::kHit | bvx::kInvalid));
+        }
+    }
+    if (bvx::Status s = writeHitFile(args.get("hits"), hits); !s) return fail(s.message());
+    const double mrays = ms > 0 ? double(st.rays) / (ms * 1e3) : 0.0;
+    if (args.has("json")) {
+        Json j;
+        j.beginObject().value("input", input).value("backend", backend).value("device", bld.deviceName()).value("rays_file", args.get("rays"));
+        j.value("hits_file", args.get("hits")).value("any_hit", opt.anyHit).value("rays", (unsigned long long)st.rays);
+        j.value("hits", (unsigned long long)st.hits).value("misses", (unsigned long long)(st.rays - st.hits - st.capped - st.invalid));
+        j.value("capped", (unsigned long long)st.capped).value("invalid", (unsigned long long)st.invalid).value("trace_ms", ms).value("mrays_per_s", mrays);
+        if (args.has("check")) j.value("mismatches", (unsigned long long)mismatches);
+        j.endObject();
+        std::printf("%s\n", j.str().c_str());
+    } else {
+        std::printf("traced %llu rays from %s (%s): %llu hits, %llu capped, %llu invalid in %.2f ms (%.3f Mrays/s); wrote %s\n",
+                    (unsigned long long)st.rays, args.get("rays").c_str(), opt.anyHit ? "any hit" : "closest hit", (unsigned long long)st.hits,
+                    (unsigned long long)st.capped, (unsigned long long)st.invalid, ms, mrays, args.get("hits").c_str());
+        if (args.has("check"))
+            std::printf("check %s: %llu mismatches%s%s\n", mismatches ? "FAILED" : "passed", (unsigned long long)mismatches, first.empty() ? "" : ": ",
+                        first.c_str());
+    }
+    return mismatches == 0 ? 0 : 1;
+}
 }  // namespace
 
 int runTrace(int argc, char** argv) {
     Args args;
     if (std::string e = args.parse(argc, argv, 2,
-                                   {"resolution", "size", "camera", "mode", "backend", "out", "time", "device", "threads", "max-steps", "ao-rays", "subdiv"},
-                                   {"check", "json", "help", "vk-validation"});
+                                   {"resolution", "size", "camera", "mode", "backend", "out", "time", "device", "threads", "max-steps", "ao-rays", "subdiv",
+                                    "rays", "hits", "write-rays"},
+                                   {"check", "json", "help", "vk-validation", "any-hit"});
         !e.empty())
         return fail(e + " (see --help)");
     if (args.has("help")) {
@@ -145,6 +201,19 @@ int runTrace(int argc, char** argv) {
     float cam[10];
     if (args.has("camera") && !parseFloats(args.get("camera"), cam, 10))
         return fail("--camera expects ex,ey,ez,tx,ty,tz,ux,uy,uz,fov (10 numbers)");
+
+    // Rays as data: read (and reject a bad file) before any build.
+    const bool rayFile = args.has("rays");
+    if (rayFile != args.has("hits")) return fail(rayFile ? "--rays needs --hits OUT" : "--hits needs --rays IN");
+    if (args.has("any-hit") && !rayFile) return fail("--any-hit applies to --rays only");
+    if (rayFile && (args.has("out") || args.has("mode") || args.has("camera") || args.has("write-rays")))
+        return fail("--rays replaces the camera: --out, --mode, --camera and --write-rays do not apply");
+    std::vector<bvx::Ray> fileRays;
+    if (rayFile) {
+        auto r = readRayFile(args.get("rays"));
+        if (!r) return fail(r.status().message());
+        fileRays = std::move(*r);
+    }
 
     const bool json = args.has("json");
     auto t0 = std::chrono::steady_clock::now();
@@ -207,6 +276,8 @@ int runTrace(int argc, char** argv) {
         return bvx::Status::ok();
     };
 
+    if (rayFile) return replayRays(args, fileRays, trace, map, nThreads, frames ? frames->description() : scene.source, backend, *bld);
+
     bvx::Bounds bounds = bvx::computeBounds(views);
     if (animated)  // the deformed frame's own triangles
         for (const bvx::TriRecord& r : bld->result().triangles)
@@ -220,6 +291,8 @@ int runTrace(int argc, char** argv) {
         camera.fovYDegrees = cam[9];
     }
     const auto rays = bvx::generatePrimaryRays(camera, width, height);
+    if (args.has("write-rays"))
+        if (bvx::Status s = writeRayFile(args.get("write-rays"), rays); !s) return fail(s.message());
     std::vector<bvx::Hit> hits(rays.size());
     std::vector<bvx::RayCost> costs(rays.size());
     bvx::TraceStats st;
