@@ -17,6 +17,7 @@
 #include "commands.h"
 #include "frames.h"
 #include "json.h"
+#include "progress.h"
 
 namespace bvxtool {
 
@@ -217,7 +218,10 @@ int runVoxelize(int argc, char** argv) {
     j.beginObject();
     const bool many = times.size() > 1;
     if (many) j.value("input", source).value("backend", backend).value("device", builder->deviceName()).beginArray("frames");
+    Progress progress;  // on a terminal only: "frame k/N" while each frame of --frames builds
+    std::size_t frameNo = 0;
     for (double time : times) {
+        if (many) progress.update("frame %zu/%zu (t=%g)", ++frameNo, times.size(), time);
         if (frames) {
             if (bvx::Status s = frames->setTime(time); !s) return fail(s.message());
             if (bvx::Status s = frames->scene().build(spec); !s) return fail("build failed at t=" + std::to_string(time) + ": " + s.message());
@@ -225,6 +229,7 @@ int runVoxelize(int argc, char** argv) {
             const auto views = scene.views();
             if (bvx::Status s = builder->build(views, spec); !s) return fail("build failed: " + s.message());
         }
+        progress.done();
         const bvx::Brickmap& map = builder->result();
         const bvx::BuildStats& st = builder->stats();
 #ifdef BRICKVOX_WITH_OPENVDB
