@@ -3,6 +3,8 @@
 // rays from a camera, shadow rays (any hit) towards a light and AO rays (any hit, max distance)
 // from the primary hits. Scene: N instances of a model on a grid (default 20 CesiumMan, 93k
 // triangles). Build times are printed too: the brickmap's point is that it rebuilds every frame.
+// The rays are those of `brickvox bench --scene` (tools/bench_rays.h), which also measures Embree's
+// dynamic LOW/LOW build, refit and packets, OpenVDB and a naive voxelizer: prefer it.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -21,6 +23,7 @@
 #include <brickvox/trace_vulkan.h>
 
 #include "args.h"
+#include "bench_rays.h"
 #include "json.h"
 
 namespace {
@@ -59,38 +62,11 @@ Scene crowd(const Scene& model, unsigned n) {
     return s;
 }
 
-std::uint32_t hashU(std::uint32_t x) {
-    x = x * 747796405u + 2891336453u;
-    x = ((x >> ((x >> 28u) + 4u)) ^ x) * 277803737u;
-    return (x >> 22u) ^ x;
-}
-float unit(std::uint32_t x) { return float(hashU(x) >> 8) * (1.0f / 16777216.0f); }
-
 struct RaySet {
     const char* name;
     std::vector<Ray> rays;
     bool anyHit;
 };
-
-// Shadow and AO rays from the primary hits (same for every backend).
-void secondaryRays(const std::vector<Ray>& primary, const std::vector<Hit>& hits, float offset, float aoDist, unsigned ao,
-                   RaySet& shadow, RaySet& occl) {
-    const glm::vec3 light = glm::normalize(glm::vec3(0.35f, 0.85f, 0.4f));
-    for (std::size_t i = 0; i < primary.size(); ++i) {
-        if (!(hits[i].flags & kHit)) continue;
-        const Ray& r = primary[i];
-        const glm::vec3 n = glm::dot(hits[i].normal, r.dir) > 0 ? -hits[i].normal : hits[i].normal;
-        const glm::vec3 p = r.origin + hits[i].t * r.dir + offset * n;
-        shadow.rays.push_back({p, 0.0f, light, INFINITY});
-        const glm::vec3 a = std::fabs(n.x) > 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
-        const glm::vec3 t = glm::normalize(glm::cross(a, n)), b = glm::cross(n, t);
-        for (unsigned k = 0; k < ao; ++k) {
-            const float phi = 6.2831853f * unit(std::uint32_t(i * 64 + 2 * k)), s2 = unit(std::uint32_t(i * 64 + 2 * k + 1));
-            const glm::vec3 d = std::cos(phi) * std::sqrt(s2) * t + std::sin(phi) * std::sqrt(s2) * b + std::sqrt(1.0f - s2) * n;
-            occl.rays.push_back({p, 0.0f, glm::normalize(d), aoDist});
-        }
-    }
-}
 
 // Embree 3 over the brickmap's own triangle records.
 struct EmbreeScene {
@@ -237,7 +213,8 @@ int main(int argc, char** argv) {
     traceRays(map, primary, ph, {});
     const glm::vec3 ext = map.grid.cellSize * glm::vec3(map.grid.dims);
     RaySet sets[3] = {{"primary", primary, false}, {"shadow", {}, true}, {"ao", {}, true}};
-    secondaryRays(primary, ph, 1e-4f * glm::length(ext), 0.1f * glm::length(bounds.hi - bounds.lo), unsigned(*ao), sets[1], sets[2]);
+    bvxtool::secondaryRays(primary, ph, 1e-4f * glm::length(ext), 0.1f * glm::length(bounds.hi - bounds.lo), unsigned(*ao), sets[1].rays,
+                           sets[2].rays);
 
     std::vector<Row> rows;
     for (const RaySet& s : sets) {
