@@ -1,6 +1,7 @@
 # brickvox::brickvox — core, CPU reference backend, loaders.
 add_library(brickvox
   src/core/brickmap.cpp
+  src/core/tree.cpp
   src/core/grid.cpp
   src/core/raster.cpp
   src/core/snap.cpp

@@ -3,8 +3,9 @@
 // Stage bookkeeping between passes (one thread): checks the counts the GPU just made against the
 // capacities, sets FrameInfo::status, and writes the indirect dispatch arguments of the passes
 // that follow, so every pass costs what the frame holds, not what the buffers can hold.
-// mode 0: after the grid (cell passes); 1: after the coarse count (big and many-cell triangles); 2: after the
-// cell scan (entries); 3: after the brick scan (bricks, sub-cells); 4: after the fine scans;
+// mode 1: after the coarse count (big and many-cell
+// triangles); 2: after the triangle scan (entries); 3: after the run scan (bricks, sub-cells; cellTriBegin's
+// last entry); 4: after the fine scans; 7: after a tree level (its nodes added to FrameInfo::nodes);
 // 5: after setup (triangles to clip); 6: after the mask scan (brickSubBegin): checks the occupied
 // sub-cells against subTriBegin's capacity and writes its last entry, the sub-cell entries' total.
 layout(local_size_x = 1) in;
@@ -20,10 +21,7 @@ DispatchArgs argsFor(uint items, uint perGroup) {
 }
 
 void main() {
-    if (pc.mode == 0u) {
-        info.cellArgs = argsFor(info.cells, 64u);
-        info.cellScanArgs = argsFor(info.cells, 1024u);
-    } else if (pc.mode == 1u) {
+    if (pc.mode == 1u) {
         info.bigArgs = argsFor(info.bigTriangles, 1u);
         info.manyArgs = argsFor(info.manyTriangles, 64u);
     } else if (pc.mode == 2u) {
@@ -34,6 +32,12 @@ void main() {
         if (info.bricks > pc.brickCap) info.status |= BVX_STATUS_BRICKS;
         info.subScanArgs = argsFor(brickCount() * 64u, 1024u);
         info.brickArgs = argsFor(brickCount(), 64u);
+        info.brickScanArgs = argsFor(brickCount(), 1024u);
+        if (info.bricks <= pc.brickCap) cellTriBegin[info.bricks] = entryCount();
+    } else if (pc.mode == 7u) {
+        info.nodes += info.levelNodes;
+        info.levelNodes = 0u;
+        if (info.nodes > pc.nodeCap) info.status |= BVX_STATUS_NODES;
     } else if (pc.mode == 5u) {
         info.clipArgs = argsFor(info.clipCount, 64u);
     } else if (pc.mode == 6u) {

@@ -1,12 +1,12 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Stage `bricks`: one brick per occupied coarse cell, numbered in cell order (compaction by scan).
-// One thread per cell of this frame (indirect over FrameInfo::cellArgs).
-// mode 0 `clear`: cellCount = 0 (before the coarse count; only this frame's cells);
-// mode 1 `flags`: cellFlags = occupied (scanned into brickScan);
-// mode 2 `ids`: cellBrick / brickCell from the scanned flags, and the brick's mask and sub-cell
-// counts cleared for the fine stage (only the bricks of this frame);
-// BVX_COMPACT (the variant bricks_compact, a shader of its own: the cell passes carry none of it, and
+// Stage `bricks`: one brick per run of equal keys among the sorted coarse entries (bricks in key
+// order, compaction by scan). One thread per entry (indirect over FrameInfo::entryArgs):
+// mode 1 `flags`: runFlags = 1 where a run starts (scanned into runScan);
+// mode 2 `ids`: at each run start, brick b = runScan[e]: brickCell (the linear cell of the key),
+// cellTriBegin[b] = e (the last entry, cellTriBegin[bricks], by the args pass), and the brick's mask
+// and sub-cell counts cleared for the fine stage (only the bricks that fit).
+// BVX_COMPACT (the variant bricks_compact, a shader of its own: the entry passes carry none of it, and
 // it touches only its own buffers, so it runs beside the fine fill): one thread per brick,
 // indirect over FrameInfo::brickArgs, after the fine count and the sub-cell and mask scans:
 // subTriBegin[brickSubBegin[b] + rank] = brickTriBegin[b * 64 + s] (the per-sub-cell scan) for
@@ -36,22 +36,18 @@ void main() {
 }
 #else
 void main() {
-    uint c = linearThread();
-    if (c >= info.cells) return;
-    if (pc.mode == 0u) {
-        cellCount[c] = 0u;
-        return;
-    }
-    bool occupied = cellCount[c] > 0u;
+    uint e = linearThread();
+    if (e >= entryCount()) return;
+    bool start = e == 0u || entryKey[e] != entryKey[e - 1u];
     if (pc.mode == 1u) {
-        cellFlags[c] = occupied ? 1u : 0u;
+        runFlags[e] = start ? 1u : 0u;
         return;
     }
-    uint b = brickScan[c];
-    bool fits = occupied && b < pc.brickCap;
-    cellBrick[c] = fits ? b : BVX_EMPTY;
-    if (!fits) return;
-    brickCell[b] = c;
+    uint b = runScan[e];
+    if (!start || b >= pc.brickCap) return;
+    uvec3 c = bvxKeyCell(entryKey[e], info.grid.dims, treeLevels());
+    brickCell[b] = bvxCellIndex(c, info.grid.dims);
+    cellTriBegin[b] = e;
     brickMask[b] = uvec2(0u);
     for (uint s = 0u; s < 64u; ++s) subCount[b * 64u + s] = 0u;
 }

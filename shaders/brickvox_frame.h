@@ -21,13 +21,13 @@ BVX_CONST uint BVX_B_SNAPPED = 1u;          // SnapRec per triangle
 BVX_CONST uint BVX_B_TRIANGLES = 2u;        // TriRecord per triangle (result)
 BVX_CONST uint BVX_B_INFO = 3u;             // FrameInfo
 BVX_CONST uint BVX_B_BIG_LIST = 4u;         // big triangles from the front, many-cell triangles from the back
-BVX_CONST uint BVX_B_CELL_COUNT = 5u;       // entries per coarse cell
-BVX_CONST uint BVX_B_CELL_TRI_BEGIN = 6u;   // CSR offsets over cells (result)
+BVX_CONST uint BVX_B_BRICK_NODE = 5u;       // per brick: its tree node at the level being built (tree passes)
+BVX_CONST uint BVX_B_CELL_TRI_BEGIN = 6u;   // CSR offsets of the bricks' coarse lists, bricks + 1 (result)
 BVX_CONST uint BVX_B_TRI_ENTRIES = 7u;      // coarse entries per triangle
 BVX_CONST uint BVX_B_CELL_TRIS = 8u;        // sorted coarse lists (result)
-BVX_CONST uint BVX_B_ENTRY_CELL = 9u;       // cell of each sorted coarse entry
-BVX_CONST uint BVX_B_BRICK_SCAN = 10u;      // exclusive scan of the occupied flags
-BVX_CONST uint BVX_B_CELL_BRICK = 11u;      // result
+BVX_CONST uint BVX_B_ENTRY_KEY = 9u;        // cell key (bvxCellKey) of each sorted coarse entry
+BVX_CONST uint BVX_B_RUN_SCAN = 10u;        // exclusive scan of runFlags
+BVX_CONST uint BVX_B_TREE = 11u;            // topNodes (BVX_TOP_MAX uints), then the TreeNodes (result)
 BVX_CONST uint BVX_B_BRICK_CELL = 12u;      // result
 BVX_CONST uint BVX_B_BRICK_MASK = 13u;      // result
 BVX_CONST uint BVX_B_ENTRY_MASK = 14u;      // sub-cell mask of each coarse entry
@@ -42,7 +42,7 @@ BVX_CONST uint BVX_B_ENTRY_SUB_BEGIN = 22u; // exclusive scan of entrySubs
 BVX_CONST uint BVX_B_FINE_KEYS = 23u;       // fine (sub-cell, triangle) pairs in coarse-entry order, before the sort
 BVX_CONST uint BVX_B_FINE_VALUES = 24u;
 BVX_CONST uint BVX_B_FINE_KEYS_SORTED = 25u;
-BVX_CONST uint BVX_B_CELL_FLAGS = 26u;      // 1 per occupied cell, scanned into brickScan
+BVX_CONST uint BVX_B_RUN_FLAGS = 26u;       // 1 where a run of equal keys starts: over entries (bricks), then over bricks (nodes)
 BVX_CONST uint BVX_B_TRI_CELLS = 27u;       // BVX_TRI_CELL_CACHE cells per triangle, kept by the coarse count
 BVX_CONST uint BVX_B_CLIP_LIST = 28u;       // triangles reaching past the clip box (setup -> setup_clip)
 BVX_CONST uint BVX_B_CLIP_PIECES = 29u;     // MAX_PIECES pieces (9 int32) per clipped triangle
@@ -62,11 +62,11 @@ BVX_CONST uint BVX_MAX_PIECES = 7u;         // pieces of a clipped triangle (sna
 // BVX_TRI_CELLS_BIG marks a workgroup-rasterized triangle, BVX_TRI_CELLS_MANY one with more cells.
 BVX_CONST uint BVX_TRI_CELL_CACHE = 4u;
 BVX_CONST uint BVX_TRI_CELLS_BIG = 0xFFFFFFFEu;
-BVX_CONST uint BVX_TRI_CELLS_MANY = 0xFFFFFFFFu;
+BVX_CONST uint BVX_TRI_CELLS_MANY = 0xFFFFFFFFu;  // (keys stay below 2^31: validateGrid)
 
 // FrameInfo::status bits. A frame is complete when status == 0. An incomplete frame is safe to
 // read (nothing was written out of bounds) but its lists or bricks are partial.
-BVX_CONST uint BVX_STATUS_CELLS = 1u;         // the grid needs more cells than the cell buffers hold (grid replaced by 1x1x1)
+BVX_CONST uint BVX_STATUS_CELLS = 1u;         // the grid needs more cell keys (bvxKeySpace) than the sort is recorded for (grid replaced by 1x1x1)
 BVX_CONST uint BVX_STATUS_CELL_ENTRIES = 2u;  // coarse list entries exceed their capacity
 BVX_CONST uint BVX_STATUS_BRICKS = 4u;        // occupied cells exceed the brick capacity
 BVX_CONST uint BVX_STATUS_SUB_ENTRIES = 8u;   // sub-cell list entries exceed their capacity (or the occupied sub-cells,
@@ -74,6 +74,7 @@ BVX_CONST uint BVX_STATUS_SUB_ENTRIES = 8u;   // sub-cell list entries exceed th
 BVX_CONST uint BVX_STATUS_GRID = 16u;         // the fitted / anchored grid is invalid (e.g. too many sub-cells per axis),
                                               // or no automatic cell size up to 2^62 fits the memory budget
 BVX_CONST uint BVX_STATUS_CLIPPED = 32u;      // triangles to clip exceed the clip capacity
+BVX_CONST uint BVX_STATUS_NODES = 64u;        // tree nodes exceed their capacity
 
 // Indirect dispatch arguments (VkDispatchIndirectCommand: x, y, z).
 struct DispatchArgs {
@@ -101,7 +102,7 @@ struct FrameInfo {
     vec3 anchor;             // 48: snap anchor (the grid origin, or the anchored grid's anchor)
     uint frameIndex;         // 60: the builder's frame counter when it was recorded
     ivec3 anchorCells;       // 64: origin = anchor + anchorCells * cellSize (anchored grids; else 0)
-    uint cellsNeeded;        // 76: cells the grid asked for (> capacity: BVX_STATUS_CELLS)
+    uint cellsNeeded;        // 76: cell keys the grid asked for (bvxKeySpace; > capacity: BVX_STATUS_CELLS)
     uint cellEntries;        // 80: coarse list entries (the total, also when over capacity)
     uint bricks;             // 84: occupied cells = bricks
     uint subCellEntries;     // 88: sub-cell list entries
@@ -114,8 +115,8 @@ struct FrameInfo {
     uint subEntriesValid;    // 136: 1 when subCellEntries counted every entry (cells and bricks fitted)
     uint manyTriangles;      // 140: triangles with more cells than the count keeps (filled by rasterizing again)
     DispatchArgs bigArgs;    // 144: one workgroup per big triangle
-    DispatchArgs cellArgs;   // 156: 64 threads per group over cells
-    DispatchArgs cellScanArgs;   // 168: 1024 elements per group over cells
+    DispatchArgs reservedArgs;   // 156: unused (the dense cell passes' before the sparse top level)
+    DispatchArgs brickScanArgs;  // 168: 1024 elements per group over bricks
     DispatchArgs entryArgs;      // 180: 64 threads per group over coarse entries
     DispatchArgs entryScanArgs;  // 192: 1024 per group over coarse entries
     DispatchArgs subScanArgs;    // 204: 1024 per group over bricks * 64 sub-cells
@@ -129,6 +130,8 @@ struct FrameInfo {
     uint autoDoublings;          // 260: doublings of the coarse cell size from 2 * medianEdge
     uint autoEstimateLo;         // 264: uint64(estimateGridBytes) of the chosen grid, low and high words
     uint autoEstimateHi;         // 268
+    uint nodes;                  // 272: tree nodes (after the tree passes; while building: the levels done)
+    uint levelNodes;             // 276: nodes of the level being built (its scan's total)
 };
 
 // Push constants of the frame's stage shaders.
@@ -144,7 +147,7 @@ struct FramePush {
     uint clipCap;    // clipped triangles clipPieces holds
     uint budgetLo;   // automatic: the memory budget in bytes, low and high words; else 0
     uint budgetHi;
-    uint pad2;
+    uint nodeCap;    // capacity of the tree's nodes
 };
 
 // Push constants of scan.comp: exclusive scan of up to n uints (a count produced on the GPU, at
@@ -172,7 +175,7 @@ static_assert(sizeof(ScanPush) == 20 && sizeof(GatherPush) == 48);
 static_assert(offsetof(FrameInfo, scale) == 32 && offsetof(FrameInfo, anchor) == 48 && offsetof(FrameInfo, anchorCells) == 64);
 static_assert(offsetof(FrameInfo, cellEntries) == 80 && offsetof(FrameInfo, boundsKeys) == 112 && offsetof(FrameInfo, bigArgs) == 144);
 static_assert(offsetof(FrameInfo, brickArgs) == 216 && offsetof(FrameInfo, clipArgs) == 244);
-static_assert(offsetof(FrameInfo, autoMedianBin) == 256 && offsetof(FrameInfo, autoEstimateHi) == 268 && sizeof(FrameInfo) == 272);
+static_assert(offsetof(FrameInfo, autoMedianBin) == 256 && offsetof(FrameInfo, autoEstimateHi) == 268 && sizeof(FrameInfo) == 280);
 static_assert(sizeof(FramePush) == 48);
 // Word index of a FrameInfo field, for passes that address FrameInfo as uint[] (the scan).
 #define BVX_INFO_SLOT(field) std::uint32_t(offsetof(::bvx::layout::FrameInfo, field) / 4)

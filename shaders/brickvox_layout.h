@@ -37,6 +37,24 @@ BVX_CONST int BVX_MARGIN = 1;
 // below 2^20, so the plane test (a triple product) fits in int64.
 BVX_CONST uint BVX_MAX_SUBCELLS_PER_AXIS = 2048u;
 
+// The sparse top level: a tree of 4x4x4 fan-out over the coarse cells. A level-k node covers 4^k
+// cells per axis (level 1: a block of 4^3 cells); its 64-bit mask has bit bvxSubIndex(child) set
+// for each child that holds geometry, and `child` is the index of its first child (level 1: the
+// first brick; level k > 1: a node of level k - 1): child i of the mask, in bit order, is
+// child + (set bits below i). The top is a dense grid of level-L nodes (topNodes, BVX_EMPTY where
+// nothing is), topDims = ceil(dims / 4^L), L = bvxTreeLevels(dims): the smallest L >= 1 with at
+// most BVX_TOP_MAX top cells. Nodes are stored level 1 first, then 2 .. L, each level in key order.
+// A cell's key orders cells as the tree does: top index, then one 6-bit digit per level (most
+// significant first); bricks are numbered in key order. Keys stay below 2^31 (bvxKeySpace, checked
+// by validateGrid and the grid pass).
+BVX_CONST uint BVX_TOP_MAX = 4096u;
+BVX_CONST uint BVX_MAX_TREE_LEVELS = 8u;
+struct TreeNode {
+    uint maskLo;  // children 0..31
+    uint maskHi;  // children 32..63
+    uint child;
+};
+
 // Coarse grid: cell (i,j,k) spans origin + cellSize * [i,i+1) x [j,j+1) x [k,k+1).
 struct GridDesc {
     vec3 origin;
@@ -92,7 +110,55 @@ BVX_INL uint bvxCellIndex(uvec3 c, uvec3 dims) { return c.x + dims.x * (c.y + di
 BVX_INL uint bvxSubIndex(uvec3 s) { return s.x + BVX_BRICK_DIM * (s.y + BVX_BRICK_DIM * s.z); }
 BVX_INL uvec3 bvxSubCoord(uint i) { return uvec3(i & 3u, (i >> 2u) & 3u, (i >> 4u) & 3u); }
 
+// Levels of the tree over a grid of `dims` cells, and its top grid.
+BVX_INL uvec3 bvxTopDims(uvec3 dims, uint levels) {
+    uint s = 2u * levels;
+    return uvec3((dims.x + (1u << s) - 1u) >> s, (dims.y + (1u << s) - 1u) >> s, (dims.z + (1u << s) - 1u) >> s);
+}
+BVX_INL uint bvxTreeLevels(uvec3 dims) {
+    uint levels = 1u;
+    while (levels < BVX_MAX_TREE_LEVELS) {
+        uvec3 t = bvxTopDims(dims, levels);
+        if (t.x <= BVX_TOP_MAX && t.y <= BVX_TOP_MAX && t.z <= BVX_TOP_MAX && t.x * t.y <= BVX_TOP_MAX && t.x * t.y * t.z <= BVX_TOP_MAX) break;  // no overflow
+        ++levels;
+    }
+    return levels;
+}
+// Key of cell c: its top cell's index, then the child digit at each level (level L first).
+BVX_INL uint bvxCellKey(uvec3 c, uvec3 dims, uint levels) {
+    uvec3 t = bvxTopDims(dims, levels);
+    uint s = 2u * levels;
+    uint key = bvxCellIndex(uvec3(c.x >> s, c.y >> s, c.z >> s), t);
+    for (uint k = levels; k > 0u; --k) {
+        uint sh = 2u * (k - 1u);
+        key = (key << 6u) | bvxSubIndex(uvec3((c.x >> sh) & 3u, (c.y >> sh) & 3u, (c.z >> sh) & 3u));
+    }
+    return key;
+}
+// Cell of key `key` (the inverse of bvxCellKey).
+BVX_INL uvec3 bvxKeyCell(uint key, uvec3 dims, uint levels) {
+    uvec3 c = uvec3(0u, 0u, 0u);
+    for (uint k = 1u; k <= levels; ++k) {
+        uvec3 d = bvxSubCoord(key & 63u);
+        uint sh = 2u * (k - 1u);
+        c = uvec3(c.x | (d.x << sh), c.y | (d.y << sh), c.z | (d.z << sh));
+        key >>= 6u;
+    }
+    uvec3 t = bvxTopDims(dims, levels);
+    uint s = 2u * levels;
+    uvec3 tc = uvec3(key % t.x, (key / t.x) % t.y, key / (t.x * t.y));
+    return uvec3(c.x | (tc.x << s), c.y | (tc.y << s), c.z | (tc.z << s));
+}
+
 #ifdef __cplusplus
+// Keys a grid needs: top cells * 64^L (<= 2^31 for a valid grid).
+inline std::uint64_t bvxKeySpace(uvec3 dims) {
+    const uint levels = bvxTreeLevels(dims);
+    const uvec3 t = bvxTopDims(dims, levels);
+    return (std::uint64_t(t.x) * t.y * t.z) << (6u * levels);
+}
+inline bool operator==(const TreeNode& a, const TreeNode& b) { return a.maskLo == b.maskLo && a.maskHi == b.maskHi && a.child == b.child; }
+static_assert(sizeof(TreeNode) == 12);
 static_assert(sizeof(GridDesc) == 32 && offsetof(GridDesc, cellSize) == 12 && offsetof(GridDesc, dims) == 16);
 static_assert(sizeof(TriRecord) == 48 && offsetof(TriRecord, e1) == 16 && offsetof(TriRecord, e2) == 32);
 static_assert(offsetof(TriRecord, meshId) == 12 && offsetof(TriRecord, primId) == 28 && offsetof(TriRecord, instanceId) == 44);

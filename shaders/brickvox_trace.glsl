@@ -1,8 +1,9 @@
 // brickvox_trace.glsl — the brickmap's 3D-DDA ray traversal for an engine's GLSL shaders (and the
 // library's own shaders/trace.comp). The twin of the CPU tracer (lib/src/trace/trace_cpu.cpp):
 // every formula in the same operation order, with `precise` (no contraction), so hits are bit for
-// bit the CPU's. Walk: 3D-DDA over coarse cells, skip cells without a brick, DDA over the brick's
-// 4x4x4 sub-cells, skip unset mask bits, Möller–Trumbore on the sub-cell's triangles; a closest hit
+// bit the CPU's. Walk: 3D-DDA over coarse cells, looked up in the sparse tree (brickvox_layout.h:
+// TreeNode); an empty tree node is skipped whole (the walk leaves its box through the nearest exit
+// face); DDA over an occupied cell's brick's 4x4x4 sub-cells, skip unset mask bits, Möller–Trumbore on the sub-cell's triangles; a closest hit
 // is accepted only inside the current sub-cell's t-range +- eps, so the first accepted hit is the
 // closest (any hit: anywhere in [tmin, tmax]).
 //
@@ -16,12 +17,12 @@
 //   #include "brickvox_trace.glsl"
 // (glslangValidator -I<dir holding these headers>; installed under <prefix>/include.)
 //
-// Bindings: the nine result buffers of VulkanBrickmapBuffers (lib/include/brickvox/vulkan.h) at
-// nine consecutive bindings of set BVX_TRACE_SET, in that struct's order: b = BVX_TRACE_BINDING,
-//   b+0 cellBrick   b+1 cellTriBegin   b+2 cellTris   b+3 brickCell
+// Bindings: the ten result buffers of VulkanBrickmapBuffers (lib/include/brickvox/vulkan.h) at
+// ten consecutive bindings of set BVX_TRACE_SET, in that struct's order: b = BVX_TRACE_BINDING,
+//   b+0 topNodes    b+1 cellTriBegin   b+2 cellTris   b+3 brickCell
 //   b+4 brickMask   b+5 brickSubBegin  b+6 brickTris  b+7 triangleRecords (TriRecord)
-//   b+8 subTriBegin
-// This header declares (readonly, scalar) only the six the walk reads: b+0, b+4 .. b+8.
+//   b+8 subTriBegin b+9 nodes (TreeNode)
+// This header declares (readonly, scalar) only the seven the walk reads: b+0, b+4 .. b+9.
 // b+1..b+3 may be left out of the engine's descriptor set layout, or bound and left unused.
 // Sub-cell s (bvxSubIndex) of brick b, when bit s of its mask is set, is occupied sub-cell
 // i = brickSubBegin[b] + (set mask bits below s); its triangles are brickTris[subTriBegin[i] ..
@@ -30,8 +31,8 @@
 // fdiv.glsl adds fdivRn and bvxFdivUnpack).
 //
 // API:
-//   struct BvxTraceGrid { vec3 origin; float cellSize; uvec3 dims; uint bricks; uint triangles; float invSub; };
-//     the map's GridDesc, its brick and triangle counts, and invSub = 4 / cellSize correctly
+//   struct BvxTraceGrid { vec3 origin; float cellSize; uvec3 dims; uint bricks; uint triangles; float invSub; uint nodes; };
+//     the map's GridDesc, its brick, triangle and tree node counts, and invSub = 4 / cellSize correctly
 //     rounded (the host's `4.0f / cellSize`; on the GPU bvxTraceGridFromFrame computes it).
 //   BvxTraceGrid bvxTraceGridFromFrame(FrameInfo info)   (only after brickvox_frame.h: record path;
 //     pulls in fdiv.glsl's fdivRn, which needs GL_EXT_shader_explicit_arithmetic_types_int64)
@@ -39,14 +40,16 @@
 //   Hit bvxTraceAny(BvxTraceGrid g, Ray r, uint maxSteps)       any hit in [r.tmin, r.tmax] (shadows)
 //     maxSteps: cap on cell + sub-cell steps, 0 = none; a capped ray returns flags BVX_CAPPED.
 //     Rays with a non-finite origin/direction/tmin/tmax or a zero direction give BVX_INVALID.
+//   uint bvxLookupBrick(BvxTraceGrid g, ivec3 cell)   the brick of a coarse cell inside the grid,
+//     or BVX_EMPTY (a walk down the tree; brickMask[brick] then gives its sub-cells)
 //   uvec3 bvxTraceCost   cells, sub-cells and triangle tests of the last traced ray (heat maps).
 //   Both entry points are bvxTraceRay(g, r, maxSteps, anyHit); a shader choosing per ray at run
 //   time calls that once rather than both (one inlined copy of the walk instead of two).
 //
 // Preconditions: the buffers hold a complete build (record path: FrameInfo.status == 0, and the
 // build's writes made visible to this shader). Otherwise results are partial but every read stays
-// in bounds: brick ids are checked against `bricks`, triangle ids against `triangles`, cells
-// against `dims` (which must describe the bound cellBrick buffer).
+// in bounds: brick ids are checked against `bricks`, node ids against `nodes`, triangle ids
+// against `triangles`, cells against `dims` (which must describe the bound topNodes buffer).
 // Lean on purpose (lavapipe slows every invocation for large private arrays): no arrays, no
 // barrier(), no shared memory; per-ray state lives in a few private globals.
 #ifndef BRICKVOX_TRACE_GLSL
@@ -62,12 +65,13 @@
 #define BVX_TRACE_BINDING 0
 #endif
 
-layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 0) readonly buffer BvxTraceCellBrick { uint bvxCellBrick[]; };
+layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 0) readonly buffer BvxTraceTopNodes { uint bvxTopNodes[]; };
 layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 4) readonly buffer BvxTraceBrickMask { uvec2 bvxBrickMask[]; };
 layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 5) readonly buffer BvxTraceBrickSubBegin { uint bvxBrickSubBegin[]; };
 layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 6) readonly buffer BvxTraceBrickTris { uint bvxBrickTris[]; };
 layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 7) readonly buffer BvxTraceTriangles { TriRecord bvxTriangles[]; };
 layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 8) readonly buffer BvxTraceSubTriBegin { uint bvxSubTriBegin[]; };
+layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 9) readonly buffer BvxTraceNodes { TreeNode bvxNodes[]; };
 
 struct BvxTraceGrid {
     vec3 origin;     // GridDesc
@@ -76,6 +80,7 @@ struct BvxTraceGrid {
     uint bricks;     // valid brick ids are < bricks
     uint triangles;  // valid triangle ids are < triangles
     float invSub;    // 4.0f / cellSize, correctly rounded (as the CPU tracer computes it)
+    uint nodes;      // valid node ids are < nodes
 };
 
 #ifdef BRICKVOX_FRAME_H
@@ -90,6 +95,7 @@ BvxTraceGrid bvxTraceGridFromFrame(FrameInfo info) {
     g.bricks = info.bricks;
     g.triangles = info.triangles;
     g.invSub = fdivRn(4.0, info.grid.cellSize);
+    g.nodes = info.nodes;
     return g;
 }
 #endif
@@ -255,6 +261,57 @@ bool bvxWalkBrick(BvxTraceGrid g, Ray r, bool anyHit, uint maxSteps, uint b, ive
     return false;
 }
 
+// Cell lookups of the ray being traced: the cached block (level-1 node) and the tree's levels.
+ivec3 bvxBlock;
+uint bvxBlockNode, bvxLevels;
+uvec3 bvxTop;
+
+// Child `digit` of node n, or BVX_EMPTY (also for a node id out of range).
+uint bvxChild(BvxTraceGrid g, uint n, uint digit) {
+    if (n >= g.nodes) return BVX_EMPTY;
+    TreeNode node = bvxNodes[n];
+    uint word = digit < 32u ? node.maskLo : node.maskHi;
+    uint bit = digit & 31u;
+    if (((word >> bit) & 1u) == 0u) return BVX_EMPTY;
+    int below = digit < 32u ? bitCount(node.maskLo & ((1u << bit) - 1u)) : bitCount(node.maskLo) + bitCount(node.maskHi & ((1u << bit) - 1u));
+    return node.child + uint(below);
+}
+
+// The brick of cell c, or BVX_EMPTY with emptyLog = log4 of the edge (in cells) of the aligned
+// empty box around c the walk found (0: only the cell). The CPU tracer's TreeWalk::find.
+uint bvxFindBrick(BvxTraceGrid g, ivec3 c, out int emptyLog) {
+    emptyLog = 0;
+    if (bvxBlock != (c >> 2)) {
+        bvxBlock = ivec3(-1);
+        int s = 2 * int(bvxLevels);
+        uint n = bvxTopNodes[bvxCellIndex(uvec3(c >> s), bvxTop)];
+        if (n == BVX_EMPTY) {
+            emptyLog = int(bvxLevels);
+            return BVX_EMPTY;
+        }
+        for (int k = int(bvxLevels); k > 1; --k) {
+            int sh = 2 * (k - 1);
+            n = bvxChild(g, n, bvxSubIndex(uvec3((c >> sh) & 3)));
+            if (n == BVX_EMPTY) {
+                emptyLog = k - 1;
+                return BVX_EMPTY;
+            }
+        }
+        bvxBlockNode = n;
+        bvxBlock = c >> 2;
+    }
+    return bvxChild(g, bvxBlockNode, bvxSubIndex(uvec3(c & 3)));
+}
+
+// The brick of coarse cell `cell` (inside the grid), or BVX_EMPTY: one walk down the tree.
+uint bvxLookupBrick(BvxTraceGrid g, ivec3 cell) {
+    bvxLevels = bvxTreeLevels(g.dims);
+    bvxTop = bvxTopDims(g.dims, bvxLevels);
+    bvxBlock = ivec3(-1);
+    int emptyLog;
+    return bvxFindBrick(g, cell, emptyLog);
+}
+
 // One ray: closest hit, or any hit when anyHit. Resets bvxTraceCost.
 Hit bvxTraceRay(BvxTraceGrid g, Ray r, uint maxSteps, bool anyHit) {
     bvxTraceCost = uvec3(0u);
@@ -302,6 +359,9 @@ Hit bvxTraceRay(BvxTraceGrid g, Ray r, uint maxSteps, bool anyHit) {
         tMaxC[a] = bvxExitT(a, 4 * c[a] + (bvxWstep[a] < 0 ? 0 : 3));
     }
     float tCur = bvxT0;
+    bvxLevels = bvxTreeLevels(g.dims);
+    bvxTop = bvxTopDims(g.dims, bvxLevels);
+    bvxBlock = ivec3(-1);
     int maxIter = int(g.dims.x + g.dims.y + g.dims.z) + 3;
     for (int it = 0; it < maxIter; ++it) {
         if (bvxCapped(maxSteps)) {
@@ -310,17 +370,39 @@ Hit bvxTraceRay(BvxTraceGrid g, Ray r, uint maxSteps, bool anyHit) {
         }
         bvxSteps++;
         bvxTraceCost.x++;
-        float tCellExit = bvxMin3(tMaxC);
-        uint b = bvxCellBrick[bvxCellIndex(uvec3(c), g.dims)];
+        int emptyLog;
+        uint b = bvxFindBrick(g, c, emptyLog);
         if (b != BVX_EMPTY && b < g.bricks) {
             if (bvxWalkBrick(g, r, anyHit, maxSteps, b, c, tCur, hit)) return hit;
         }
-        if (tCellExit >= bvxT1) return hit;
-        int a = bvxArgMin3(tMaxC);
-        c[a] += bvxWstep[a];
-        if (c[a] < 0 || c[a] >= int(g.dims[a])) return hit;
-        tCur = max(tCur, tCellExit);
-        tMaxC[a] = bvxExitT(a, 4 * c[a] + (bvxWstep[a] < 0 ? 0 : 3));
+        if (emptyLog == 0) {
+            float tCellExit = bvxMin3(tMaxC);
+            if (tCellExit >= bvxT1) return hit;
+            int a = bvxArgMin3(tMaxC);
+            c[a] += bvxWstep[a];
+            if (c[a] < 0 || c[a] >= int(g.dims[a])) return hit;
+            tCur = max(tCur, tCellExit);
+            tMaxC[a] = bvxExitT(a, 4 * c[a] + (bvxWstep[a] < 0 ? 0 : 3));
+            continue;
+        }
+        // Past the empty box of 4^emptyLog cells around c (the CPU tracer's jump).
+        int sh = 2 * emptyLog;
+        ivec3 lo = (c >> sh) << sh;
+        ivec3 hi = min(lo + ((1 << sh) - 1), ivec3(g.dims) - 1);
+        vec3 tBox;
+        for (int a = 0; a < 3; ++a) tBox[a] = bvxExitT(a, 4 * (bvxWstep[a] < 0 ? lo[a] : hi[a]) + (bvxWstep[a] < 0 ? 0 : 3));
+        float tExit = bvxMin3(tBox);
+        if (tExit >= bvxT1) return hit;
+        int x = bvxArgMin3(tBox);
+        for (int a = 0; a < 3; ++a) {
+            if (a == x || bvxWstep[a] == 0) continue;
+            int v = bvxFineAt(g, a, tExit, 4 * lo[a], 4 * hi[a] + 3) >> 2;
+            c[a] = bvxWstep[a] > 0 ? max(c[a], v) : min(c[a], v);
+        }
+        c[x] = bvxWstep[x] > 0 ? hi[x] + 1 : lo[x] - 1;
+        if (c[x] < 0 || c[x] >= int(g.dims[x])) return hit;
+        tCur = max(tCur, tExit);
+        for (int a = 0; a < 3; ++a) tMaxC[a] = bvxExitT(a, 4 * c[a] + (bvxWstep[a] < 0 ? 0 : 3));
     }
     return hit;
 }

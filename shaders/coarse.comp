@@ -1,10 +1,9 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Stage `coarse`: dominant-axis conservative rasterization of triangles into coarse cells.
-// Compiled twice: BVX_FILL=0 counts entries per cell (cellCount) and per triangle (triEntries);
-// BVX_FILL=1 writes each triangle's (cell, triangle) pairs at triEntryBegin[t], so the pairs are
-// in triangle order and a stable sort by cell makes the CSR lists (sorted by triangle, as on the
-// CPU). mode 0: one thread per triangle, triangles with many footprint columns are deferred to
+// Compiled twice: BVX_FILL=0 counts entries per triangle (triEntries); BVX_FILL=1 writes each
+// triangle's (cell key, triangle) pairs at triEntryBegin[t], so the pairs are in triangle order and
+// a stable sort by key makes the bricks' lists (sorted by triangle, as on the CPU). mode 0: one thread per triangle, triangles with many footprint columns are deferred to
 // bigList; BVX_BIG=1 (indirect): one workgroup per big triangle, its columns spread over the threads
 // (compiled apart: a shader with barrier() runs far slower per invocation on some drivers, lavapipe).
 // The count keeps up to BVX_TRI_CELL_CACHE cells of each triangle (triCells): coarse_copy.comp
@@ -19,6 +18,7 @@ const int64_t BIG_COLUMNS = 16;
 uint gTri;
 int gPiece;
 uint gEmitted;
+uint gLevels;
 SnappedTri gPieces[MAX_PIECES];
 #if BVX_BIG
 shared uint sEmitted, sCursor;
@@ -30,7 +30,7 @@ void emitCell(i64vec3 c) {
     cellBoxOf(c, int64_t(4 * BVX_LATTICE), blo, bhi);
     for (int j = 0; j < gPiece; ++j)
         if (overlapsExact(gPieces[j], blo, bhi)) return;
-    uint cell = uint(c.x) + info.grid.dims.x * (uint(c.y) + info.grid.dims.y * uint(c.z));
+    uint key = bvxCellKey(uvec3(c), info.grid.dims, gLevels);
 #if BVX_FILL
     // one thread per triangle emits from slot 0 on; BVX_BIG takes slots from the workgroup's cursor.
 #if BVX_BIG
@@ -39,16 +39,15 @@ void emitCell(i64vec3 c) {
     uint slot = triEntryBegin[gTri] + gEmitted;
 #endif
     if (slot < pc.cellCap) {
-        pairKeys[slot] = cell;
+        pairKeys[slot] = key;
         pairValues[slot] = gTri;
     }
     ++gEmitted;
 #else
 #if !BVX_BIG
-    if (gEmitted < BVX_TRI_CELL_CACHE) triCells[BVX_TRI_CELL_CACHE * gTri + gEmitted] = cell;
+    if (gEmitted < BVX_TRI_CELL_CACHE) triCells[BVX_TRI_CELL_CACHE * gTri + gEmitted] = key;
 #endif
     ++gEmitted;
-    atomicAdd(cellCount[cell], 1u);
 #endif
 }
 
@@ -57,6 +56,7 @@ void main() {
     const int64_t C = int64_t(4 * BVX_LATTICE);
     const i64vec3 rlo = i64vec3(0), rhi = i64vec3(info.grid.dims) - 1;
     gEmitted = 0u;
+    gLevels = treeLevels();
 #if !BVX_BIG
     {
 #if BVX_FILL

@@ -21,8 +21,7 @@ void emitCell(i64vec3 c) {
 void main() {
     uint e = linearThread();
     if (e >= entryCount()) return;
-    uint cell = entryCell[e];
-    uint b = cellBrick[cell];
+    uint b = entryBrick(e);
 #if BVX_FILL
     if (b >= pc.brickCap) return;
     uvec2 mask = entryMask[e];
@@ -43,7 +42,7 @@ void main() {
     }
     SnappedTri pieces[MAX_PIECES];
     int n = loadPieces(cellTris[e], pieces);
-    gBase = cellCoord(cell) * 4;
+    gBase = keyCell(entryKey[e]) * 4;
     gMask = uvec2(0u);
     for (int k = 0; k < n; ++k) {
         i64vec3 c;

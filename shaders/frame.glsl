@@ -36,13 +36,16 @@ layout(scalar, binding = BVX_B_INFO) buffer Info {
     uint edgeLongest[BVX_EDGE_BINS];
 };
 layout(scalar, binding = BVX_B_BIG_LIST) buffer BigList { uint bigList[]; };
-layout(scalar, binding = BVX_B_CELL_COUNT) buffer CellCount { uint cellCount[]; };
+layout(scalar, binding = BVX_B_BRICK_NODE) buffer BrickNode { uint brickNode[]; };
 layout(scalar, binding = BVX_B_CELL_TRI_BEGIN) buffer CellTriBegin { uint cellTriBegin[]; };
 layout(scalar, binding = BVX_B_TRI_ENTRIES) buffer TriEntries { uint triEntries[]; };
 layout(scalar, binding = BVX_B_CELL_TRIS) buffer CellTris { uint cellTris[]; };
-layout(scalar, binding = BVX_B_ENTRY_CELL) buffer EntryCell { uint entryCell[]; };
-layout(scalar, binding = BVX_B_BRICK_SCAN) buffer BrickScan { uint brickScan[]; };
-layout(scalar, binding = BVX_B_CELL_BRICK) buffer CellBrick { uint cellBrick[]; };
+layout(scalar, binding = BVX_B_ENTRY_KEY) buffer EntryKey { uint entryKey[]; };
+layout(scalar, binding = BVX_B_RUN_SCAN) buffer RunScan { uint runScan[]; };
+layout(scalar, binding = BVX_B_TREE) buffer Tree {
+    uint topNodes[BVX_TOP_MAX];
+    TreeNode nodes[];
+};
 layout(scalar, binding = BVX_B_BRICK_CELL) buffer BrickCell { uint brickCell[]; };
 layout(scalar, binding = BVX_B_BRICK_MASK) buffer BrickMask { uvec2 brickMask[]; };
 layout(scalar, binding = BVX_B_ENTRY_MASK) buffer EntryMask { uvec2 entryMask[]; };
@@ -56,7 +59,7 @@ layout(scalar, binding = BVX_B_ENTRY_SUBS) buffer EntrySubs { uint entrySubs[]; 
 layout(scalar, binding = BVX_B_ENTRY_SUB_BEGIN) buffer EntrySubBegin { uint entrySubBegin[]; };
 layout(scalar, binding = BVX_B_FINE_KEYS) buffer FineKeys { uint fineKeys[]; };
 layout(scalar, binding = BVX_B_FINE_VALUES) buffer FineValues { uint fineValues[]; };
-layout(scalar, binding = BVX_B_CELL_FLAGS) buffer CellFlags { uint cellFlags[]; };
+layout(scalar, binding = BVX_B_RUN_FLAGS) buffer RunFlags { uint runFlags[]; };
 layout(scalar, binding = BVX_B_TRI_CELLS) buffer TriCells { uint triCells[]; };
 layout(scalar, binding = BVX_B_CLIP_LIST) buffer ClipList { uint clipList[]; };
 layout(scalar, binding = BVX_B_CLIP_PIECES) buffer ClipPieces { ClipPiece clipPieces[]; };
@@ -77,3 +80,8 @@ uint brickCount() { return min(info.bricks, pc.brickCap); }
 // Occupied sub-cells subTriBegin holds (its last entry, the total, at this index at most): one
 // sub-cell has at least one entry, a brick at most 64 sub-cells.
 uint subCellCap() { return min(pc.brickCap * BVX_BRICK_CELLS, pc.subCap); }
+// Levels of this frame's tree (brickvox_layout.h).
+uint treeLevels() { return bvxTreeLevels(info.grid.dims); }
+// The brick of sorted coarse entry e: the inclusive scan of the run flags, minus one (valid from the
+// bricks pass to the tree passes, which reuse runFlags and runScan).
+uint entryBrick(uint e) { return runScan[e] + runFlags[e] - 1u; }

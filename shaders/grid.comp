@@ -203,8 +203,20 @@ void main() {
         info.anchor = g.origin;
         info.anchorCells = ivec3(0);
     }
-    info.cellsNeeded = uint(min(cells, uint64_t(0xFFFFFFFFu)));
-    if (cells > uint64_t(pc.cellsCap)) {  // grow for a later frame; this one is a 1x1x1 grid
+    // The cell keys the coarse sort must order (bvxKeySpace; validateGrid keeps it within 2^31).
+    uint levels = bvxTreeLevels(g.dims);
+    uvec3 top = bvxTopDims(g.dims, levels);
+    uint64_t keys = (uint64_t(top.x) * uint64_t(top.y) * uint64_t(top.z)) << (6u * levels);
+    if (valid && keys > (1ul << 31)) {
+        info.status |= BVX_STATUS_GRID;
+        g.dims = uvec3(1u);
+        info.anchor = g.origin;
+        info.anchorCells = ivec3(0);
+        cells = 1ul;
+        keys = 64ul;
+    }
+    info.cellsNeeded = uint(min(keys, uint64_t(0xFFFFFFFFu)));
+    if (keys > uint64_t(pc.cellsCap)) {  // grow for a later frame; this one is a 1x1x1 grid
         info.status |= BVX_STATUS_CELLS;
         g.dims = uvec3(1u);
         info.anchor = g.origin;

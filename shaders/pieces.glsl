@@ -36,8 +36,5 @@ bool singleCandidate(SnappedTri t, int64_t C, out i64vec3 c) {
 }
 bool inRange(i64vec3 c, i64vec3 lo, i64vec3 hi) { return all(greaterThanEqual(c, lo)) && all(lessThanEqual(c, hi)); }
 
-// Coarse cell coordinate of linear cell index c.
-i64vec3 cellCoord(uint c) {
-    const uvec3 d = info.grid.dims;
-    return i64vec3(c % d.x, (c / d.x) % d.y, c / (d.x * d.y));
-}
+// Coarse cell coordinate of cell key k (bvxCellKey).
+i64vec3 keyCell(uint k) { return i64vec3(bvxKeyCell(k, info.grid.dims, treeLevels())); }

@@ -15,7 +15,7 @@ inline std::string firstDifference(const bvx::Brickmap& a, const bvx::Brickmap& 
             if (std::memcmp(&x[i], &y[i], sizeof x[i]) != 0) return std::string(name) + ": first difference at " + std::to_string(i);
         return {};
     };
-    for (auto s : {cmp(a.cellBrick, b.cellBrick, "cellBrick"), cmp(a.cellTriBegin, b.cellTriBegin, "cellTriBegin"),
+    for (auto s : {cmp(a.topNodes, b.topNodes, "topNodes"), cmp(a.nodes, b.nodes, "nodes"), cmp(a.cellTriBegin, b.cellTriBegin, "cellTriBegin"),
                    cmp(a.cellTris, b.cellTris, "cellTris"), cmp(a.brickCell, b.brickCell, "brickCell"),
                    cmp(a.brickMask, b.brickMask, "brickMask"), cmp(a.brickSubBegin, b.brickSubBegin, "brickSubBegin"), cmp(a.subTriBegin, b.subTriBegin, "subTriBegin"),
                    cmp(a.brickTris, b.brickTris, "brickTris"), cmp(a.triangles, b.triangles, "triangles")})

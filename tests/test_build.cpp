@@ -41,11 +41,12 @@ std::unique_ptr<Builder> cpuBuilder(unsigned threads = 0) {
     return std::move(b.value());
 }
 
-// CSR invariants and brick bookkeeping.
+// CSR invariants, brick bookkeeping and the tree: every cell of the grid is looked up in the tree
+// and compared with a dense index made from brickCell.
 void checkStructure(const Brickmap& m) {
     const std::uint64_t cells = cellCount(m.grid);
-    ASSERT_EQ(m.cellBrick.size(), cells);
-    ASSERT_EQ(m.cellTriBegin.size(), cells + 1);
+    ASSERT_EQ(m.cellTriBegin.size(), m.brickCount() + 1);
+    ASSERT_EQ(m.cellTriBegin.front(), 0u);
     ASSERT_EQ(m.cellTriBegin.back(), m.cellTris.size());
     ASSERT_EQ(m.brickMask.size(), m.brickCount());
     ASSERT_EQ(m.brickSubBegin.size(), m.brickCount() + 1);
@@ -53,17 +54,31 @@ void checkStructure(const Brickmap& m) {
     ASSERT_EQ(m.brickSubBegin.back(), m.occupiedSubCells());
     ASSERT_EQ(m.subTriBegin.size(), m.occupiedSubCells() + 1);
     ASSERT_EQ(m.subTriBegin.back(), m.brickTris.size());
+    ASSERT_TRUE(checkTopLevel(m).isOk()) << checkTopLevel(m).message();
     for (size_t b = 0; b < m.brickCount(); ++b)  // one offset per brick: the popcounts' prefixes
         ASSERT_EQ(m.brickSubBegin[b + 1] - m.brickSubBegin[b], std::uint32_t(std::popcount(m.brickMask[b])));
     for (size_t i = 0; i + 1 < m.subTriBegin.size(); ++i) ASSERT_LT(m.subTriBegin[i], m.subTriBegin[i + 1]) << "an empty occupied list";
-    for (std::uint64_t c = 0; c < cells; ++c) {
-        const bool occupied = m.cellTriBegin[c + 1] > m.cellTriBegin[c];
-        ASSERT_EQ(m.cellBrick[c] != kEmpty, occupied);
-        if (occupied) {
-            ASSERT_EQ(m.brickCell[m.cellBrick[c]], c);
+    const std::uint32_t levels = layout::bvxTreeLevels(m.grid.dims);
+    std::vector<std::uint32_t> dense(cells, kEmpty);
+    for (size_t b = 0; b < m.brickCount(); ++b) {
+        ASSERT_LT(m.brickCell[b], cells);
+        ASSERT_EQ(dense[m.brickCell[b]], kEmpty) << "two bricks for one cell";
+        dense[m.brickCell[b]] = std::uint32_t(b);
+        ASSERT_LT(m.cellTriBegin[b], m.cellTriBegin[b + 1]) << "a brick without triangles";
+        for (auto e = m.cellTriBegin[b] + 1; e < m.cellTriBegin[b + 1]; ++e) ASSERT_LT(m.cellTris[e - 1], m.cellTris[e]);
+        if (b > 0) {  // bricks in key order
+            auto key = [&](std::uint32_t c) {
+                return layout::bvxCellKey(layout::uvec3(c % m.grid.dims.x, c / m.grid.dims.x % m.grid.dims.y, c / (m.grid.dims.x * m.grid.dims.y)),
+                                          m.grid.dims, levels);
+            };
+            ASSERT_LT(key(m.brickCell[b - 1]), key(m.brickCell[b]));
         }
-        for (auto e = m.cellTriBegin[c] + 1; e < m.cellTriBegin[c + 1]; ++e) ASSERT_LT(m.cellTris[e - 1], m.cellTris[e]);
     }
+    for (std::uint32_t z = 0; z < m.grid.dims.z; ++z)
+        for (std::uint32_t y = 0; y < m.grid.dims.y; ++y)
+            for (std::uint32_t x = 0; x < m.grid.dims.x; ++x)
+                ASSERT_EQ(m.findBrick(x, y, z), dense[cellIndex64(m.grid, x, y, z)]) << x << "," << y << "," << z;
+    EXPECT_EQ(m.findBrick(m.grid.dims.x, 0, 0), kEmpty);
     for (size_t b = 0; b < m.brickCount(); ++b) {
         ASSERT_NE(m.brickMask[b], 0u) << "an occupied cell has an empty brick";
         for (std::uint32_t s = 0; s < kBrickCells; ++s) {
@@ -76,7 +91,7 @@ void checkStructure(const Brickmap& m) {
 }
 
 bool sameMap(const Brickmap& a, const Brickmap& b) {
-    return a.cellBrick == b.cellBrick && a.cellTriBegin == b.cellTriBegin && a.cellTris == b.cellTris &&
+    return a.topNodes == b.topNodes && a.nodes == b.nodes && a.cellTriBegin == b.cellTriBegin && a.cellTris == b.cellTris &&
            a.brickCell == b.brickCell && a.brickMask == b.brickMask && a.brickSubBegin == b.brickSubBegin && a.subTriBegin == b.subTriBegin &&
            a.brickTris == b.brickTris;
 }
@@ -92,8 +107,8 @@ TEST(Build, ListsHoldExactlyTheOverlappedCells) {
     const Brickmap& m = b->result();
     checkStructure(m);
     std::vector<std::set<std::uint64_t>> cellsOf(m.triangles.size()), subsOf(m.triangles.size());
-    for (std::uint64_t c = 0; c + 1 < m.cellTriBegin.size(); ++c)
-        for (auto e = m.cellTriBegin[c]; e < m.cellTriBegin[c + 1]; ++e) cellsOf[m.cellTris[e]].insert(c);
+    for (std::uint64_t b = 0; b < m.brickCount(); ++b)
+        for (auto e = m.cellTriBegin[b]; e < m.cellTriBegin[b + 1]; ++e) cellsOf[m.cellTris[e]].insert(m.brickCell[b]);
     const glm::uvec3 sd = m.grid.dims * kBrickDim;
     for (size_t br = 0; br < m.brickCount(); ++br) {
         const std::uint32_t c = m.brickCell[br];
@@ -154,7 +169,8 @@ TEST(Build, ZeroTrianglesIsAValidEmptyResult) {
     EXPECT_EQ(b->result().cellTris.size(), 0u);
     GridDesc g{{0, 0, 0}, 1.0f, {3, 2, 5}, 0};
     ASSERT_TRUE(b->build({}, GridSpec::fixed(g)).isOk());
-    EXPECT_EQ(b->result().cellBrick.size(), 30u);
+    EXPECT_EQ(b->result().topNodes.size(), 2u);  // 3x2x5 cells: 1x1x2 top cells of 4^3 cells
+    checkStructure(b->result());
 }
 
 TEST(Build, NonFiniteTrianglesAreRejectedAndCounted) {

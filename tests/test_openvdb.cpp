@@ -122,16 +122,25 @@ double exactDistance(const bvx::Brickmap& map, int i, int j, int k) {
     return d / (double(map.grid.cellSize) / 4.0);
 }
 
+// Sets or clears one sub-cell's mask bit; a new brick goes in at its key-ordered place and the
+// tree is rebuilt (bvx::buildTopLevel). The per-sub-cell lists are left as they are: validation
+// reads the masks only.
 void setSubCell(bvx::Brickmap& map, int i, int j, int k, bool on) {
     const bvx::GridDesc& g = map.grid;
-    const std::uint64_t cell = bvx::cellIndex64(g, std::uint32_t(i / 4), std::uint32_t(j / 4), std::uint32_t(k / 4));
-    std::uint32_t b = map.cellBrick[cell];
+    const glm::uvec3 c(std::uint32_t(i / 4), std::uint32_t(j / 4), std::uint32_t(k / 4));
+    std::uint32_t b = map.findBrick(c.x, c.y, c.z);
     if (b == bvx::kEmpty) {
         ASSERT_TRUE(on);
-        b = std::uint32_t(map.brickCell.size());
-        map.cellBrick[cell] = b;
-        map.brickCell.push_back(std::uint32_t(cell));
-        map.brickMask.push_back(0);
+        const std::uint32_t levels = bvx::layout::bvxTreeLevels(g.dims);
+        auto key = [&](std::uint32_t cell) {
+            return bvx::layout::bvxCellKey(glm::uvec3(cell % g.dims.x, cell / g.dims.x % g.dims.y, cell / (g.dims.x * g.dims.y)), g.dims, levels);
+        };
+        const std::uint32_t cell = std::uint32_t(bvx::cellIndex64(g, c.x, c.y, c.z));
+        b = 0;
+        while (b < map.brickCell.size() && key(map.brickCell[b]) < key(cell)) ++b;
+        map.brickCell.insert(map.brickCell.begin() + b, cell);
+        map.brickMask.insert(map.brickMask.begin() + b, 0);
+        ASSERT_TRUE(bvx::buildTopLevel(map).isOk());
     }
     const std::uint64_t bit = std::uint64_t(1) << bvx::layout::bvxSubIndex(glm::uvec3(i % 4, j % 4, k % 4));
     if (on)
@@ -342,6 +351,19 @@ TEST(Vdb, RejectsInconsistentMap) {
     bvx::Status s = bvx::exportVdb(map, (fs::temp_directory_path() / "brickvox_never_written.vdb").string());
     EXPECT_EQ(s.code(), bvx::ErrorCode::InvalidArgument);
     EXPECT_FALSE(fs::exists(fs::temp_directory_path() / "brickvox_never_written.vdb"));
+    // A broken tree: a node's children past the bricks, a top level of the wrong size.
+    bvx::Brickmap tree = build(sceneOf(randomTriangles(3, 5, 1.0f)), bvx::GridSpec::fit(16));
+    ASSERT_TRUE(bvx::checkTopLevel(tree).isOk());
+    ASSERT_FALSE(tree.nodes.empty());
+    bvx::Brickmap broken = tree;
+    broken.nodes[0].child = std::uint32_t(broken.brickCount());
+    EXPECT_EQ(bvx::validateOccupancy(broken).status().code(), bvx::ErrorCode::InvalidArgument);
+    broken = tree;
+    broken.topNodes.push_back(bvx::kEmpty);
+    EXPECT_EQ(bvx::validateOccupancy(broken).status().code(), bvx::ErrorCode::InvalidArgument);
+    broken = tree;
+    broken.topNodes[0] = std::uint32_t(broken.nodes.size());
+    EXPECT_NE(bvx::checkTopLevel(broken).message().find("out of range"), std::string::npos);
 }
 
 void expectCatchesErrors(const bvx::Brickmap& good);

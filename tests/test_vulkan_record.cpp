@@ -520,7 +520,9 @@ TEST_F(VulkanRecord, DenseCellEqualsCpu) {
     ASSERT_TRUE(vk->build({&v, 1}, GridSpec::fixed(g)).isOk()) << vk->stats().capacityNote;
     EXPECT_EQ(firstDifference(cpu->result(), vk->result()), "");
     const Brickmap& r = cpu->result();
-    EXPECT_GE(r.cellTriBegin[1 + 3 * (1 + 3 * 1) + 1] - r.cellTriBegin[1 + 3 * (1 + 3 * 1)], 20000u);  // cell (1,1,1) holds all
+    const std::uint32_t center = r.findBrick(1, 1, 1);
+    ASSERT_NE(center, bvx::kEmpty);
+    EXPECT_GE(r.cellList(center).last - r.cellList(center).first, 20000u);  // cell (1,1,1) holds all
 }
 
 // World-anchored grid: a static mesh keeps exactly the same voxels (as world lattice positions)

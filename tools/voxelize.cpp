@@ -249,7 +249,7 @@ int runVoxelize(int argc, char** argv) {
                 if (bvx::Status s = cpuFrames->setTime(time); !s) return fail(s.message());
                 if (bvx::Status s = cpuFrames->scene().build(spec); !s) return fail("CPU reference build failed: " + s.message());
                 const bvx::Brickmap& ref = cpuFrames->scene().builder().result();
-                gpuEqualsCpu = ref.cellBrick == map.cellBrick && ref.cellTriBegin == map.cellTriBegin && ref.cellTris == map.cellTris &&
+                gpuEqualsCpu = ref.topNodes == map.topNodes && ref.nodes == map.nodes && ref.brickCell == map.brickCell && ref.cellTriBegin == map.cellTriBegin && ref.cellTris == map.cellTris &&
                                ref.brickMask == map.brickMask && ref.brickSubBegin == map.brickSubBegin && ref.subTriBegin == map.subTriBegin && ref.brickTris == map.brickTris;
                 checked.triangles = ref.triangles;
             }

@@ -328,9 +328,10 @@ bvx::Status Renderer::createTargets() {
 void Renderer::writeSets(Slot& s, const bvx::VulkanBrickmapBuffers& map) {
     std::vector<VkDescriptorBufferInfo> buffers;
     buffers.reserve(VB_BINDINGS + 1);
-    const bvx::VulkanBufferRange* ranges[VB_MAP_BINDINGS] = {&map.cellBrick,     &map.cellTriBegin, &map.cellTris,
-                                                             &map.brickCell,     &map.brickMask,    &map.brickSubBegin,
-                                                             &map.brickTris,     &map.triangleRecords, &map.subTriBegin};
+    const bvx::VulkanBufferRange* ranges[VB_MAP_BINDINGS] = {&map.topNodes,  &map.cellTriBegin, &map.cellTris,
+                                                             &map.brickCell, &map.brickMask,    &map.brickSubBegin,
+                                                             &map.brickTris, &map.triangleRecords, &map.subTriBegin,
+                                                             &map.nodeRecords};
     std::vector<VkWriteDescriptorSet> writes;
     auto addBuffer = [&](VkDescriptorSet set, std::uint32_t binding, VkDescriptorBufferInfo info) {
         buffers.push_back(info);

@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_scalar_block_layout : require
 // An engine-style shader over the installed brickvox_trace.glsl (glslangValidator -I<prefix>/include):
-// its own set (1) and bindings (the brickmap's nine buffers at 3..11), its own buffers around
+// its own set (1) and bindings (the brickmap's ten buffers at 3..12), its own buffers around
 // them, both entry points. BVX_CONSUMER_FRAME: the record path, the grid read from FrameInfo.
 layout(local_size_x = 64) in;
 #include "brickvox_layout.h"
@@ -18,7 +18,7 @@ layout(scalar, set = 1, binding = 0) readonly buffer Rays { Ray rays[]; };
 layout(scalar, set = 1, binding = 1) writeonly buffer Hits { Hit hits[]; };
 layout(scalar, set = 1, binding = 2) writeonly buffer Heat { uint heat[]; };
 #ifdef BVX_CONSUMER_FRAME
-layout(scalar, set = 1, binding = 12) readonly buffer Info { FrameInfo info; };
+layout(scalar, set = 1, binding = 13) readonly buffer Info { FrameInfo info; };
 #else
 layout(push_constant, scalar) uniform Push { BvxTraceGrid grid; uint count; } pc;
 #endif

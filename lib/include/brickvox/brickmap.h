@@ -5,16 +5,20 @@
 #include <vector>
 
 #include "brickvox/layout.h"
+#include "brickvox/status.h"
 
 namespace bvx {
 
-// All lists are sorted by triangle index, so a build is deterministic.
+// All lists are sorted by triangle index, so a build is deterministic. Memory follows the occupied
+// cells, not the grid's box: the top level is a sparse tree over the coarse cells (brickvox_layout.h:
+// TreeNode, bvxTreeLevels, bvxCellKey), and every per-cell array exists for occupied cells only.
 struct Brickmap {
     GridDesc grid{};
-    std::vector<std::uint32_t> cellBrick;     // per coarse cell: brick id or kEmpty
-    std::vector<std::uint32_t> cellTriBegin;  // CSR offsets, cellCount + 1
+    std::vector<std::uint32_t> topNodes;      // per top cell (bvxTopDims): level-L node, or kEmpty
+    std::vector<TreeNode> nodes;              // the tree's nodes: level 1 first, then 2 .. L
+    std::vector<std::uint32_t> brickCell;     // per brick: linear coarse cell index (bricks in key order)
+    std::vector<std::uint32_t> cellTriBegin;  // per brick: CSR offsets of its coarse cell's list, bricks + 1
     std::vector<std::uint32_t> cellTris;      // triangle indices (into `triangles`)
-    std::vector<std::uint32_t> brickCell;     // per brick: linear coarse cell index
     std::vector<std::uint64_t> brickMask;     // per brick: bit bvxSubIndex(s) set if occupied
     // Occupied sub-cells only, numbered brick by brick in sub-cell index order: brick b's are
     // brickSubBegin[b] .. brickSubBegin[b + 1] - 1 (bricks + 1 entries: prefixes of the masks'
@@ -42,8 +46,21 @@ struct Brickmap {
         const std::uint32_t i = brickSubBegin[brick] + std::uint32_t(std::popcount(mask & ((std::uint64_t(1) << sub) - 1)));
         return {subTriBegin[i], subTriBegin[i + 1]};
     }
+    // The brick of coarse cell (x,y,z), or kEmpty (also outside the grid): a walk down the tree.
+    std::uint32_t findBrick(std::uint32_t x, std::uint32_t y, std::uint32_t z) const;
+    // The coarse list of brick `brick`: cellTris[first, last).
+    ListRange cellList(std::size_t brick) const { return {cellTriBegin[brick], cellTriBegin[brick + 1]}; }
     // True when sub-cell (x,y,z) of the whole grid (x in 0..4*dims.x-1) is occupied.
     bool subCellOccupied(std::uint32_t x, std::uint32_t y, std::uint32_t z) const;
 };
+
+// Rebuilds map.topNodes and map.nodes from map.brickCell, for maps assembled by hand.
+// Precondition: brickCell holds valid cells of map.grid in key order (bvxCellKey strictly
+// increasing); InvalidArgument otherwise (the map is then left unchanged).
+Status buildTopLevel(Brickmap& map);
+
+// Checks the top level against the grid and the bricks: sizes, every node and child index in
+// range, and findBrick(brickCell[b]) == b for every brick. InvalidArgument naming the first fault.
+Status checkTopLevel(const Brickmap& map);
 
 }  // namespace bvx

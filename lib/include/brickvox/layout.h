@@ -5,6 +5,7 @@
 namespace bvx {
 using layout::GridDesc;
 using layout::TriRecord;
+using layout::TreeNode;
 inline constexpr std::uint32_t kEmpty = layout::BVX_EMPTY;
 inline constexpr std::uint32_t kBrickDim = layout::BVX_BRICK_DIM;
 inline constexpr std::uint32_t kBrickCells = layout::BVX_BRICK_CELLS;

@@ -56,14 +56,17 @@ struct VulkanBufferRange {
 // GPU), and the buffers hold the result once the engine's submission has executed. The buffers are
 // owned by brickvox's queue family (VK_SHARING_MODE_EXCLUSIVE); an engine reading them from another
 // family does a queue family ownership transfer.
-// The nine ranges are Brickmap's buffers, in this order (brickvox_trace.glsl binds them at nine
-// consecutive bindings): cellBrick, cellTriBegin, cellTris, brickCell, brickMask, brickSubBegin
-// (bricks + 1: the first occupied sub-cell of each brick), brickTris, triangleRecords (TriRecord),
-// subTriBegin (occupiedSubCells + 1: CSR offsets into brickTris per occupied sub-cell).
+// The ten ranges are Brickmap's buffers, in this order (brickvox_trace.glsl binds them at ten
+// consecutive bindings): topNodes, cellTriBegin (bricks + 1), cellTris, brickCell, brickMask,
+// brickSubBegin (bricks + 1: the first occupied sub-cell of each brick), brickTris,
+// triangleRecords (TriRecord), subTriBegin (occupiedSubCells + 1: CSR offsets into brickTris per
+// occupied sub-cell), nodeRecords (TreeNode; topNodes and nodeRecords are two ranges of one buffer,
+// nodeRecords at offset 16384).
 struct VulkanBrickmapBuffers {
     GridDesc grid{};
-    std::uint32_t bricks = 0, cellEntries = 0, subCellEntries = 0, occupiedSubCells = 0, triangles = 0;
-    VulkanBufferRange cellBrick, cellTriBegin, cellTris, brickCell, brickMask, brickSubBegin, brickTris, triangleRecords, subTriBegin;
+    std::uint32_t bricks = 0, cellEntries = 0, subCellEntries = 0, occupiedSubCells = 0, triangles = 0, nodes = 0;
+    VulkanBufferRange topNodes, cellTriBegin, cellTris, brickCell, brickMask, brickSubBegin, brickTris, triangleRecords, subTriBegin,
+        nodeRecords;
     VulkanBufferRange frameInfo;   // layout::FrameInfo of the frame (brickvox_frame.h)
     std::uint64_t frameIndex = 0;  // the builder frame these buffers hold
     bool exact = false;            // ranges and counts are exact (the frame's statistics were read)

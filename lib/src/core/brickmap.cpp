@@ -15,13 +15,30 @@ std::uint64_t Brickmap::occupiedSubCells() const {
 
 std::uint64_t Brickmap::byteSize() const {
     auto bytes = [](const auto& v) { return std::uint64_t(v.size()) * sizeof(v[0]); };
-    return sizeof(GridDesc) + bytes(cellBrick) + bytes(cellTriBegin) + bytes(cellTris) + bytes(brickCell) +
+    return sizeof(GridDesc) + bytes(topNodes) + bytes(nodes) + bytes(cellTriBegin) + bytes(cellTris) + bytes(brickCell) +
            bytes(brickMask) + bytes(brickSubBegin) + bytes(subTriBegin) + bytes(brickTris) + bytes(triangles);
+}
+
+std::uint32_t Brickmap::findBrick(std::uint32_t x, std::uint32_t y, std::uint32_t z) const {
+    const GridDesc& g = grid;
+    if (x >= g.dims.x || y >= g.dims.y || z >= g.dims.z || topNodes.empty()) return kEmpty;
+    const std::uint32_t levels = layout::bvxTreeLevels(g.dims);
+    const std::uint32_t s = 2 * levels;
+    std::uint32_t n = topNodes[layout::bvxCellIndex(layout::uvec3(x >> s, y >> s, z >> s), layout::bvxTopDims(g.dims, levels))];
+    for (std::uint32_t k = levels; k > 0 && n != kEmpty; --k) {
+        const std::uint32_t sh = 2 * (k - 1);
+        const std::uint32_t digit = layout::bvxSubIndex(layout::uvec3((x >> sh) & 3, (y >> sh) & 3, (z >> sh) & 3));
+        const TreeNode& node = nodes[n];
+        const std::uint64_t mask = std::uint64_t(node.maskLo) | std::uint64_t(node.maskHi) << 32;
+        if (!(mask >> digit & 1)) return kEmpty;
+        n = node.child + std::uint32_t(std::popcount(mask & ((std::uint64_t(1) << digit) - 1)));
+    }
+    return n;
 }
 
 bool Brickmap::subCellOccupied(std::uint32_t x, std::uint32_t y, std::uint32_t z) const {
     if (x >= grid.dims.x * kBrickDim || y >= grid.dims.y * kBrickDim || z >= grid.dims.z * kBrickDim) return false;
-    std::uint32_t b = cellBrick[cellIndex64(grid, x / kBrickDim, y / kBrickDim, z / kBrickDim)];
+    const std::uint32_t b = findBrick(x / kBrickDim, y / kBrickDim, z / kBrickDim);
     if (b == kEmpty) return false;
     return brickMask[b] >> layout::bvxSubIndex(layout::uvec3(x % kBrickDim, y % kBrickDim, z % kBrickDim)) & 1;
 }

@@ -59,6 +59,9 @@ Status validateGrid(const GridDesc& g) {
                        ": each must be 1.." + std::to_string(maxDim) + " coarse cells");
     if (cellCount(g) > kMaxCells)
         return bad(std::to_string(cellCount(g)) + " coarse cells exceed the limit of " + std::to_string(kMaxCells));
+    if (layout::bvxKeySpace(g.dims) > (std::uint64_t(1) << 31))
+        return bad("dims " + std::to_string(g.dims.x) + "x" + std::to_string(g.dims.y) + "x" + std::to_string(g.dims.z) +
+                   " need more than 2^31 cell keys (bvxKeySpace)");
     // The lattice must resolve the origin: snapping subtracts it in float.
     // The snap's float-float clip supports lattice scales 2^-52..2^48, i.e. cell sizes 2^-38..2^62
     // (the same bounds as shaders/grid.comp).

@@ -1,16 +1,28 @@
+#include "core/tree.h"
 #include "cpu/stages.h"
 
 namespace bvx::cpu {
 
-void stageBricks(Brickmap& out) {
-    const std::uint64_t cells = out.cellTriBegin.size() - 1;
-    out.cellBrick.assign(cells, kEmpty);
+void stageBricks(CoarseEntries& entries, Brickmap& out) {
+    const GridDesc& g = out.grid;
+    const std::uint32_t levels = layout::bvxTreeLevels(g.dims);
+    const std::size_t n = entries.keys.size();
+    // Bricks: one per run of equal keys.
+    std::vector<std::uint32_t> brickKey;
     out.brickCell.clear();
-    for (std::uint64_t c = 0; c < cells; ++c)
-        if (out.cellTriBegin[c + 1] > out.cellTriBegin[c]) {
-            out.cellBrick[c] = std::uint32_t(out.brickCell.size());
-            out.brickCell.push_back(std::uint32_t(c));
+    out.cellTriBegin.clear();
+    for (std::size_t e = 0; e < n; ++e)
+        if (e == 0 || entries.keys[e] != entries.keys[e - 1]) {
+            const layout::uvec3 c = layout::bvxKeyCell(entries.keys[e], g.dims, levels);
+            brickKey.push_back(entries.keys[e]);
+            out.brickCell.push_back(std::uint32_t(cellIndex64(g, c.x, c.y, c.z)));
+            out.cellTriBegin.push_back(std::uint32_t(e));
         }
+    out.cellTriBegin.push_back(std::uint32_t(n));
+    out.cellTris = std::move(entries.tris);
+    std::vector<std::uint32_t>().swap(entries.keys);
+
+    detail::buildTree(g, brickKey, out.topNodes, out.nodes);
 }
 
 }  // namespace bvx::cpu

@@ -37,10 +37,11 @@ public:
         FrameTriangles tris;
         if (Status s = stageSetup(meshes, *grid, mThreads, tris); !s) return s;
         lap("setup");
-        Result<std::uint64_t> outside = stageCoarse(tris, map.grid, mThreads, map);
-        if (!outside) return outside.status();
+        CoarseEntries entries;
+        if (Status s = stageCoarse(tris, map.grid, mThreads, entries); !s) return s;
+        const std::uint64_t outside = entries.outside;
         lap("coarse");
-        stageBricks(map);
+        stageBricks(entries, map);
         lap("bricks");
         if (Status s = stageFine(tris, mThreads, map); !s) return s;
         lap("fine");
@@ -50,7 +51,7 @@ public:
         st.acceptedTriangles = tris.input - tris.rejected;
         st.rejectedTriangles = tris.rejected;
         st.clippedTriangles = tris.clipped;
-        st.outsideTriangles = *outside;
+        st.outsideTriangles = outside;
         st.occupiedCells = map.brickCount();
         st.bricks = map.brickCount();
         st.occupiedSubCells = map.occupiedSubCells();

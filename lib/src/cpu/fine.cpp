@@ -29,7 +29,7 @@ Status stageFine(const FrameTriangles& tris, unsigned threads, Brickmap& out) {
             const IVec3 rhi{rlo[0] + 3, rlo[1] + 3, rlo[2] + 3};
             triMask.clear();
             std::uint64_t brickMask = 0;
-            for (std::uint32_t e = out.cellTriBegin[cell]; e < out.cellTriBegin[cell + 1]; ++e) {
+            for (std::uint32_t e = out.cellTriBegin[brick]; e < out.cellTriBegin[brick + 1]; ++e) {
                 const std::uint32_t t = out.cellTris[e];
                 std::uint64_t mask = 0;
                 for (std::uint32_t p = tris.pieceBegin[t]; p < tris.pieceBegin[t + 1]; ++p)

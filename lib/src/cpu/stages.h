@@ -30,12 +30,20 @@ struct FrameTriangles {
 // lattice. Fails (naming mesh, triangle and index) on an index >= vertexCount or a bad view.
 Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& grid, unsigned threads, FrameTriangles& out);
 
-// coarse: rasterizes every triangle into coarse cells: count -> exclusive scan -> fill, giving
-// cellTriBegin / cellTris sorted by triangle. Returns the number of accepted triangles in no cell.
-Result<std::uint64_t> stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned threads, Brickmap& out);
+// The coarse stage's (cell, triangle) entries sorted by cell key (bvxCellKey), then by triangle.
+struct CoarseEntries {
+    std::vector<std::uint32_t> keys;
+    std::vector<std::uint32_t> tris;
+    std::uint64_t outside = 0;  // accepted triangles in no cell
+};
 
-// bricks: one brick per occupied cell, numbered in cell order: cellBrick, brickCell.
-void stageBricks(Brickmap& out);
+// coarse: rasterizes every triangle into coarse cells: (key, triangle) pairs in triangle order,
+// then a stable radix sort by key. Fails when the entries exceed 2^32-1.
+Status stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned threads, CoarseEntries& out);
+
+// bricks: one brick per run of equal keys (bricks in key order): brickCell, cellTriBegin /
+// cellTris, and the tree over them (topNodes, nodes). Consumes the entries.
+void stageBricks(CoarseEntries& entries, Brickmap& out);
 
 // fine: rasterizes each (cell, triangle) pair into the cell's 4x4x4 sub-cells: brickMask and
 // brickSubBegin / subTriBegin / brickTris sorted by triangle.

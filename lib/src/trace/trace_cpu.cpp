@@ -10,6 +10,7 @@
 // of a sub-cell outside it) and the acceptance epsilon cover it.
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <thread>
 #include <vector>
@@ -92,6 +93,54 @@ bool setupWalk(const GridDesc& g, const Ray& r, Walk& w) {
     return w.t0 <= w.t1;
 }
 
+// Cell lookups along one ray: a walk down the tree from the top, or, while the ray stays in one
+// block (level-1 node), that block's mask alone (the shader does the same).
+class TreeWalk {
+public:
+    explicit TreeWalk(const Brickmap& m)
+        : mMap(m), mLevels(int(layout::bvxTreeLevels(m.grid.dims))), mTop(layout::bvxTopDims(m.grid.dims, std::uint32_t(mLevels))) {}
+
+    // The brick of cell c, or kEmpty with emptyLog = log4 of the edge (in cells) of the aligned
+    // empty box around c the walk found (0: only the cell is known to be empty).
+    std::uint32_t find(const int c[3], int& emptyLog) {
+        emptyLog = 0;
+        if (!(mBlock[0] == c[0] >> 2 && mBlock[1] == c[1] >> 2 && mBlock[2] == c[2] >> 2)) {
+            mBlock[0] = -1;
+            const int s = 2 * mLevels;
+            std::uint32_t n = mMap.topNodes[layout::bvxCellIndex(layout::uvec3(c[0] >> s, c[1] >> s, c[2] >> s), mTop)];
+            if (n == kEmpty) {
+                emptyLog = mLevels;
+                return kEmpty;
+            }
+            for (int k = mLevels; k > 1; --k) {
+                const int sh = 2 * (k - 1);
+                n = child(n, layout::bvxSubIndex(layout::uvec3(c[0] >> sh & 3, c[1] >> sh & 3, c[2] >> sh & 3)));
+                if (n == kEmpty) {
+                    emptyLog = k - 1;
+                    return kEmpty;
+                }
+            }
+            mNode = n;
+            for (int a = 0; a < 3; ++a) mBlock[a] = c[a] >> 2;
+        }
+        return child(mNode, layout::bvxSubIndex(layout::uvec3(c[0] & 3, c[1] & 3, c[2] & 3)));
+    }
+
+private:
+    std::uint32_t child(std::uint32_t n, std::uint32_t digit) const {
+        const TreeNode& node = mMap.nodes[n];
+        const std::uint64_t mask = std::uint64_t(node.maskLo) | std::uint64_t(node.maskHi) << 32;
+        if (!(mask >> digit & 1)) return kEmpty;
+        return node.child + std::uint32_t(std::popcount(mask & ((std::uint64_t(1) << digit) - 1)));
+    }
+
+    const Brickmap& mMap;
+    int mLevels;
+    layout::uvec3 mTop;
+    int mBlock[3] = {-1, -1, -1};
+    std::uint32_t mNode = 0;
+};
+
 struct RayResult {
     Hit hit;
     RayCost cost;
@@ -108,7 +157,7 @@ public:
             return res;
         }
         Walk w;
-        if (mMap.cellBrick.empty() || !setupWalk(mMap.grid, r, w)) return res;
+        if (mMap.topNodes.empty() || !setupWalk(mMap.grid, r, w)) return res;
         const GridDesc& g = mMap.grid;
         int c[3], fine[3];
         float tMaxC[3];
@@ -119,6 +168,7 @@ public:
         }
         float tCur = w.t0;
         std::uint32_t steps = 0;
+        TreeWalk tree(mMap);
         const int maxIter = int(g.dims.x + g.dims.y + g.dims.z) + 3;  // cells on any axis-monotone path
         for (int it = 0; it < maxIter; ++it) {
             if (mOpt.maxSteps && steps >= mOpt.maxSteps) {
@@ -127,18 +177,44 @@ public:
             }
             ++steps;
             ++res.cost.cells;
-            const float tCellExit = min3(tMaxC);
-            const std::uint32_t b = mMap.cellBrick[layout::bvxCellIndex(layout::uvec3(c[0], c[1], c[2]), g.dims)];
+            int emptyLog = 0;
+            const std::uint32_t b = tree.find(c, emptyLog);
             if (b != kEmpty) {
                 const Outcome out = walkBrick(r, w, b, c, tCur, steps, res);
                 if (out != Outcome::Continue) return res;
             }
-            if (tCellExit >= w.t1) return res;
-            const int a = argMin3(tMaxC);
-            c[a] += w.step[a];
-            if (c[a] < 0 || c[a] >= int(g.dims[a])) return res;
-            tCur = std::max(tCur, tCellExit);
-            tMaxC[a] = w.exitT(a, 4 * c[a] + (w.step[a] < 0 ? 0 : 3));
+            if (emptyLog == 0) {  // one cell ahead
+                const float tCellExit = min3(tMaxC);
+                if (tCellExit >= w.t1) return res;
+                const int a = argMin3(tMaxC);
+                c[a] += w.step[a];
+                if (c[a] < 0 || c[a] >= int(g.dims[a])) return res;
+                tCur = std::max(tCur, tCellExit);
+                tMaxC[a] = w.exitT(a, 4 * c[a] + (w.step[a] < 0 ? 0 : 3));
+                continue;
+            }
+            // Past the empty box of 4^emptyLog cells around c: out through its nearest exit face,
+            // the other axes' cells at that t (within the box, never behind the current ones).
+            const int sh = 2 * emptyLog;
+            int lo[3], hi[3];
+            float tBox[3];
+            for (int a = 0; a < 3; ++a) {
+                lo[a] = c[a] >> sh << sh;
+                hi[a] = std::min(lo[a] + (1 << sh) - 1, int(g.dims[a]) - 1);
+                tBox[a] = w.exitT(a, 4 * (w.step[a] < 0 ? lo[a] : hi[a]) + (w.step[a] < 0 ? 0 : 3));
+            }
+            const float tExit = min3(tBox);
+            if (tExit >= w.t1) return res;
+            const int x = argMin3(tBox);
+            for (int a = 0; a < 3; ++a) {
+                if (a == x || w.step[a] == 0) continue;
+                const int v = w.fineAt(a, tExit, 4 * lo[a], 4 * hi[a] + 3) >> 2;
+                c[a] = w.step[a] > 0 ? std::max(c[a], v) : std::min(c[a], v);
+            }
+            c[x] = w.step[x] > 0 ? hi[x] + 1 : lo[x] - 1;
+            if (c[x] < 0 || c[x] >= int(g.dims[x])) return res;
+            tCur = std::max(tCur, tExit);
+            for (int a = 0; a < 3; ++a) tMaxC[a] = w.exitT(a, 4 * c[a] + (w.step[a] < 0 ? 0 : 3));
         }
         return res;
     }

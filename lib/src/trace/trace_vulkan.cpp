@@ -21,11 +21,12 @@ struct TracePush {
     std::uint32_t dims[3];
     std::uint32_t rayCount, flags, maxSteps, bricks, triangles;
     float invSub;
+    std::uint32_t nodes;
 };
-static_assert(sizeof(TracePush) == 52);
+static_assert(sizeof(TracePush) == 56);
 constexpr std::uint32_t kAnyHit = 1u, kWriteCosts = 2u;  // TRACE_* of the shader
 
-constexpr std::uint32_t kMapBindings = 9;  // the brickmap buffers (VulkanBrickmapBuffers order), then rays, hits, costs
+constexpr std::uint32_t kMapBindings = 10;  // the brickmap buffers (VulkanBrickmapBuffers order), then rays, hits, costs
 constexpr std::uint32_t kBindings = kMapBindings + 3;
 constexpr std::uint32_t kRingSets = VulkanTracer::kRecordSlots;  // descriptor sets record() rotates through
 constexpr std::uint32_t kGroup = 64;      // local_size_x of the shader
@@ -119,17 +120,19 @@ struct VulkanTracer::Impl {
                       const VulkanBufferRange& hitR, std::uint32_t n, const TraceOptions& o, const VulkanBufferRange* costR) {
         if (cmd == VK_NULL_HANDLE) return bad("command buffer is VK_NULL_HANDLE");
         if (Status s = validateGrid(map.grid); !s) return bad("brickmap grid: " + s.message());
-        const VulkanBufferRange* parts[kMapBindings] = {&map.cellBrick, &map.cellTriBegin, &map.cellTris,
+        const VulkanBufferRange* parts[kMapBindings] = {&map.topNodes,  &map.cellTriBegin, &map.cellTris,
                                                         &map.brickCell, &map.brickMask,    &map.brickSubBegin,
-                                                        &map.brickTris, &map.triangleRecords, &map.subTriBegin};
-        const char* names[kMapBindings] = {"cellBrick", "cellTriBegin", "cellTris", "brickCell", "brickMask",
-                                           "brickSubBegin", "brickTris", "triangles", "subTriBegin"};
-        const std::uint64_t cells = cellCount(map.grid);
-        const VkDeviceSize need[kMapBindings] = {cells * 4, (cells + 1) * 4, VkDeviceSize(map.cellEntries) * 4,
+                                                        &map.brickTris, &map.triangleRecords, &map.subTriBegin,
+                                                        &map.nodeRecords};
+        const char* names[kMapBindings] = {"topNodes", "cellTriBegin", "cellTris", "brickCell", "brickMask",
+                                           "brickSubBegin", "brickTris", "triangles", "subTriBegin", "nodes"};
+        const layout::uvec3 top = layout::bvxTopDims(map.grid.dims, layout::bvxTreeLevels(map.grid.dims));
+        const VkDeviceSize need[kMapBindings] = {VkDeviceSize(top.x) * top.y * top.z * 4, (VkDeviceSize(map.bricks) + 1) * 4,
+                                                 VkDeviceSize(map.cellEntries) * 4,
                                                  VkDeviceSize(map.bricks) * 4, VkDeviceSize(map.bricks) * 8,
                                                  (VkDeviceSize(map.bricks) + 1) * 4, VkDeviceSize(map.subCellEntries) * 4,
                                                  VkDeviceSize(map.triangles) * sizeof(TriRecord),
-                                                 (VkDeviceSize(map.occupiedSubCells) + 1) * 4};
+                                                 (VkDeviceSize(map.occupiedSubCells) + 1) * 4, VkDeviceSize(map.nodes) * sizeof(TreeNode)};
         for (std::uint32_t i = 0; i < kMapBindings; ++i)
             if (Status s = checkRange(*parts[i], need[i], names[i], true); !s) return s;
         if (Status s = checkRange(rayR, VkDeviceSize(n) * sizeof(Ray), "rays", true); !s) return s;
@@ -171,6 +174,7 @@ struct VulkanTracer::Impl {
         push.bricks = map.bricks;
         push.triangles = map.triangles;
         push.invSub = 4.0f / map.grid.cellSize;  // = the CPU tracer's Walk::invH
+        push.nodes = map.nodes;
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout, 0, 1, &set, 0, nullptr);
         vkCmdPushConstants(cmd, pipeline.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);

@@ -58,21 +58,10 @@ openvdb::math::Transform::Ptr voxelTransform(double voxel, const glm::vec3& worl
 // Checks that the brickmap's buffers are consistent with its grid.
 Status checkMap(const Brickmap& map) {
     if (Status s = validateGrid(map.grid); !s) return s;
-    const std::uint64_t cells = cellCount(map.grid);
     if (map.brickMask.size() != map.brickCell.size())
         return Status(ErrorCode::InvalidArgument, "brickmap: " + std::to_string(map.brickCell.size()) + " bricks but " +
                                                       std::to_string(map.brickMask.size()) + " brick masks");
-    if (map.cellBrick.size() != cells)
-        return Status(ErrorCode::InvalidArgument, "brickmap: cellBrick has " + std::to_string(map.cellBrick.size()) +
-                                                      " entries, the grid has " + std::to_string(cells) + " cells");
-    for (std::size_t b = 0; b < map.brickCell.size(); ++b) {
-        const std::uint32_t c = map.brickCell[b];
-        if (c >= cells || map.cellBrick[c] != b)
-            return Status(ErrorCode::InvalidArgument,
-                          "brickmap: brick " + std::to_string(b) + " names cell " + std::to_string(c) +
-                              (c >= cells ? " (out of range)" : " whose cellBrick entry is not this brick"));
-    }
-    return Status::ok();
+    return checkTopLevel(map);
 }
 
 // Calls f(i, j, k) for every occupied sub-cell of the whole grid.

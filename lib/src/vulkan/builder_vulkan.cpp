@@ -36,6 +36,7 @@ std::string statusText(std::uint32_t status) {
     add(BVX_STATUS_SUB_ENTRIES, "sub-cell entries");
     add(BVX_STATUS_GRID, "invalid grid");
     add(BVX_STATUS_CLIPPED, "clipped triangles");
+    add(BVX_STATUS_NODES, "tree nodes");
     return s;
 }
 
@@ -210,15 +211,15 @@ private:
         return fitGrid(Bounds{}, spec.resolution).status();  // the resolution's range
     }
 
-    // Cells to hold for a frame of `spec`: exact for fixed grids; for fitted ones the bound of the
-    // resolution, up to 2^21 cells (larger grids start there and grow when a frame needs more, so a
-    // flat scene at a high resolution does not ask for the cube's cells); anchored and automatic
-    // grids start from a guess and grow.
+    // Cell keys the coarse sort is recorded for (no buffer depends on them, only the sort's passes):
+    // exact for fixed grids; for fitted ones the bound of the resolution, up to 2^21 keys (larger
+    // grids start there and grow when a frame needs more); anchored and automatic grids start from a
+    // guess and grow.
     std::uint64_t cellsFor(const GridSpec& spec) const {
         if (spec.automatic() || spec.anchored()) return std::max<std::uint64_t>(mCaps.cells, 1u << 15);
-        if (!spec.fitted) return cellCount(spec.explicitGrid);
-        const std::uint64_t d = (spec.resolution + kBrickDim - 1) / kBrickDim + 1;
-        return std::min<std::uint64_t>({d * d * d, kMaxCells, std::max<std::uint64_t>(mCaps.cells, 1u << 21)});
+        if (!spec.fitted) return bvxKeySpace(spec.explicitGrid.dims);
+        const std::uint32_t d = (spec.resolution + kBrickDim - 1) / kBrickDim + 1;
+        return std::min<std::uint64_t>(bvxKeySpace(uvec3(d, d, d)), std::max<std::uint64_t>(mCaps.cells, 1u << 21));
     }
 
     // Sizes slot `f` for `triangles` and `spec` from the builder's capacities (which only grow).
@@ -230,6 +231,9 @@ private:
         if (c.brickCap == 0)
             // A guess that grows: a smaller brick capacity also means fewer sort passes (keys are sub-cells).
             c.brickCap = mDesc.initialBricks ? mDesc.initialBricks : std::max<std::uint64_t>(64, std::min<std::uint64_t>(c.cells, triangles / 8 + 1024));
+        // A level has at most one node per brick: the tree never needs more (12 bytes per brick and
+        // level, beside the 530 a brick's buffers take), so it never overflows on its own.
+        c.nodeCap = std::max(c.nodeCap, c.brickCap * maxTreeLevels());
         if (c.clipCap == 0) c.clipCap = std::max<std::uint64_t>(256, triangles / 64);  // a guess that grows
         if (c.subCap == 0) c.subCap = mDesc.initialSubCellEntries ? mDesc.initialSubCellEntries : 4 * c.cellCap;
         if (Status s = f.ensure(*mCtx, mPipelines, mPool, c); !s) return s;
@@ -326,9 +330,11 @@ private:
         st.cellEntries = I.cellEntries;
         st.subCellEntries = I.subCellEntries;
         st.occupiedSubCells = I.occupiedSubCells;
-        // Brickmap::byteSize(): cellBrick + cellTriBegin, cellTris, brickCell + brickMask + brickSubBegin,
+        // Brickmap::byteSize(): topNodes, nodes, cellTriBegin + brickCell + brickMask + brickSubBegin, cellTris,
         // subTriBegin, brickTris, triangles.
-        st.bytes = sizeof(GridDesc) + std::uint64_t(I.cells) * 8 + 4 + std::uint64_t(I.cellEntries) * 4 +
+        const uvec3 top = bvxTopDims(I.grid.dims, bvxTreeLevels(I.grid.dims));
+        st.bytes = sizeof(GridDesc) + std::uint64_t(top.x) * top.y * top.z * 4 + std::uint64_t(I.nodes) * sizeof(TreeNode) + 4 +
+                   std::uint64_t(I.cellEntries) * 4 +
                    std::uint64_t(I.bricks) * (4 + 8 + 4) + 4 + (std::uint64_t(I.occupiedSubCells) + 1) * 4 +
                    std::uint64_t(I.subCellEntries) * 4 + std::uint64_t(f.triangles) * 48;
         st.complete = I.status == 0;
@@ -350,7 +356,9 @@ private:
                 const double period = mCtx->limits().timestampPeriod * 1e-6;  // ns -> ms
                 auto span = [&](std::uint32_t a, std::uint32_t b) { return double(ts[b] - ts[a]) * period; };
                 // The four stages (grid fitting counts to setup), then every pass.
-                st.stages = {{"setup", span(0, 2)}, {"coarse", span(2, 6)}, {"bricks", span(6, 7)}, {"fine", span(7, 11)}};
+                // The tree (between the fine fill and sort) counts to its stage, bricks.
+                st.stages = {{"setup", span(0, 2)}, {"coarse", span(2, 6)}, {"bricks", span(6, 7) + span(10, 11)},
+                             {"fine", span(7, 10) + span(11, 12)}};
                 for (std::uint32_t i = 0; i + 1 < kStamps; ++i) st.passes.push_back({kPassNames[i], span(i, i + 1)});
             }
         }
@@ -368,7 +376,11 @@ private:
         grow(I.clipCount, c.clipCap, "clipped");
         const std::uint64_t oldCellCap = c.cellCap;
         grow(I.cellEntries, c.cellCap, "cellEntries");
-        grow(I.bricks, c.brickCap, "bricks");
+        // Bricks are counted over the entries that fitted: past the entry capacity, scale the count.
+        const std::uint64_t fitted = std::min<std::uint64_t>(I.cellEntries, oldCellCap);
+        grow(fitted && I.cellEntries > fitted ? (std::uint64_t(I.bricks) * I.cellEntries + fitted - 1) / fitted : I.bricks, c.brickCap,
+             "bricks");
+        grow(I.nodes, c.nodeCap, "nodes");
         if (I.subEntriesValid) grow(I.subCellEntries, c.subCap, "subCellEntries");
         else if (c.cellCap > oldCellCap || (I.status & (BVX_STATUS_CELLS | BVX_STATUS_BRICKS | BVX_STATUS_CLIPPED)))  // partial counts
             c.subCap = std::max(c.subCap, 4 * c.cellCap);
@@ -397,7 +409,6 @@ private:
         mBuffers.exact = f.hostCounts;
         if (f.hostCounts) {
             const FrameInfo& I = f.info;
-            const std::uint64_t cells = I.cells;
             const std::uint64_t bricks = std::min<std::uint64_t>(I.bricks, f.capacity.brickCap);
             const std::uint64_t entries = std::min<std::uint64_t>(I.cellEntries, f.capacity.cellCap);
             const std::uint64_t subs = std::min<std::uint64_t>(I.subCellEntries, f.capacity.subCap);
@@ -408,8 +419,12 @@ private:
             mBuffers.subCellEntries = std::uint32_t(subs);
             mBuffers.occupiedSubCells = std::uint32_t(occupied);
             mBuffers.triangles = f.triangles;
-            mBuffers.cellBrick = range(BVX_B_CELL_BRICK, cells * 4);
-            mBuffers.cellTriBegin = range(BVX_B_CELL_TRI_BEGIN, (cells + 1) * 4);
+            const uvec3 top = bvxTopDims(I.grid.dims, bvxTreeLevels(I.grid.dims));
+            const std::uint64_t nodes = std::min<std::uint64_t>(I.nodes, f.capacity.nodeCap);
+            mBuffers.nodes = std::uint32_t(nodes);
+            mBuffers.topNodes = range(BVX_B_TREE, std::uint64_t(top.x) * top.y * top.z * 4);
+            mBuffers.nodeRecords = VulkanBufferRange{f.buffers[BVX_B_TREE].buffer, kTopBytes, nodes * sizeof(TreeNode)};
+            mBuffers.cellTriBegin = range(BVX_B_CELL_TRI_BEGIN, (bricks + 1) * 4);
             mBuffers.cellTris = range(BVX_B_CELL_TRIS, entries * 4);
             mBuffers.brickCell = range(BVX_B_BRICK_CELL, bricks * 4);
             mBuffers.brickMask = range(BVX_B_BRICK_MASK, bricks * 8);
@@ -421,8 +436,9 @@ private:
         }
         const FrameSizes& c = f.capacity;
         mBuffers.triangles = f.triangles;
-        mBuffers.cellBrick = range(BVX_B_CELL_BRICK, c.cells * 4);
-        mBuffers.cellTriBegin = range(BVX_B_CELL_TRI_BEGIN, (c.cells + 1) * 4);
+        mBuffers.topNodes = range(BVX_B_TREE, kTopBytes);
+        mBuffers.nodeRecords = VulkanBufferRange{f.buffers[BVX_B_TREE].buffer, kTopBytes, c.nodeCap * sizeof(TreeNode)};
+        mBuffers.cellTriBegin = range(BVX_B_CELL_TRI_BEGIN, (c.brickCap + 1) * 4);
         mBuffers.cellTris = range(BVX_B_CELL_TRIS, c.cellCap * 4);
         mBuffers.brickCell = range(BVX_B_BRICK_CELL, c.brickCap * 4);
         mBuffers.brickMask = range(BVX_B_BRICK_MASK, c.brickCap * 8);
@@ -440,9 +456,10 @@ private:
             harvest(f, true);
             publish(std::uint32_t(mCurrent));
         }
-        const VulkanBufferRange* parts[] = {&mBuffers.cellBrick,     &mBuffers.cellTriBegin, &mBuffers.cellTris,
-                                            &mBuffers.brickCell,     &mBuffers.brickMask,    &mBuffers.brickSubBegin,
-                                            &mBuffers.brickTris,     &mBuffers.triangleRecords, &mBuffers.subTriBegin};
+        const VulkanBufferRange* parts[] = {&mBuffers.topNodes,  &mBuffers.cellTriBegin, &mBuffers.cellTris,
+                                            &mBuffers.brickCell, &mBuffers.brickMask,    &mBuffers.brickSubBegin,
+                                            &mBuffers.brickTris, &mBuffers.triangleRecords, &mBuffers.subTriBegin,
+                                            &mBuffers.nodeRecords};
         constexpr int kParts = int(std::size(parts));
         VkDeviceSize total = 0, offsets[kParts];
         for (int i = 0; i < kParts; ++i) {
@@ -472,7 +489,7 @@ private:
         };
         Brickmap m;
         m.grid = f.info.grid;
-        take(m.cellBrick, 0);
+        take(m.topNodes, 0);
         take(m.cellTriBegin, 1);
         take(m.cellTris, 2);
         take(m.brickCell, 3);
@@ -481,6 +498,7 @@ private:
         take(m.brickTris, 6);
         take(m.triangles, 7);
         take(m.subTriBegin, 8);
+        take(m.nodes, 9);
         mResult = std::move(m);
         mDownloaded = true;
         return Status::ok();

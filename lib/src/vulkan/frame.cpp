@@ -9,17 +9,16 @@ using namespace layout;
 
 namespace {
 constexpr const char* kBindingNames[BVX_FRAME_BINDINGS] = {
-    "inTris", "snapped", "triangles", "frameInfo", "bigList", "cellCount", "cellTriBegin", "triEntries", "cellTris",
-    "entryCell", "brickScan", "cellBrick", "brickCell", "brickMask", "entryMask", "subCount", "brickTriBegin", "brickTris",
+    "inTris", "snapped", "triangles", "frameInfo", "bigList", "brickNode", "cellTriBegin", "triEntries", "cellTris",
+    "entryKey", "runScan", "tree", "brickCell", "brickMask", "entryMask", "subCount", "brickTriBegin", "brickTris",
     "pairKeys", "pairValues", "triEntryBegin", "entrySubs", "entrySubBegin", "fineKeys", "fineValues", "fineKeysSorted",
-    "cellFlags", "triCells", "clipList", "clipPieces", "brickSubBegin", "subTriBegin"};
+    "runFlags", "triCells", "clipList", "clipPieces", "brickSubBegin", "subTriBegin"};
 constexpr VkDeviceSize kScanChunk = 1024;
-// (input, output) of the five scans: cells -> list offsets, triangles -> pair offsets, occupied
-// flags -> brick ids, sub-cells -> list offsets (scratch), entries -> fine pair offsets, brick masks
+// (input, output) of the scans: triangles -> pair offsets, run flags -> brick ids (then tree node
+// ids per level), sub-cells -> list offsets (scratch), entries -> fine pair offsets, brick masks
 // (their popcounts, pipeline scanMasks) -> the bricks' first occupied sub-cells.
-constexpr std::uint32_t kScanIo[kScanSets][2] = {{BVX_B_CELL_COUNT, BVX_B_CELL_TRI_BEGIN},
-                                                 {BVX_B_TRI_ENTRIES, BVX_B_TRI_ENTRY_BEGIN},
-                                                 {BVX_B_CELL_FLAGS, BVX_B_BRICK_SCAN},
+constexpr std::uint32_t kScanIo[kScanSets][2] = {{BVX_B_TRI_ENTRIES, BVX_B_TRI_ENTRY_BEGIN},
+                                                 {BVX_B_RUN_FLAGS, BVX_B_RUN_SCAN},
                                                  {BVX_B_SUB_COUNT, BVX_B_BRICK_TRI_BEGIN},
                                                  {BVX_B_ENTRY_SUBS, BVX_B_ENTRY_SUB_BEGIN},
                                                  {BVX_B_BRICK_MASK, BVX_B_BRICK_SUB_BEGIN}};
@@ -37,9 +36,12 @@ VkDeviceSize bindingBytes(std::uint32_t b, const FrameSizes& s) {
         case BVX_B_TRI_CELLS: return s.triangles * BVX_TRI_CELL_CACHE * u;
         case BVX_B_CLIP_LIST: return s.triangles * u;
         case BVX_B_CLIP_PIECES: return s.clipCap * BVX_MAX_PIECES * 36;
-        case BVX_B_CELL_COUNT: case BVX_B_CELL_BRICK: case BVX_B_CELL_FLAGS: return s.cells * u;
-        case BVX_B_CELL_TRI_BEGIN: case BVX_B_BRICK_SCAN: return (s.cells + 1) * u;
-        case BVX_B_CELL_TRIS: case BVX_B_ENTRY_CELL: case BVX_B_PAIR_KEYS: case BVX_B_PAIR_VALUES: case BVX_B_ENTRY_SUBS:
+        case BVX_B_TREE: return kTopBytes + s.nodeCap * sizeof(TreeNode);
+        case BVX_B_BRICK_NODE: return s.brickCap * u;
+        case BVX_B_CELL_TRI_BEGIN: return (s.brickCap + 1) * u;
+        case BVX_B_RUN_SCAN: return (std::max(s.cellCap, s.brickCap) + 1) * u;  // over entries, then over bricks
+        case BVX_B_RUN_FLAGS: return std::max(s.cellCap, s.brickCap) * u;
+        case BVX_B_CELL_TRIS: case BVX_B_ENTRY_KEY: case BVX_B_PAIR_KEYS: case BVX_B_PAIR_VALUES: case BVX_B_ENTRY_SUBS:
             return s.cellCap * u;
         case BVX_B_ENTRY_SUB_BEGIN: return (s.cellCap + 1) * u;
         case BVX_B_ENTRY_MASK: return s.cellCap * 8;
@@ -65,6 +67,7 @@ Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescrip
     s.brickCap = std::max(s.brickCap, capacity.brickCap);
     s.subCap = std::max(s.subCap, capacity.subCap);
     s.clipCap = std::max(s.clipCap, capacity.clipCap);
+    s.nodeCap = std::max(s.nodeCap, capacity.nodeCap);
     bool dirty = frameSet == VK_NULL_HANDLE;
     for (std::uint32_t b = 0; b < BVX_FRAME_BINDINGS; ++b) {
         const VkDeviceSize need = std::max<VkDeviceSize>(16, bindingBytes(b, s)) + kGuardBytes;
@@ -81,7 +84,7 @@ Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescrip
         guardsPending = true;
     }
     const VkDeviceSize chunks =
-        (std::max({s.cells + 1, s.brickCap * kBrickCells + 1, s.triangles + 1, s.cellCap + 1}) + kScanChunk - 1) / kScanChunk;
+        (std::max({s.brickCap * kBrickCells + 1, s.triangles + 1, s.cellCap + 1}) + kScanChunk - 1) / kScanChunk;
     if (!partials.buffer || partials.size < chunks * 4) {
         destroyBuffer(ctx, partials);
         auto r = createBuffer(ctx, std::max<VkDeviceSize>(16, chunks * 4), MemoryKind::Device);
@@ -134,7 +137,7 @@ Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescrip
     vkUpdateDescriptorSets(ctx.device(), std::uint32_t(writes.size()), writes.data(), 0, nullptr);
     const VkBuffer info = buffers[BVX_B_INFO].buffer;
     auto& B = buffers;
-    if (Status st = coarseSort.bind(ctx, pl.radix, B[BVX_B_PAIR_KEYS].buffer, B[BVX_B_PAIR_VALUES].buffer, B[BVX_B_ENTRY_CELL].buffer,
+    if (Status st = coarseSort.bind(ctx, pl.radix, B[BVX_B_PAIR_KEYS].buffer, B[BVX_B_PAIR_VALUES].buffer, B[BVX_B_ENTRY_KEY].buffer,
                                     B[BVX_B_CELL_TRIS].buffer, info, offsetof(FrameInfo, cellEntries), s.cellCap);
         !st)
         return st;

@@ -17,23 +17,26 @@ namespace bvx::vk {
 // Capacities of a slot's buffers.
 struct FrameSizes {
     std::uint64_t triangles = 0;  // input triangles
-    std::uint64_t cells = 0;      // coarse cells of the grid
+    std::uint64_t cells = 0;      // cell keys the coarse sort orders (bvxKeySpace of the grid)
     std::uint64_t cellCap = 0;    // coarse list entries
     std::uint64_t brickCap = 0;   // bricks
     std::uint64_t subCap = 0;     // sub-cell list entries
     std::uint64_t clipCap = 0;    // clipped triangles (their pieces)
+    std::uint64_t nodeCap = 0;    // tree nodes
 };
 
 // Timestamps of a frame: start, then after grid, setup, coarse count / scans / fill / sort, bricks,
-// fine count / scans / fill / sort (kPassNames).
-inline constexpr std::uint32_t kStamps = 12;
+// fine count / scans / fill, the tree (stage bricks), fine sort (kPassNames).
+inline constexpr std::uint32_t kStamps = 13;
 inline constexpr const char* kPassNames[kStamps - 1] = {"grid", "setup", "coarse.count", "coarse.scan", "coarse.fill", "coarse.sort",
-                                                       "bricks", "fine.count", "fine.scan", "fine.fill", "fine.sort"};
+                                                       "bricks", "fine.count", "fine.scan", "fine.fill", "bricks.tree", "fine.sort"};
 // Every frame buffer has this many bytes past its capacity, filled with kGuardWord when the buffer
 // is made: a guard band that no pass may touch (checked by the tests after overflowing frames).
 inline constexpr VkDeviceSize kGuardBytes = 64;
 inline constexpr std::uint32_t kGuardWord = 0xB0B0B0B0u;  // start, after setup, coarse, bricks, fine
-inline constexpr std::uint32_t kScanSets = 6;  // kScanIo in frame.cpp; the last runs scanMasks
+inline constexpr std::uint32_t kScanSets = 5;
+// The tree binding (BVX_B_TREE) holds topNodes (BVX_TOP_MAX uints), then the TreeNodes.
+inline constexpr VkDeviceSize kTopBytes = VkDeviceSize(layout::BVX_TOP_MAX) * 4;  // kScanIo in frame.cpp; the last runs scanMasks
 // The FrameInfo buffer: FrameInfo, then the automatic grid's two edge histograms (brickvox_frame.h).
 inline constexpr VkDeviceSize kInfoBytes = sizeof(layout::FrameInfo) + 2 * VkDeviceSize(layout::BVX_EDGE_BINS) * 4;
 

@@ -30,6 +30,11 @@ std::uint64_t groupsFor(std::uint64_t items, std::uint64_t perGroup) { return (i
 
 }  // namespace
 
+std::uint32_t maxTreeLevels() {
+    const std::uint32_t d = BVX_MAX_SUBCELLS_PER_AXIS / BVX_BRICK_DIM;
+    return bvxTreeLevels(uvec3(d, d, d));
+}
+
 std::uint32_t keyBitsFor(std::uint64_t n) {
     std::uint32_t bits = 1;
     while (bits < 32 && (std::uint64_t(1) << bits) < n) ++bits;
@@ -55,6 +60,7 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     push.subCap = std::uint32_t(cap.subCap);
     push.cellsCap = std::uint32_t(cap.cells);
     push.clipCap = std::uint32_t(cap.clipCap);
+    push.nodeCap = std::uint32_t(cap.nodeCap);
     push.gridMode = spec.automatic() ? BVX_GRID_AUTO : spec.anchored() ? BVX_GRID_ANCHORED : spec.fitted ? BVX_GRID_FITTED : BVX_GRID_FIXED;
     push.resolution = spec.resolution;
     if (push.gridMode == BVX_GRID_AUTO) {
@@ -93,6 +99,7 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     vkCmdUpdateBuffer(cmd, info, 0, sizeof init, &init);
     // The edge histograms after it start every frame at zero (the bounds pass counts into them in automatic mode).
     vkCmdFillBuffer(cmd, info, sizeof init, kInfoBytes - sizeof init, 0);
+    vkCmdFillBuffer(cmd, B[BVX_B_TREE].buffer, 0, kTopBytes, BVX_EMPTY);  // topNodes: nothing yet
     if (f.guardsPending) {  // new buffers: fill their guard bands (see kGuardBytes)
         for (std::uint32_t b = 0; b < BVX_FRAME_BINDINGS; ++b)
             vkCmdFillBuffer(cmd, B[b].buffer, std::max<VkDeviceSize>(16, bindingBytes(b, cap)), VK_WHOLE_SIZE, kGuardWord);
@@ -189,25 +196,21 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     }
     run(P.grid, 0, 1);
     passBarrier(cmd);
-    args(0);
     stamp(1);
-    // setup, and this frame's cells cleared for the coarse count (independent: one barrier)
     run(P.setup, 0, triGroups);
-    run(P.bricks, 0, 0, offsetof(FrameInfo, cellArgs));
     passBarrier(cmd);
     args(5);
     run(P.setupClip, 0, 0, offsetof(FrameInfo, clipArgs));
     passBarrier(cmd);
     stamp(2);
-    // coarse: count (per cell and per triangle) -> scans -> pairs in triangle order -> sort by cell
+    // coarse: count per triangle -> scan -> (key, triangle) pairs in triangle order -> sort by key
     run(P.coarseCount, 0, triGroups);
     passBarrier(cmd);
     args(1);
     run(P.coarseCountBig, 0, 0, offsetof(FrameInfo, bigArgs));
     passBarrier(cmd);
     stamp(3);
-    scan(0, cap.cells, BVX_INFO_SLOT(cellEntries), BVX_INFO_SLOT(cells), 1, offsetof(FrameInfo, cellScanArgs));
-    scan(1, n, kNoSlot, kNoSlot, 1, -1);
+    scan(0, n, BVX_INFO_SLOT(cellEntries), kNoSlot, 1, -1);
     args(2);
     stamp(4);
     run(P.coarseCopy, 0, triGroups);  // the three fills write other triangles' slots: no barrier between
@@ -217,25 +220,25 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     stamp(5);
     f.coarseSort.record(cmd, keyBitsFor(cap.cells));
     stamp(6);
-    // bricks: occupied flags -> scan -> ids (and the bricks' masks and counts cleared)
-    run(P.bricks, 1, 0, offsetof(FrameInfo, cellArgs));
+    // bricks: run flags over the sorted entries -> scan -> ids (and the bricks' masks and counts cleared)
+    run(P.bricks, 1, 0, offsetof(FrameInfo, entryArgs));
     passBarrier(cmd);
-    scan(2, cap.cells, BVX_INFO_SLOT(bricks), BVX_INFO_SLOT(cells), 1, offsetof(FrameInfo, cellScanArgs));
+    scan(1, cap.cellCap, BVX_INFO_SLOT(bricks), BVX_INFO_SLOT(cellEntries), 1, offsetof(FrameInfo, entryScanArgs));
     args(3);
-    run(P.bricks, 2, 0, offsetof(FrameInfo, cellArgs));
+    run(P.bricks, 2, 0, offsetof(FrameInfo, entryArgs));
     passBarrier(cmd);
     stamp(7);
     // fine: masks and counts -> scans -> pairs in entry order -> sort by sub-cell
     run(P.fineCount, 0, 0, offsetof(FrameInfo, entryArgs));
     passBarrier(cmd);
     stamp(8);
-    scan(3, cap.brickCap * kBrickCells, BVX_INFO_SLOT(subCellEntries), BVX_INFO_SLOT(bricks), kBrickCells,
+    scan(2, cap.brickCap * kBrickCells, BVX_INFO_SLOT(subCellEntries), BVX_INFO_SLOT(bricks), kBrickCells,
          offsetof(FrameInfo, subScanArgs));
-    scan(4, cap.cellCap, kNoSlot, BVX_INFO_SLOT(cellEntries), 1, offsetof(FrameInfo, entryScanArgs));
+    scan(3, cap.cellCap, kNoSlot, BVX_INFO_SLOT(cellEntries), 1, offsetof(FrameInfo, entryScanArgs));
     args(4);
     // The compact sub-cell index: the masks' popcounts scanned into brickSubBegin (the total,
     // occupiedSubCells, at [bricks]); subTriBegin's last entry and its capacity check (args 6).
-    scan(5, cap.brickCap, BVX_INFO_SLOT(occupiedSubCells), BVX_INFO_SLOT(bricks), 1, offsetof(FrameInfo, brickArgs), &P.scanMasks);
+    scan(4, cap.brickCap, BVX_INFO_SLOT(occupiedSubCells), BVX_INFO_SLOT(bricks), 1, offsetof(FrameInfo, brickArgs), &P.scanMasks);
     args(6);
     stamp(9);
     // The fine pairs, and the occupied sub-cells' list offsets compacted from the per-sub-cell scan
@@ -244,8 +247,19 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     run(P.bricksCompact, 0, 0, offsetof(FrameInfo, brickArgs));
     passBarrier(cmd);
     stamp(10);
-    f.fineSort.record(cmd, keyBitsFor(cap.brickCap * kBrickCells));
+    // The tree over the bricks, level by level (after the fine fill: it reuses runFlags / runScan,
+    // which gave the entries their bricks); levels past the frame's do nothing.
+    for (std::uint32_t k = 1; k <= maxTreeLevels(); ++k) {
+        run(P.tree, 2 * k, 0, offsetof(FrameInfo, brickArgs));
+        passBarrier(cmd);
+        scan(1, cap.brickCap, BVX_INFO_SLOT(levelNodes), BVX_INFO_SLOT(bricks), 1, offsetof(FrameInfo, brickScanArgs));
+        run(P.tree, 2 * k + 1, 0, offsetof(FrameInfo, brickArgs));
+        passBarrier(cmd);
+        args(7);
+    }
     stamp(11);
+    f.fineSort.record(cmd, keyBitsFor(cap.brickCap * kBrickCells));
+    stamp(12);
     // The result for whoever reads it next on this queue, and FrameInfo for the host a frame later.
     memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                   consumerStages | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,

@@ -35,5 +35,7 @@ struct FrameRecorder {
 
 // Number of key bits needed for keys < n.
 std::uint32_t keyBitsFor(std::uint64_t n);
+// The most tree levels a valid grid has (the frame records this many tree rounds).
+std::uint32_t maxTreeLevels();
 
 }  // namespace bvx::vk

@@ -12,6 +12,7 @@
 #include "coarse_fill_big_spv.h"
 #include "coarse_fill_spv.h"
 #include "fine_count_spv.h"
+#include "tree_spv.h"
 #include "fine_fill_spv.h"
 #include "gather_spv.h"
 #include "grid_spv.h"
@@ -42,10 +43,11 @@ Status Pipelines::create(const Context& ctx) {
         {&coarseCopy, coarse_copy_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "coarse_copy"},
         {&bricks, bricks_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "bricks"},
         {&bricksCompact, bricks_compact_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "bricks_compact"},
+        {&tree, tree_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "tree"},
         {&fineCount, fine_count_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "fine_count"},
         {&fineFill, fine_fill_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "fine_fill"},
         {&scan, scan_spv, 4, sizeof(ScanPush), "scan"},
-        {&scanMasks, scan_masks_spv, 4, sizeof(ScanPush), "scan_masks"},  // scan's set layout (scan set 5)
+        {&scanMasks, scan_masks_spv, 4, sizeof(ScanPush), "scan_masks"},  // scan's set layout (scan set 4)
         {&bounds, bounds_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "bounds"},
         {&grid, grid_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "grid"},
         {&args, args_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "args"},
@@ -67,7 +69,7 @@ Status Pipelines::create(const Context& ctx) {
 }
 
 void Pipelines::destroy(const Context& ctx) {
-    for (Pipeline* p : {&setup, &setupClip, &coarseCount, &coarseFill, &coarseCountBig, &coarseFillBig, &coarseCopy, &bricks, &bricksCompact, &fineCount, &fineFill, &scan, &scanMasks, &bounds, &grid, &args, &gather})
+    for (Pipeline* p : {&setup, &setupClip, &coarseCount, &coarseFill, &coarseCountBig, &coarseFillBig, &coarseCopy, &bricks, &bricksCompact, &tree, &fineCount, &fineFill, &scan, &scanMasks, &bounds, &grid, &args, &gather})
         destroyPipeline(ctx, *p);
     radix.destroy(ctx);
 }

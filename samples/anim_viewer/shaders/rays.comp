@@ -114,7 +114,7 @@ void main() {
             bool occupied = false;
             ivec3 cell = pc.viewMode == VIEW_CELLS ? c : c >> 2;
             if (all(greaterThanEqual(cell, ivec3(0))) && all(lessThan(cell, ivec3(info.grid.dims)))) {
-                uint b = bvxCellBrick[bvxCellIndex(uvec3(cell), info.grid.dims)];
+                uint b = bvxLookupBrick(bvxTraceGridFromFrame(info), cell);
                 if (b != BVX_EMPTY && b < info.bricks) {
                     occupied = true;
                     if (pc.viewMode == VIEW_BRICKS) {

@@ -36,19 +36,19 @@ using std::sqrt;
 #define VINL
 #endif
 
-// Compute set: bindings 0..8 are the brickmap's nine result buffers in VulkanBrickmapBuffers order
+// Compute set: bindings 0..9 are the brickmap's ten result buffers in VulkanBrickmapBuffers order
 // (brickvox_trace.glsl reads them at BVX_TRACE_BINDING 0), then these.
-VCONST uint VB_MAP_BINDINGS = 9u;
-VCONST uint VB_FRAME_INFO = 9u;  // layout::FrameInfo of the frame
-VCONST uint VB_GPOS = 10u;       // G-buffer: world position (rgba32f, w = 1 on geometry)
-VCONST uint VB_GNORMAL = 11u;    // G-buffer: geometric normal (rgba32f)
-VCONST uint VB_GALBEDO = 12u;    // G-buffer: albedo (rgba8)
-VCONST uint VB_GTRI = 13u;       // G-buffer: triangle id + 1 (r32ui, 0 = background)
-VCONST uint VB_PIXELS = 14u;     // PixelRays per pixel
-VCONST uint VB_OUTPUT = 15u;     // the final image (rgba8, sRGB-encoded by the shader)
-VCONST uint VB_OVERLAY = 16u;    // overlay text coverage, one byte per pixel (4 per uint)
-VCONST uint VB_COUNTERS = 17u;   // RayCounters of the frame
-VCONST uint VB_BINDINGS = 18u;
+VCONST uint VB_MAP_BINDINGS = 10u;
+VCONST uint VB_FRAME_INFO = 10u;  // layout::FrameInfo of the frame
+VCONST uint VB_GPOS = 11u;        // G-buffer: world position (rgba32f, w = 1 on geometry)
+VCONST uint VB_GNORMAL = 12u;     // G-buffer: geometric normal (rgba32f)
+VCONST uint VB_GALBEDO = 13u;     // G-buffer: albedo (rgba8)
+VCONST uint VB_GTRI = 14u;        // G-buffer: triangle id + 1 (r32ui, 0 = background)
+VCONST uint VB_PIXELS = 15u;      // PixelRays per pixel
+VCONST uint VB_OUTPUT = 16u;      // the final image (rgba8, sRGB-encoded by the shader)
+VCONST uint VB_OVERLAY = 17u;     // overlay text coverage, one byte per pixel (4 per uint)
+VCONST uint VB_COUNTERS = 18u;    // RayCounters of the frame
+VCONST uint VB_BINDINGS = 19u;
 
 // View modes (key V / 1..8).
 VCONST uint VIEW_LIT = 0u, VIEW_NORMALS = 1u, VIEW_AO = 2u, VIEW_SHADOW = 3u, VIEW_REFLECT = 4u, VIEW_HEAT = 5u,
