@@ -210,7 +210,10 @@ int runBenchScene(int argc, char** argv) {
     loop.peers.openvdb = !args.has("no-openvdb");
     BuildMedians bm;
     LastFrame last;
-    if (bvx::Status st = measureBuilds(**scene, spec, loop, progress, bm, last); !st) return fail("build failed: " + st.message());
+    if (bvx::Status st = measureBuilds(**scene, spec, loop, progress, bm, last); !st) {
+        progress.done();
+        return fail("build failed: " + st.message());
+    }
 
     const bvx::Brickmap& map = (*scene)->builder().result();
     progress.update("rays");
@@ -233,7 +236,10 @@ int runBenchScene(int argc, char** argv) {
         pr.loop.repeat = std::min(3u, loop.repeat);
         pr.sceneSoup.assign(last.vertices.begin(), last.vertices.end() - 1);
         pr.sceneName = which;
-        if (bvx::Status st = writePlots(pr, desc, progress, plots); !st) return fail(st.message());
+        if (bvx::Status st = writePlots(pr, desc, progress, plots); !st) {
+            progress.done();
+            return fail(st.message());
+        }
     }
     progress.done();
 
@@ -301,6 +307,18 @@ int runBenchScene(int argc, char** argv) {
             j.beginArray("plots");
             for (const auto& f : plots.files) j.value(nullptr, f);
             j.endArray();
+            j.beginArray("plot_series");  // the charts' points, in ms
+            for (const auto& r : plots.rows) {
+                j.beginObject().value("series", r.series).value(r.series == "triangles" ? "triangles" : "resolution", (unsigned long long)r.x);
+                msValue(j, "brickvox", r.m.brickvox);
+                msValue(j, "embree_low", r.m.embreeLow);
+                msValue(j, "naive", r.m.naive);
+                msValue(j, "openvdb_udf", r.m.openvdb);
+                j.beginObject("stages_ms");
+                for (auto& [k, v] : r.m.stages) j.value(k.c_str(), v);
+                j.endObject().value("naive_differs", (unsigned long long)r.m.naiveDiffers).endObject();
+            }
+            j.endArray();
         }
         j.endObject();
         std::printf("%s\n", j.str().c_str());
@@ -333,6 +351,15 @@ int runBenchScene(int argc, char** argv) {
         std::printf("vulkan (%s): frame %s ms host, build %s ms GPU; primary %.3f shadow %.3f ao %.3f Mrays/s%s%s\n", vk.device.c_str(),
                     ms(vk.hostMs).c_str(), ms(vk.gpuMs).c_str(), mr(tp, vk.primary), mr(ts, vk.shadow), mr(ta, vk.ao),
                     vk.error.empty() ? "" : "; error: ", vk.error.c_str());
+    if (!plots.rows.empty()) {
+        std::printf("\nplot series, build ms: %-10s %9s %9s %9s %9s %9s   stages setup/coarse/bricks/fine\n", "series", "x", "brickvox", "embree",
+                    "naive", "openvdb");
+        for (const auto& r : plots.rows)
+            std::printf("                        %-10s %9.0f %9s %9s %9s %9s   %s/%s/%s/%s\n", r.series.c_str(), r.x, ms(r.m.brickvox).c_str(),
+                        ms(r.m.embreeLow).c_str(), ms(r.m.naive).c_str(), ms(r.m.openvdb).c_str(), ms(r.m.stages.count("setup") ? r.m.stages.at("setup") : -1).c_str(),
+                        ms(r.m.stages.count("coarse") ? r.m.stages.at("coarse") : -1).c_str(), ms(r.m.stages.count("bricks") ? r.m.stages.at("bricks") : -1).c_str(),
+                        ms(r.m.stages.count("fine") ? r.m.stages.at("fine") : -1).c_str());
+    }
     for (const auto& f : plots.files) std::printf("wrote %s\n", f.c_str());
     if (!bm.embreeError.empty()) std::printf("embree: %s\n", bm.embreeError.c_str());
     if (!bm.openvdbError.empty()) std::printf("openvdb: %s\n", bm.openvdbError.c_str());

@@ -89,6 +89,8 @@ bvx::Status writePlots(const PlotRequest& req, const bvx::BuilderDesc& desc, Pro
         res.push_back(std::move(p));
     }
 
+    for (const Point& p : tris) out.rows.push_back({"triangles", p.x, p.m});
+    for (const Point& p : res) out.rows.push_back({"resolution", p.x, p.m});
     const std::filesystem::path dir = req.dir;
     LineChart a;
     a.title = "Build time against triangle count";

@@ -22,6 +22,12 @@ struct PlotRequest {
 
 struct PlotData {
     std::vector<std::string> files;  // the PNGs written
+    struct Row {
+        std::string series;  // "triangles" or "resolution"
+        double x = 0;        // triangle count or resolution
+        BuildMedians m;
+    };
+    std::vector<Row> rows;  // every point of the charts, printed with the results
 };
 
 // Runs the series (build time against triangle count, against resolution; stages) and writes
