@@ -62,7 +62,7 @@ BVX_CONST uint BVX_MAX_PIECES = 7u;         // pieces of a clipped triangle (sna
 // BVX_TRI_CELLS_BIG marks a workgroup-rasterized triangle, BVX_TRI_CELLS_MANY one with more cells.
 BVX_CONST uint BVX_TRI_CELL_CACHE = 4u;
 BVX_CONST uint BVX_TRI_CELLS_BIG = 0xFFFFFFFEu;
-BVX_CONST uint BVX_TRI_CELLS_MANY = 0xFFFFFFFFu;  // (keys stay below 2^31: validateGrid)
+BVX_CONST uint BVX_TRI_CELLS_MANY = 0xFFFFFFFFu;  // (keys stay below 2^32 - 64: validateGrid)
 
 // FrameInfo::status bits. A frame is complete when status == 0. An incomplete frame is safe to
 // read (nothing was written out of bounds) but its lists or bricks are partial.
@@ -75,6 +75,11 @@ BVX_CONST uint BVX_STATUS_GRID = 16u;         // the fitted / anchored grid is i
                                               // or no automatic cell size up to 2^62 fits the memory budget
 BVX_CONST uint BVX_STATUS_CLIPPED = 32u;      // triangles to clip exceed the clip capacity
 BVX_CONST uint BVX_STATUS_NODES = 64u;        // tree nodes exceed their capacity
+BVX_CONST uint BVX_STATUS_EXTENT = 128u;      // a triangle piece spans more than BVX_MAX_PIECE_EXTENT lattice units
+                                              // (not rasterized: an error of the frame, as on the CPU)
+// Largest extent of a triangle piece along an axis, in lattice units (4096 sub-cells): the raster's
+// plane test, a triple product of coordinates relative to the piece's corner cell, then fits int64.
+BVX_CONST int BVX_MAX_PIECE_EXTENT = 1048576;
 
 // Indirect dispatch arguments (VkDispatchIndirectCommand: x, y, z).
 struct DispatchArgs {

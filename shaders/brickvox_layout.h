@@ -33,9 +33,15 @@ BVX_CONST int BVX_LATTICE = 256;  // 1 << BVX_LATTICE_BITS
 // Every test box is grown by this many lattice units on each side, which covers the
 // snapping error (<= 0.625 units), so no cell that the float triangle touches is missed.
 BVX_CONST int BVX_MARGIN = 1;
-// Largest grid, in sub-cells per axis: keeps lattice coordinates of clipped triangles
-// below 2^20, so the plane test (a triple product) fits in int64.
-BVX_CONST uint BVX_MAX_SUBCELLS_PER_AXIS = 2048u;
+// Largest grid, in sub-cells per axis (16384 coarse cells); the cells' keys must also stay below
+// 2^32 (bvxKeySpace). The raster works relative to each triangle piece's corner cell, so its int64
+// products depend on the piece's extent (at most 4096 sub-cells), not on the grid's size.
+BVX_CONST uint BVX_MAX_SUBCELLS_PER_AXIS = 65536u;
+// Largest grid whose snap is not exact (a cell size that is not a power of two, or a snap anchor
+// other than the world origin), in sub-cells per axis: the float snap's error stays within
+// BVX_MARGIN for geometry within 2^20 lattice units (4096 sub-cells) of the anchor. With a
+// power-of-two cell size anchored at the origin, p * scale is exact and any size up to the above works.
+BVX_CONST uint BVX_MAX_SUBCELLS_INEXACT = 2048u;
 
 // The sparse top level: a tree of 4x4x4 fan-out over the coarse cells. A level-k node covers 4^k
 // cells per axis (level 1: a block of 4^3 cells); its 64-bit mask has bit bvxSubIndex(child) set
@@ -45,9 +51,9 @@ BVX_CONST uint BVX_MAX_SUBCELLS_PER_AXIS = 2048u;
 // nothing is), topDims = ceil(dims / 4^L), L = bvxTreeLevels(dims): the smallest L >= 1 with at
 // most BVX_TOP_MAX top cells. Nodes are stored level 1 first, then 2 .. L, each level in key order.
 // A cell's key orders cells as the tree does: top index, then one 6-bit digit per level (most
-// significant first); bricks are numbered in key order. Keys stay below 2^31 (bvxKeySpace, checked
+// significant first); bricks are numbered in key order. Keys stay below 2^32 - 64 (bvxKeySpace, checked
 // by validateGrid and the grid pass).
-BVX_CONST uint BVX_TOP_MAX = 4096u;
+BVX_CONST uint BVX_TOP_MAX = 16384u;
 BVX_CONST uint BVX_MAX_TREE_LEVELS = 8u;
 struct TreeNode {
     uint maskLo;  // children 0..31
@@ -151,7 +157,7 @@ BVX_INL uvec3 bvxKeyCell(uint key, uvec3 dims, uint levels) {
 }
 
 #ifdef __cplusplus
-// Keys a grid needs: top cells * 64^L (<= 2^31 for a valid grid).
+// Keys a grid needs: top cells * 64^L (< 2^32 for a valid grid).
 inline std::uint64_t bvxKeySpace(uvec3 dims) {
     const uint levels = bvxTreeLevels(dims);
     const uvec3 t = bvxTopDims(dims, levels);

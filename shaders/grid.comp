@@ -36,6 +36,13 @@ float toFloatRn(uint64_t v) {
     return r;
 }
 
+// bvx::layout::bvxKeySpace: top cells * 64^L.
+uint64_t keySpace(uvec3 dims) {
+    uint levels = bvxTreeLevels(dims);
+    uvec3 top = bvxTopDims(dims, levels);
+    return (uint64_t(top.x) * uint64_t(top.y) * uint64_t(top.z)) << (6u * levels);
+}
+
 // bvx::estimateGridBytes(cells, edges, cellExp): the same fp32 operations in the same order.
 float estimateBytes(uint64_t cells, uint64_t total, int cellExp) {
     precise float coarse = 0.0, fine = 0.0;
@@ -55,15 +62,15 @@ float estimateBytes(uint64_t cells, uint64_t total, int cellExp) {
     const float fcells = toFloatRn(cells);
     precise float subCap = fcells * 64.0;
     const float bricks = min(fcells, coarse), subs = min(subCap, fine);
-    precise float dense = fcells * 8.0, tris = toFloatRn(total) * 48.0;
-    precise float lists = coarse * 4.0 + fine * 4.0, perBrick = bricks * 268.0, perSub = subs * 4.0;
-    precise float est = (((dense + tris) + lists) + perBrick) + perSub;
+    precise float tris = toFloatRn(total) * 176.0;
+    precise float lists = coarse * 40.0 + fine * 16.0, perBrick = bricks * 548.0, perSub = subs * 4.0;
+    precise float est = ((tris + lists) + perBrick) + perSub;
     return est;
 }
 
 // bvx::autoGrid's cell size: from the median bin of the shortest edges, L = 2^k with
 // k = floor((bin - 127) / 2), H = 2L, doubled while an axis of the origin-anchored grid would exceed
-// 512 cells, the grid 2^27 cells, or the estimate the budget. Powers of two only: every step is
+// 16384 cells, its cell keys 2^32, or the estimate the budget. Powers of two only: every step is
 // exact. Writes the FrameInfo auto fields; returns 0 when no H up to 2^62 fits.
 float autoCellSize(bool empty, vec3 lo, vec3 hi) {
     const int64_t maxDim = int64_t(BVX_MAX_SUBCELLS_PER_AXIS / 4u);
@@ -93,6 +100,7 @@ float autoCellSize(bool empty, vec3 lo, vec3 hi) {
         }
         H = pow2(h);
         uint64_t cells = 1ul;
+        uvec3 dims = uvec3(1u);
         bool fits = true;
         if (!empty) {
             precise float pad = H * 0.125;
@@ -103,10 +111,11 @@ float autoCellSize(bool empty, vec3 lo, vec3 hi) {
                 fits = abs(qa) < 1073741824.0 && abs(qc) < 1073741824.0;
                 const int64_t d = fits ? int64_t(qc) - int64_t(qa) + 1l : maxDim + 1l;
                 fits = fits && d <= maxDim;
+                dims[i] = fits ? uint(d) : 1u;
                 cells *= uint64_t(max(d, 1l));
             }
         }
-        if (!fits || cells > (1ul << 27u) || h < -38) continue;
+        if (!fits || keySpace(dims) >= (1ul << 32u) || h < -38) continue;
         const float est = estimateBytes(cells, total, h);
         if (est <= budget) {
             const uint64_t bytes = uint64_t(est);  // truncation, as C++'s conversion
@@ -164,6 +173,9 @@ void main() {
             }
         }
         const float H = g.cellSize;  // anchored: the host wrote cellSize and the anchor
+        // bvx::checkSnapRange: beyond 512 cells per axis only with an exact snap (bvx::exactSnap).
+        const bool exact = (floatBitsToUint(H) & 0x7FFFFFu) == 0u && info.anchor == vec3(0.0);
+        const int64_t maxDim = int64_t((exact ? BVX_MAX_SUBCELLS_PER_AXIS : BVX_MAX_SUBCELLS_INEXACT) / 4u);
         ivec3 k = ivec3(0), khi = ivec3(0);
         if (!empty) {
             precise float pad = H * 0.125;
@@ -180,7 +192,7 @@ void main() {
         }
         for (int i = 0; i < 3; ++i) {
             int64_t d = int64_t(khi[i]) - int64_t(k[i]) + 1;
-            if (d > int64_t(BVX_MAX_SUBCELLS_PER_AXIS / 4u)) valid = false;
+            if (d > maxDim) valid = false;
             g.dims[i] = valid ? uint(d) : 1u;
             precise float off = float(k[i]) * H;
             g.origin[i] = info.anchor[i] + off;
@@ -203,11 +215,9 @@ void main() {
         info.anchor = g.origin;
         info.anchorCells = ivec3(0);
     }
-    // The cell keys the coarse sort must order (bvxKeySpace; validateGrid keeps it within 2^31).
-    uint levels = bvxTreeLevels(g.dims);
-    uvec3 top = bvxTopDims(g.dims, levels);
-    uint64_t keys = (uint64_t(top.x) * uint64_t(top.y) * uint64_t(top.z)) << (6u * levels);
-    if (valid && keys > (1ul << 31)) {
+    // The cell keys the coarse sort must order (bvxKeySpace; validateGrid keeps it below 2^32).
+    uint64_t keys = keySpace(g.dims);
+    if (valid && keys >= (1ul << 32)) {
         info.status |= BVX_STATUS_GRID;
         g.dims = uvec3(1u);
         info.anchor = g.origin;

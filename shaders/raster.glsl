@@ -57,6 +57,12 @@ bool overlapsExact(SnappedTri t, i64vec3 blo, i64vec3 bhi) {
         a[i] = 1;
         if (separatedFull(t, a, blo, bhi)) return false;
     }
+    // The boxes overlap: relative to the first vertex, the products below depend on the
+    // extents only, not on where they lie in a large grid.
+    i64vec3 o = t.v[0];
+    for (int k = 0; k < 3; ++k) t.v[k] -= o;
+    blo -= o;
+    bhi -= o;
     i64vec3 e[3];
     for (int k = 0; k < 3; ++k) e[k] = t.v[(k + 1) % 3] - t.v[k];
     i64vec3 n = i64vec3(e[0].y * e[1].z - e[0].z * e[1].y, e[0].z * e[1].x - e[0].x * e[1].z, e[0].x * e[1].y - e[0].y * e[1].x);
@@ -76,11 +82,14 @@ void cellBoxOf(i64vec3 c, int64_t C, out i64vec3 blo, out i64vec3 bhi) {
     bhi = (c + 1) * C + int64_t(BVX_MARGIN);
 }
 
-// Per-triangle state of the dominant-axis rasterizer.
+// Per-triangle state of the dominant-axis rasterizer. Relative to the cell of the triangle's lower
+// corner (`base`, in cells; raster_impl.h's rasterize): lo, hi and the columns are local cell
+// indices, emitCell gets global ones; the products depend on the triangle's extent only.
 struct Raster {
     SnappedTri t;
     int64_t C;
-    i64vec3 lo, hi;  // cell range (clamped); empty when any lo > hi
+    i64vec3 base;
+    i64vec3 lo, hi;  // cell range (clamped, local); empty when any lo > hi
     int u, v, w;
     int64_t nu, nv, nw, d;
     EdgeAxis axW[3], axU[3], axV[3];
@@ -100,6 +109,12 @@ void edgeAxes(SnappedTri t, int j, out EdgeAxis o[3]) {
 
 bool rasterSetup(SnappedTri t, int64_t C, i64vec3 rangeLo, i64vec3 rangeHi, out Raster r) {
     const int64_t m = int64_t(BVX_MARGIN);
+    for (int i = 0; i < 3; ++i) {
+        r.base[i] = floorDiv(min(t.v[0][i], min(t.v[1][i], t.v[2][i])), C);
+        for (int k = 0; k < 3; ++k) t.v[k][i] -= r.base[i] * C;
+    }
+    rangeLo -= r.base;
+    rangeHi -= r.base;
     r.t = t;
     r.C = C;
     for (int i = 0; i < 3; ++i) {
@@ -162,7 +177,7 @@ void rasterColumn(Raster r, int64_t cu, int64_t cv) {
         c[u] = cu;
         c[v] = cv;
         c[w] = cw;
-        emitCell(c);
+        emitCell(c + r.base);
     }
 }
 

@@ -43,6 +43,7 @@ void main() {
     vec3 p[3] = vec3[3](it.p0, it.p1, it.p2);
     SnappedTri piece;
     uint flag = snapFast(frameSnapParams(), p, piece);
+    if (flag == SNAP_INSIDE && !extentFits(piece)) flag = SNAP_OUTSIDE;
     SnapRec s;
     for (int k = 0; k < 3; ++k)
         for (int i = 0; i < 3; ++i) s.v[3 * k + i] = flag == SNAP_INSIDE ? int(piece.v[k][i]) : 0;

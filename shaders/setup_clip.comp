@@ -19,6 +19,9 @@ void main() {
     SnappedTri pieces[MAX_PIECES];
     int count;
     uint flag = snapTriangle(frameSnapParams(), p, pieces, count);
+    if (flag == SNAP_CLIPPED)
+        for (int k = 0; k < count; ++k)
+            if (!extentFits(pieces[k])) flag = SNAP_OUTSIDE;
     if (flag == SNAP_CLIPPED && i >= pc.clipCap) {
         atomicOr(info.status, BVX_STATUS_CLIPPED);
         flag = SNAP_OUTSIDE;

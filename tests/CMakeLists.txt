@@ -21,6 +21,8 @@ brickvox_test(test_builtin_animated)
 if(BRICKVOX_WITH_OPENVDB)
   brickvox_test(test_openvdb)
   target_link_libraries(test_openvdb PRIVATE brickvox::vdb)
+  brickvox_test(test_stadium)
+  target_link_libraries(test_stadium PRIVATE brickvox::vdb)
 endif()
 
 # Vulkan suites run on whatever device is present (lavapipe in CI) with the validation layer on.

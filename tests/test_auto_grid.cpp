@@ -83,7 +83,7 @@ TEST(AutoGrid, ATightBudgetDoublesTheCellAndIsKept) {
     const bvx::Scene scene = bvx::builtinScene();
     bvx::BuildStats wide, tight;
     buildAuto(scene, bvx::GridSpec::kDefaultMemoryBudget, wide);
-    const std::uint64_t budget = std::uint64_t(8) << 20;
+    const std::uint64_t budget = std::uint64_t(24) << 20;
     buildAuto(scene, budget, tight);
     EXPECT_GT(tight.autoGrid.doublings, wide.autoGrid.doublings);
     EXPECT_GT(tight.autoGrid.subCellSize, wide.autoGrid.subCellSize);

@@ -237,10 +237,24 @@ TEST(Build, BadResolutionAndGridAreClearErrors) {
     }
     GridDesc huge{{0, 0, 0}, 1.0f, {100000, 100000, 100000}, 0};
     EXPECT_FALSE(b->build({&v, 1}, GridSpec::fixed(huge)).isOk());
-    GridDesc big{{0, 0, 0}, 1.0f, {512, 512, 512}, 0};  // each axis fine, 2^27 cells: at the limit
-    GridDesc over{{0, 0, 0}, 1.0f, {512, 512, 513}, 0};
+    // Up to 16384 cells per axis while the cell keys stay below 2^32; past 512 per axis only with an
+    // exact snap (a power-of-two cell size anchored at the world origin).
+    GridDesc big{{0, 0, 0}, 1.0f, {16384, 64, 64}, 0};  // 2^26 keys
+    GridDesc over{{0, 0, 0}, 1.0f, {16385, 4, 4}, 0};
+    GridDesc manyKeys{{0, 0, 0}, 1.0f, {16384, 16384, 64}, 0};  // 2^36 keys
     EXPECT_TRUE(validateGrid(big).isOk());
     EXPECT_FALSE(validateGrid(over).isOk());
+    Status keys = validateGrid(manyKeys);
+    EXPECT_NE(keys.message().find("2^32 cell keys"), std::string::npos) << keys.message();
+    EXPECT_TRUE(checkSnapRange(big, big.origin).isOk());
+    GridDesc inexact = big;
+    inexact.cellSize = 0.3f;
+    Status snap = checkSnapRange(inexact, inexact.origin);
+    EXPECT_NE(snap.message().find("power of two"), std::string::npos) << snap.message();
+    EXPECT_FALSE(checkSnapRange(big, glm::vec3(0.5f, 0, 0)).isOk());  // off the world origin
+    EXPECT_FALSE(b->build({&v, 1}, GridSpec::fixed(inexact)).isOk());
+    inexact.dims = {512, 64, 64};
+    EXPECT_TRUE(checkSnapRange(inexact, inexact.origin).isOk());
     GridDesc zero{{0, 0, 0}, 0.0f, {4, 4, 4}, 0};
     EXPECT_FALSE(b->build({&v, 1}, GridSpec::fixed(zero)).isOk());
     GridDesc nanOrigin{{std::nanf(""), 0, 0}, 1.0f, {4, 4, 4}, 0};

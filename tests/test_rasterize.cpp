@@ -57,6 +57,34 @@ TEST(Rasterize, EqualsExactTestVoxelByVoxel) {
     EXPECT_GT(cells, 100000u);  // the sample is not trivially empty
 }
 
+// Large grids: the same triangles moved by whole cells to 16,000 coarse cells (2^24 lattice units)
+// from the origin give the same cells, moved; triangles up to kMaxPieceExtent across (whose plane
+// test would overflow int64 in absolute coordinates there) equal the exact test on a window.
+TEST(Rasterize, FarFromTheOriginEqualsNearIt) {
+    for (i64 extent : {i64(64) * L, kMaxPieceExtent}) {
+        bvxtest::TriangleGen gen(7, extent);
+        const i64 k = 16000;  // cells
+        for (int n = 0; n < 2000; ++n) {
+            const SnappedTri t = gen.next();
+            SnappedTri far = t;
+            for (auto& v : far.v)
+                for (auto& c : v) c += k * 4 * L;
+            // A 16^3 window of cells near the triangle's first vertex.
+            IVec3 lo, hi, flo, fhi;
+            for (int i = 0; i < 3; ++i) {
+                lo[i] = floorDiv(t.v[0][i], 4 * L) - 8;
+                hi[i] = lo[i] + 15;
+                flo[i] = lo[i] + k;
+                fhi[i] = hi[i] + k;
+            }
+            std::set<Cell> near = rasterCells(t, 4 * L, lo, hi), moved;
+            for (auto [x, y, z] : near) moved.insert({x + k, y + k, z + k});
+            ASSERT_EQ(rasterCells(far, 4 * L, flo, fhi), moved) << "extent " << extent << ", triangle " << n;
+            ASSERT_EQ(exactCells(far, 4 * L, flo, fhi), moved) << "extent " << extent << ", triangle " << n;
+        }
+    }
+}
+
 TEST(Rasterize, TiesOnAxisAlignedGeometry) {
     // The two triangles of a box face lying on the lattice plane z = 8L: cells 1 and 2 (size 4L)
     // on both sides of it are touched, and only those.

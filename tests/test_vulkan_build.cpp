@@ -343,13 +343,13 @@ TEST_F(VulkanBuildAuto, BuiltinSceneEqualsCpu) {
 // 1.8 MB, so it gets 4 MiB; CesiumMan 1 MiB).
 TEST_F(VulkanBuildAuto, SmallBudgetsDouble) {
     const Scene scene = builtinScene();
-    const AutoGridStats a = expectAutoEqual(scene.views(), GridSpec::autoSized(4u << 20), "builtin, 4 MiB");
+    const AutoGridStats a = expectAutoEqual(scene.views(), GridSpec::autoSized(16u << 20), "builtin, 16 MiB");
     EXPECT_GT(a.doublings, 1u);
     const std::string path = bvxtest::asset("gltf/CesiumMan/CesiumMan.glb");
     BVX_REQUIRE_ASSET(path);
     auto man = loadScene(path);
     ASSERT_TRUE(man.isOk()) << man.status().message();
-    const AutoGridStats m = expectAutoEqual(man->views(), GridSpec::autoSized(1u << 20), "CesiumMan, 1 MiB");
+    const AutoGridStats m = expectAutoEqual(man->views(), GridSpec::autoSized(2u << 20), "CesiumMan, 2 MiB");
     EXPECT_GT(m.doublings, 1u);
 }
 

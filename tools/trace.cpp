@@ -17,6 +17,7 @@
 #include "args.h"
 #include "builder_options.h"
 #include "commands.h"
+#include "scene_arg.h"
 #include "frames.h"
 #include "json.h"
 #include "ray_file.h"
@@ -28,12 +29,13 @@ namespace {
 const char* kHelp =
     "usage: brickvox trace [SCENE] [options]\n"
     "\n"
-    "Builds the brickmap of SCENE (.gltf, .glb or .obj; the built-in scene when omitted), traces one\n"
+    "Builds the brickmap of SCENE (.gltf, .glb or .obj; the built-in scene when omitted; `stadium`:\n"
+    "CesiumMan in a 200 m square with eight Suzanne heads, from $BRICKVOX_ASSETS or ../shared/assets), traces one\n"
     "primary ray per pixel through it with the 3D-DDA tracer and writes a picture.\n"
     "\n"
     "options:\n"
     "  --resolution N|auto  sub-cells along the longest axis of the fitted grid (4..2048, default 256),\n"
-    "                     or auto: sized by the triangles, as voxelize's default (512 MB budget)\n"
+    "                     or auto: sized by the triangles, as voxelize's default (256 MB budget)\n"
     "  --size WxH         image size in pixels (default 512x512)\n"
     "  --camera ex,ey,ez,tx,ty,tz,ux,uy,uz,fov\n"
     "                     eye, target, up and vertical field of view in degrees (default: frames the scene)\n"
@@ -223,7 +225,7 @@ int runTrace(int argc, char** argv) {
     } else if (args.positional().empty()) {
         scene = bvx::builtinScene();
     } else {
-        auto loaded = bvx::loadScene(args.positional()[0]);
+        auto loaded = loadSceneArgument(args.positional()[0]);
         if (!loaded) return fail(loaded.status().message());
         scene = std::move(loaded.value());
     }

@@ -15,6 +15,7 @@
 #include "args.h"
 #include "builder_options.h"
 #include "commands.h"
+#include "scene_arg.h"
 #include "frames.h"
 #include "json.h"
 #include "progress.h"
@@ -25,17 +26,18 @@ namespace {
 const char* kHelp =
     "usage: brickvox voxelize [SCENE] [options]\n"
     "\n"
-    "Builds the brickmap of SCENE (.gltf, .glb or .obj; the built-in scene when omitted) and\n"
-    "prints its statistics.\n"
+    "Builds the brickmap of SCENE (.gltf, .glb or .obj; the built-in scene when omitted; `stadium`:\n"
+    "CesiumMan in a 200 m square with eight Suzanne heads, from $BRICKVOX_ASSETS or ../shared/assets)\n"
+    "and prints its statistics.\n"
     "\n"
     "options:\n"
     "  --resolution N|auto\n"
     "                     auto (default): the sub-cell size follows the triangles — half the power of\n"
     "                     two at or below the median shortest triangle edge, so a typical triangle spans\n"
     "                     2..4 sub-cells — on a world-anchored lattice, doubled while the grid would\n"
-    "                     exceed 512 cells per axis or the memory budget; N: a fitted grid with N\n"
+    "                     exceed 16384 cells per axis or the memory budget; N: a fitted grid with N\n"
     "                     sub-cells along the longest axis (4..2048, rounded up to a multiple of 4)\n"
-    "  --memory MB        memory budget of the automatic grid (default 512)\n"
+    "  --memory MB        memory budget of the automatic grid (default 256)\n"
     "  --grid X,Y,Z,S,NX,NY,NZ\n"
     "                     explicit grid instead: origin X,Y,Z, coarse cell size S, NX*NY*NZ cells\n"
     "  --cell-size H      world-anchored grid instead: coarse cells of size H on a lattice through the\n"
@@ -119,7 +121,7 @@ int runVoxelize(int argc, char** argv) {
     const bool autoRes = !args.has("resolution") || args.get("resolution") == "auto";
     auto res = autoRes ? std::optional<unsigned long long>(0) : args.getUnsigned("resolution", 256, err);
     auto threads = args.getUnsigned("threads", 0, err);
-    auto memory = args.getUnsigned("memory", 512, err);
+    auto memory = args.getUnsigned("memory", unsigned(bvx::GridSpec::kDefaultMemoryBudget >> 20), err);
     if (!res || !threads || !memory) return fail(err + " (--resolution takes N or auto)");
     if (!autoRes && *res > 1000000) return fail("resolution " + std::to_string(*res) + " is out of range: it must be 4..2048");
     if (*memory < 1 || *memory > (1ull << 24)) return fail("--memory " + std::to_string(*memory) + " is out of range: it must be 1..16777216 MB");
@@ -200,7 +202,7 @@ int runVoxelize(int argc, char** argv) {
         if (args.positional().empty()) {
             scene = bvx::builtinScene();
         } else {
-            auto loaded = bvx::loadScene(args.positional()[0]);
+            auto loaded = loadSceneArgument(args.positional()[0]);
             if (!loaded) return fail(loaded.status().message());
             scene = std::move(loaded.value());
         }
@@ -284,7 +286,7 @@ int runVoxelize(int argc, char** argv) {
                 j.value("median_edge_max", double(a.medianEdge) * 2);
                 j.value("subcell_size", double(a.subCellSize));
                 j.value("doublings", a.doublings);
-                j.value("reason", a.doublings ? "doubled to fit 512 cells per axis or the memory budget" : "half the median shortest edge");
+                j.value("reason", a.doublings ? "doubled to fit 16384 cells per axis, 2^32 cell keys or the memory budget" : "half the median shortest edge");
                 j.value("estimate_bytes", (unsigned long long)a.estimateBytes);
                 j.value("budget_bytes", (unsigned long long)a.budgetBytes);
                 j.endObject();

@@ -35,7 +35,8 @@ Bounds computeBounds(std::span<const MeshView> meshes);
 //   anchor within about 4000 sub-cells of the scene (the float snap's precision).
 // On Vulkan the fitted and anchored grids are computed on the GPU from the frame's bounds.
 // - automatic: the sub-cell size follows the frame's triangles under a memory budget (autoGrid
-//   below), on a world-anchored lattice through the origin.
+//   below), on a world-anchored lattice through the origin. On Vulkan the budget is at most twice
+//   the device's maxStorageBufferRange (so the largest per-brick buffer fits that limit).
 struct GridSpec {
     bool fitted = true;
     std::uint32_t resolution = 256;
@@ -50,16 +51,21 @@ struct GridSpec {
     static GridSpec anchoredAt(float cellSize, glm::vec3 anchor = glm::vec3(0.0f)) {
         return GridSpec{false, 0, {}, cellSize, anchor, 0};
     }
-    static constexpr std::uint64_t kDefaultMemoryBudget = std::uint64_t(512) << 20;
+    static constexpr std::uint64_t kDefaultMemoryBudget = std::uint64_t(256) << 20;
     static GridSpec autoSized(std::uint64_t memoryBudget = kDefaultMemoryBudget) {
         return GridSpec{false, 0, {}, 0, {}, memoryBudget > 0 ? memoryBudget : 1};
     }
 };
 
-// Checks a grid: finite origin, cell size in 2^-38..2^62 (the snap's range), dims in 1..512 per axis
-// (BVX_MAX_SUBCELLS_PER_AXIS sub-cells) and at most kMaxCells coarse cells in all.
+// Checks a grid: finite origin, cell size in 2^-38..2^62 (the snap's range), dims in 1..16384 per
+// axis (BVX_MAX_SUBCELLS_PER_AXIS sub-cells) and fewer than 2^32 cell keys (bvxKeySpace).
 Status validateGrid(const GridDesc& grid);
-inline constexpr std::uint64_t kMaxCells = std::uint64_t(1) << 27;
+// Checks that a grid snapped against `anchor` keeps the snap's error within BVX_MARGIN: at most
+// BVX_MAX_SUBCELLS_INEXACT sub-cells per axis unless the snap is exact (exactSnap).
+Status checkSnapRange(const GridDesc& grid, const glm::vec3& anchor);
+// True when vertices snap exactly (up to the final rounding): a power-of-two cell size on a lattice
+// anchored at the world origin (automatic grids; GridSpec::anchoredAt(2^k)).
+bool exactSnap(float cellSize, const glm::vec3& anchor);
 
 // Fits a grid to `bounds`. Empty bounds give a 1x1x1 grid at the origin. Computed in fp32 with
 // correctly rounded operations only, so the GPU's grid pass (shaders/grid.comp) gets the same grid.
@@ -88,18 +94,20 @@ struct EdgeHistogram {
 };
 EdgeHistogram edgeHistogram(std::span<const MeshView> meshes);
 
-// The bytes an automatic grid with coarse cells of 2^cellExp is assumed to need (fp32, fixed
-// order, as grid.comp): 8 per cell (the dense cell arrays), 48 per triangle, and per triangle
-// whose longest edge is below 2^j (its `longest` bin) x = 2^j / H: (x + 1)^2 coarse entries and
-// (4x + 1)^2 sub-cell entries of 4 bytes, bricks (268 bytes) = min(cells, coarse entries), and a
-// sub-cell offset per sub-cell entry, capped at 64 per cell. An over-estimate on the shared models.
+// The bytes an automatic grid with coarse cells of 2^cellExp is assumed to need: the Vulkan build's
+// device buffers at the grid's counts (the CPU build and the brickmap itself need less), in fp32
+// with a fixed order, as grid.comp. Per triangle 176; per triangle whose longest edge is below 2^j
+// (its `longest` bin), with x = 2^j / H, (x + 1)^2 coarse entries of 40 bytes and (4x + 1)^2
+// sub-cell entries of 16, plus a sub-cell offset (4) per sub-cell entry, capped at 64 per cell;
+// bricks = min(cells, coarse entries) of 548 bytes (most of it the fine stage's per-sub-cell counts
+// and offsets). No term per cell: the top level is sparse. An over-estimate on the shared models.
 float estimateGridBytes(std::uint64_t cells, const EdgeHistogram& edges, int cellExp);
 
 // The automatic grid and why it was chosen. With e the unbiased exponent of the median bin of the
 // shortest squared edges and k = floor(e / 2), L = 2^k is the power of two at or below the median
 // shortest edge (which lies in [L, 2L)); the sub-cell size is L / 2, so such an edge spans 2..4
 // sub-cells (longer ones more), and the coarse cell H = 2L, anchored at the origin (anchorGrid).
-// H then doubles (`doublings`) while an axis would exceed 512 cells, the grid kMaxCells, or
+// H then doubles (`doublings`) while an axis would exceed 16384 cells, the cell keys 2^32, or
 // estimateGridBytes the budget. No triangles: H = 2. Power-of-two sizes keep every step exact, so
 // shaders/grid.comp finds the same grid.
 struct AutoGrid {

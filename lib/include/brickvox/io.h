@@ -19,4 +19,12 @@ Result<Scene> loadObj(const std::string& path);
 // The built-in procedural scene (no files needed): a ground plane, a torus knot and spheres.
 Scene builtinScene();
 
+// The "teapot in a stadium" scene (source "builtin:stadium"): `centre` at the middle of a square
+// of side `side` in x and z, and a copy of `ring` at each of its corners and edge midpoints (8),
+// every copy standing on y = 0 (its bounds' bottom centre moved there).
+Scene stadiumScene(const Scene& centre, const Scene& ring, float side = 200.0f);
+// stadiumScene of CesiumMan (gltf/CesiumMan/CesiumMan.glb, bind pose) and Suzanne
+// (gltf/Suzanne/Suzanne.gltf) under `assetsDir` (e.g. ../shared/assets); errors name the file.
+Result<Scene> loadStadiumScene(const std::string& assetsDir);
+
 }  // namespace bvx

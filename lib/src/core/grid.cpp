@@ -57,16 +57,32 @@ Status validateGrid(const GridDesc& g) {
         if (g.dims[i] < 1 || g.dims[i] > maxDim)
             return bad("dims " + std::to_string(g.dims.x) + "x" + std::to_string(g.dims.y) + "x" + std::to_string(g.dims.z) +
                        ": each must be 1.." + std::to_string(maxDim) + " coarse cells");
-    if (cellCount(g) > kMaxCells)
-        return bad(std::to_string(cellCount(g)) + " coarse cells exceed the limit of " + std::to_string(kMaxCells));
-    if (layout::bvxKeySpace(g.dims) > (std::uint64_t(1) << 31))
+    if (layout::bvxKeySpace(g.dims) >= (std::uint64_t(1) << 32))
         return bad("dims " + std::to_string(g.dims.x) + "x" + std::to_string(g.dims.y) + "x" + std::to_string(g.dims.z) +
-                   " need more than 2^31 cell keys (bvxKeySpace)");
+                   " need 2^32 cell keys or more (bvxKeySpace)");
     // The lattice must resolve the origin: snapping subtracts it in float.
     // The snap's float-float clip supports lattice scales 2^-52..2^48, i.e. cell sizes 2^-38..2^62
     // (the same bounds as shaders/grid.comp).
     if (!(g.cellSize >= 0x1p-38f)) return bad("cellSize " + std::to_string(g.cellSize) + " is too small (at least 2^-38)");
     if (!(g.cellSize <= 0x1p62f)) return bad("cellSize " + std::to_string(g.cellSize) + " is too large (at most 2^62)");
+    return Status::ok();
+}
+
+bool exactSnap(float cellSize, const glm::vec3& anchor) {
+    int e = 0;
+    return std::frexp(cellSize, &e) == 0.5f && anchor == glm::vec3(0.0f);
+}
+
+Status checkSnapRange(const GridDesc& g, const glm::vec3& anchor) {
+    if (exactSnap(g.cellSize, anchor)) return Status::ok();
+    const std::uint32_t maxDim = layout::BVX_MAX_SUBCELLS_INEXACT / kBrickDim;
+    for (int i = 0; i < 3; ++i)
+        if (g.dims[i] > maxDim)
+            return Status(ErrorCode::InvalidArgument,
+                          "grid: " + std::to_string(g.dims[i]) + " cells along axis " + std::to_string(i) + "; at most " +
+                              std::to_string(maxDim) +
+                              " unless the cell size is a power of two on a lattice anchored at the world origin "
+                              "(the float snap's precision; automatic grids and GridSpec::anchoredAt(2^k) are)");
     return Status::ok();
 }
 
@@ -81,7 +97,7 @@ float sdiv(float a, float b) {
 
 // fp32 only, with the operation order of shaders/grid.comp (this file is built with -ffp-contract=off).
 Result<GridDesc> fitGrid(const Bounds& b, std::uint32_t resolution) {
-    const std::uint32_t maxRes = layout::BVX_MAX_SUBCELLS_PER_AXIS;
+    const std::uint32_t maxRes = layout::BVX_MAX_SUBCELLS_INEXACT;  // a fitted grid's snap is not exact
     if (resolution < kBrickDim || resolution > maxRes)
         return Status(ErrorCode::InvalidArgument, "resolution " + std::to_string(resolution) + " is out of range: it must be " +
                                                       std::to_string(kBrickDim) + ".." + std::to_string(maxRes) +
@@ -135,7 +151,7 @@ Result<FrameGrid> anchorGrid(const Bounds& b, float H, const glm::vec3& anchor) 
             khi[i] = int(qc);
         }
     }
-    const std::int64_t maxDim = layout::BVX_MAX_SUBCELLS_PER_AXIS / kBrickDim;
+    const std::int64_t maxDim = (exactSnap(H, anchor) ? layout::BVX_MAX_SUBCELLS_PER_AXIS : layout::BVX_MAX_SUBCELLS_INEXACT) / kBrickDim;
     for (int i = 0; i < 3; ++i) {
         const std::int64_t d = std::int64_t(khi[i]) - k[i] + 1;
         if (d > maxDim)
@@ -199,16 +215,16 @@ float estimateGridBytes(std::uint64_t cells, const EdgeHistogram& edges, int cel
     }
     const float fcells = float(cells);
     const float bricks = std::min(fcells, coarse), subs = std::min(fcells * 64.0f, fine);
-    const float dense = fcells * 8.0f, tris = float(edges.total) * 48.0f;
-    const float lists = coarse * 4.0f + fine * 4.0f, perBrick = bricks * 268.0f, perSub = subs * 4.0f;
-    return (((dense + tris) + lists) + perBrick) + perSub;
+    const float tris = float(edges.total) * 176.0f;
+    const float lists = coarse * 40.0f + fine * 16.0f, perBrick = bricks * 548.0f, perSub = subs * 4.0f;
+    return ((tris + lists) + perBrick) + perSub;
 }
 
 Status autoGridBudgetError(std::uint64_t budget, std::uint64_t triangles) {
     return Status(ErrorCode::OutOfMemory, "automatic grid: no cell size fits the memory budget of " + std::to_string(budget) +
                                               " bytes: for " + std::to_string(triangles) +
-                                              " triangles every grid's estimate (48 bytes a triangle, plus its cells, bricks and "
-                                              "lists) is larger; raise the budget");
+                                              " triangles every grid's estimate (176 bytes a triangle, plus its bricks and lists: "
+                                              "estimateGridBytes) is larger; raise the budget");
 }
 
 Result<AutoGrid> autoGrid(const Bounds& b, const EdgeHistogram& edges, std::uint64_t budget) {
@@ -220,13 +236,14 @@ Result<AutoGrid> autoGrid(const Bounds& b, const EdgeHistogram& edges, std::uint
     k = std::max(k, -39);
     a.medianEdge = std::ldexp(1.0f, k);
     int h = k + 1;  // H = 2^h = 2L: sub-cells of L / 2
-    const std::int64_t maxDim = layout::BVX_MAX_SUBCELLS_PER_AXIS / kBrickDim;
+    const std::int64_t maxDim = layout::BVX_MAX_SUBCELLS_PER_AXIS / kBrickDim;  // the snap is exact
     for (;; ++h, ++a.doublings) {
         if (h > 62)
             return autoGridBudgetError(budget, edges.total);
         const float H = std::ldexp(1.0f, h);
         // The anchored grid's dims for H, as anchorGrid computes them, without its errors.
         std::uint64_t cells = 1;
+        layout::uvec3 dims(1, 1, 1);
         bool fits = true;
         if (!b.empty()) {
             const float pad = H * 0.125f;
@@ -235,10 +252,11 @@ Result<AutoGrid> autoGrid(const Bounds& b, const EdgeHistogram& edges, std::uint
                 fits = std::fabs(qa) < 1073741824.0f && std::fabs(qc) < 1073741824.0f;
                 const std::int64_t d = fits ? std::int64_t(qc) - std::int64_t(qa) + 1 : maxDim + 1;
                 fits = fits && d <= maxDim;
+                dims[i] = fits ? std::uint32_t(d) : 1;
                 cells *= std::uint64_t(std::max<std::int64_t>(d, 1));
             }
         }
-        if (!fits || cells > kMaxCells || h < -38) continue;
+        if (!fits || layout::bvxKeySpace(dims) >= (std::uint64_t(1) << 32) || h < -38) continue;
         const float est = estimateGridBytes(cells, edges, h);
         a.estimateBytes = est < 1.8e19f ? std::uint64_t(est) : UINT64_MAX;
         if (est <= float(budget)) break;
@@ -269,8 +287,10 @@ Result<FrameGrid> resolveFrameGrid(const GridSpec& spec, const Bounds& b) {
     if (spec.anchored()) return anchorGrid(b, spec.cellSize, spec.anchor);
     Result<GridDesc> g = spec.fitted ? fitGrid(b, spec.resolution) : Result<GridDesc>(spec.explicitGrid);
     if (!g) return g.status();
-    if (!spec.fitted)
+    if (!spec.fitted) {
         if (Status s = validateGrid(*g); !s) return s;
+        if (Status s = checkSnapRange(*g, g->origin); !s) return s;
+    }
     FrameGrid f;
     f.grid = *g;
     f.anchor = g->origin;

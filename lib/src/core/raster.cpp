@@ -20,11 +20,21 @@ bool separatedOn(const SnappedTri& t, const i64 a[3], const LatticeBox& b) {
 }
 }  // namespace
 
-bool overlapsExact(const SnappedTri& t, const LatticeBox& b) {
+bool overlapsExact(const SnappedTri& tri, const LatticeBox& box) {
     for (int i = 0; i < 3; ++i) {
         i64 a[3] = {0, 0, 0};
         a[i] = 1;
-        if (separatedOn(t, a, b)) return false;
+        if (separatedOn(tri, a, box)) return false;
+    }
+    // The boxes overlap: relative to the first vertex, the products below depend on the
+    // triangle's and the box's extent only, not on where they lie in a large grid.
+    SnappedTri t = tri;
+    LatticeBox b = box;
+    for (int i = 0; i < 3; ++i) {
+        const i64 o = tri.v[0][i];
+        for (auto& v : t.v) v[i] -= o;
+        b.lo[i] -= o;
+        b.hi[i] -= o;
     }
     i64 e[3][3];
     for (int k = 0; k < 3; ++k)

@@ -11,10 +11,15 @@ using i64 = std::int64_t;
 using IVec3 = std::array<i64, 3>;
 
 // A triangle with vertices on the lattice (BVX_LATTICE units per sub-cell, grid origin at 0).
-// Coordinates lie in [-BVX_LATTICE, 4*dims*BVX_LATTICE + BVX_LATTICE] (the clip box).
+// Coordinates lie in [-BVX_LATTICE, 4*dims*BVX_LATTICE + BVX_LATTICE] (the clip box), and its
+// extent along each axis is at most kMaxPieceExtent (the setup stage rejects the frame otherwise).
 struct SnappedTri {
     IVec3 v[3];
 };
+
+// Largest extent of a triangle piece, in lattice units (2^20: 4096 sub-cells): the plane test's
+// triple product of coordinates relative to the piece's corner cell then fits int64.
+inline constexpr i64 kMaxPieceExtent = i64(1) << 20;
 
 // Closed lattice box [lo, hi] per axis.
 struct LatticeBox {

@@ -52,7 +52,7 @@ inline void edgeAxes(const SnappedTri& t, int j, EdgeAxis out[3]) {
 }
 
 template <typename Emit>
-void rasterize(const SnappedTri& t, i64 C, const IVec3& rangeLo, const IVec3& rangeHi, Emit&& emit) {
+void rasterizeLocal(const SnappedTri& t, i64 C, const IVec3& rangeLo, const IVec3& rangeHi, Emit&& emit) {
     constexpr i64 m = layout::BVX_MARGIN;
     IVec3 lo, hi;  // cell range of the triangle's bounding box, clamped to the given range
     i64 tmin[3], tmax[3];
@@ -120,6 +120,22 @@ void rasterize(const SnappedTri& t, i64 C, const IVec3& rangeLo, const IVec3& ra
             }
         }
     }
+}
+
+// The rasterizer on coordinates relative to the cell of the triangle's lower corner: every test
+// is linear in the coordinates, so the cells are the same, and the products (the plane test is a
+// triple product) depend on the triangle's extent only (kMaxPieceExtent), not on the grid's size.
+template <typename Emit>
+void rasterize(const SnappedTri& t, i64 C, const IVec3& rangeLo, const IVec3& rangeHi, Emit&& emit) {
+    IVec3 base, lo, hi;
+    SnappedTri local;
+    for (int i = 0; i < 3; ++i) {
+        base[i] = floorDiv(std::min({t.v[0][i], t.v[1][i], t.v[2][i]}), C);
+        for (int k = 0; k < 3; ++k) local.v[k][i] = t.v[k][i] - base[i] * C;
+        lo[i] = rangeLo[i] - base[i];
+        hi[i] = rangeHi[i] - base[i];
+    }
+    rasterizeLocal(local, C, lo, hi, [&](i64 x, i64 y, i64 z) { emit(x + base[0], y + base[1], z + base[2]); });
 }
 
 }  // namespace bvx::detail

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <limits>
 #include <string>
 
@@ -59,7 +60,7 @@ Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& frame,
     struct Block {
         std::vector<detail::SnappedTri> pieces;
         std::uint64_t rejected = 0, clipped = 0;
-        Status error;
+        Status error, tooLarge;
     };
     std::vector<Block> part(blocks);
     detail::parallelBlocks(n, blocks, threads, [&](std::size_t lo, std::size_t hi, std::size_t b) {
@@ -81,11 +82,25 @@ Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& frame,
             r.instanceId = m.instanceId;
             const std::size_t before = blk.pieces.size();
             if (detail::snapTriangle(sp, p, blk.pieces) == detail::SnapOutcome::Clipped) ++blk.clipped;
+            for (std::size_t k = before; k < blk.pieces.size() && blk.tooLarge; ++k)
+                for (int i = 0; i < 3; ++i) {
+                    const auto& v = blk.pieces[k].v;
+                    const detail::i64 extent = std::max({v[0][i], v[1][i], v[2][i]}) - std::min({v[0][i], v[1][i], v[2][i]});
+                    if (extent > detail::kMaxPieceExtent && blk.tooLarge)
+                        blk.tooLarge = Status(ErrorCode::InvalidArgument,
+                                           "mesh " + std::to_string(m.meshId) + " triangle " + std::to_string(t) + " spans " +
+                                               std::to_string(extent / layout::BVX_LATTICE) + " sub-cells along axis " +
+                                               std::to_string(i) + "; at most " +
+                                               std::to_string(detail::kMaxPieceExtent / layout::BVX_LATTICE) +
+                                               " in one piece (use coarser sub-cells)");
+                }
             pieceCount[g++] = std::uint8_t(blk.pieces.size() - before);
         });
     });
     for (const Block& blk : part)
         if (!blk.error) return blk.error;
+    for (const Block& blk : part)
+        if (!blk.tooLarge) return blk.tooLarge;
     std::size_t total = 0;
     for (const Block& blk : part) {
         out.rejected += blk.rejected;

@@ -37,6 +37,7 @@ std::string statusText(std::uint32_t status) {
     add(BVX_STATUS_GRID, "invalid grid");
     add(BVX_STATUS_CLIPPED, "clipped triangles");
     add(BVX_STATUS_NODES, "tree nodes");
+    add(BVX_STATUS_EXTENT, "triangle too large");
     return s;
 }
 
@@ -207,7 +208,10 @@ private:
                 return Status(ErrorCode::InvalidArgument, "grid: anchor is not finite");
             return Status::ok();
         }
-        if (!spec.fitted) return validateGrid(spec.explicitGrid);
+        if (!spec.fitted) {
+            if (Status s = validateGrid(spec.explicitGrid); !s) return s;
+            return checkSnapRange(spec.explicitGrid, spec.explicitGrid.origin);
+        }
         return fitGrid(Bounds{}, spec.resolution).status();  // the resolution's range
     }
 
@@ -231,9 +235,9 @@ private:
         if (c.brickCap == 0)
             // A guess that grows: a smaller brick capacity also means fewer sort passes (keys are sub-cells).
             c.brickCap = mDesc.initialBricks ? mDesc.initialBricks : std::max<std::uint64_t>(64, std::min<std::uint64_t>(c.cells, triangles / 8 + 1024));
-        // A level has at most one node per brick: the tree never needs more (12 bytes per brick and
-        // level, beside the 530 a brick's buffers take), so it never overflows on its own.
-        c.nodeCap = std::max(c.nodeCap, c.brickCap * maxTreeLevels());
+        // Nodes follow the bricks (a tree typically has far fewer nodes than bricks; scattered
+        // bricks need up to one per brick and level: that frame grows the nodes and is rebuilt).
+        c.nodeCap = std::max(c.nodeCap, c.brickCap);
         if (c.clipCap == 0) c.clipCap = std::max<std::uint64_t>(256, triangles / 64);  // a guess that grows
         if (c.subCap == 0) c.subCap = mDesc.initialSubCellEntries ? mDesc.initialSubCellEntries : 4 * c.cellCap;
         if (Status s = f.ensure(*mCtx, mPipelines, mPool, c); !s) return s;
@@ -289,13 +293,19 @@ private:
             const std::uint32_t status = f.info.status;
             if ((status & BVX_STATUS_GRID) && spec.automatic()) {  // autoGrid's error (the only one an automatic grid has)
                 const std::uint64_t accepted = f.triangles - std::min(f.triangles, f.info.rejected);
-                return autoGridBudgetError(spec.memoryBudget, accepted);
+                return autoGridBudgetError(f.memoryBudget, accepted);
             }
-            if (status & BVX_STATUS_GRID)
-                return Status(ErrorCode::InvalidArgument, "grid: the frame's " + std::string(spec.anchored() ? "anchored" : "fitted") +
-                                                              " grid is invalid (more than " +
-                                                              std::to_string(BVX_MAX_SUBCELLS_PER_AXIS / kBrickDim) +
-                                                              " cells along an axis, or bounds too far from the anchor)");
+            if (status & BVX_STATUS_GRID) {
+                const bool exact = spec.anchored() && exactSnap(spec.cellSize, spec.anchor);
+                return Status(ErrorCode::InvalidArgument,
+                              "grid: the frame's " + std::string(spec.anchored() ? "anchored" : "fitted") + " grid is invalid (more than " +
+                                  std::to_string((exact ? BVX_MAX_SUBCELLS_PER_AXIS : BVX_MAX_SUBCELLS_INEXACT) / kBrickDim) +
+                                  " cells along an axis, 2^32 cell keys or more, or bounds too far from the anchor)");
+            }
+            if (status & BVX_STATUS_EXTENT)
+                return Status(ErrorCode::InvalidArgument,
+                              "a triangle spans more than " + std::to_string(BVX_MAX_PIECE_EXTENT / BVX_LATTICE) +
+                                  " sub-cells along an axis (at most that in one piece; use coarser sub-cells)");
             if (status == 0) break;
             ++rebuilds;
             note += (note.empty() ? "" : "; ") + grew;
@@ -335,7 +345,7 @@ private:
         const uvec3 top = bvxTopDims(I.grid.dims, bvxTreeLevels(I.grid.dims));
         st.bytes = sizeof(GridDesc) + std::uint64_t(top.x) * top.y * top.z * 4 + std::uint64_t(I.nodes) * sizeof(TreeNode) + 4 +
                    std::uint64_t(I.cellEntries) * 4 +
-                   std::uint64_t(I.bricks) * (4 + 8 + 4) + 4 + (std::uint64_t(I.occupiedSubCells) + 1) * 4 +
+                   std::uint64_t(I.bricks) * (4 + 4 + 8 + 4) + 4 + (std::uint64_t(I.occupiedSubCells) + 1) * 4 +
                    std::uint64_t(I.subCellEntries) * 4 + std::uint64_t(f.triangles) * 48;
         st.complete = I.status == 0;
         if (f.gridMode == BVX_GRID_AUTO) {  // how the grid pass chose the grid (bvx::autoGrid's AutoGrid)

@@ -30,6 +30,10 @@ std::uint64_t groupsFor(std::uint64_t items, std::uint64_t perGroup) { return (i
 
 }  // namespace
 
+std::uint64_t automaticBudget(std::uint64_t budget, std::uint64_t maxStorageBufferRange) {
+    return std::min(budget, 2 * maxStorageBufferRange);
+}
+
 std::uint32_t maxTreeLevels() {
     const std::uint32_t d = BVX_MAX_SUBCELLS_PER_AXIS / BVX_BRICK_DIM;
     return bvxTreeLevels(uvec3(d, d, d));
@@ -63,12 +67,13 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     push.nodeCap = std::uint32_t(cap.nodeCap);
     push.gridMode = spec.automatic() ? BVX_GRID_AUTO : spec.anchored() ? BVX_GRID_ANCHORED : spec.fitted ? BVX_GRID_FITTED : BVX_GRID_FIXED;
     push.resolution = spec.resolution;
+    const std::uint64_t budget = automaticBudget(spec.memoryBudget, ctx->limits().maxStorageBufferRange);
     if (push.gridMode == BVX_GRID_AUTO) {
-        push.budgetLo = std::uint32_t(spec.memoryBudget);
-        push.budgetHi = std::uint32_t(spec.memoryBudget >> 32);
+        push.budgetLo = std::uint32_t(budget);
+        push.budgetHi = std::uint32_t(budget >> 32);
     }
     f.gridMode = push.gridMode;
-    f.memoryBudget = push.gridMode == BVX_GRID_AUTO ? spec.memoryBudget : 0;
+    f.memoryBudget = push.gridMode == BVX_GRID_AUTO ? budget : 0;
 
     const std::uint32_t q0 = slot * kStamps;
     auto stamp = [&](std::uint32_t i) {

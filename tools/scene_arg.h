@@ -1,0 +1,19 @@
+// The SCENE argument of the tools: a .gltf/.glb/.obj file, or `stadium` (bvx::loadStadiumScene on
+// the shared assets: $BRICKVOX_ASSETS, else ../shared/assets).
+#pragma once
+#include <cstdlib>
+#include <string>
+
+#include <brickvox/io.h>
+
+namespace bvxtool {
+
+inline bvx::Result<bvx::Scene> loadSceneArgument(const std::string& arg) {
+    if (arg == "stadium") {
+        const char* env = std::getenv("BRICKVOX_ASSETS");
+        return bvx::loadStadiumScene(env && *env ? env : "../shared/assets");
+    }
+    return bvx::loadScene(arg);
+}
+
+}  // namespace bvxtool
