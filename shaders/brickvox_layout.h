@@ -47,9 +47,10 @@ BVX_CONST uint BVX_MAX_SUBCELLS_INEXACT = 2048u;
 // cells per axis (level 1: a block of 4^3 cells); its 64-bit mask has bit bvxSubIndex(child) set
 // for each child that holds geometry, and `child` is the index of its first child (level 1: the
 // first brick; level k > 1: a node of level k - 1): child i of the mask, in bit order, is
-// child + (set bits below i). The top is a dense grid of level-L nodes (topNodes, BVX_EMPTY where
-// nothing is), topDims = ceil(dims / 4^L), L = bvxTreeLevels(dims): the smallest L >= 1 with at
-// most BVX_TOP_MAX top cells. Nodes are stored level 1 first, then 2 .. L, each level in key order.
+// child + (set bits below i). The top is a dense grid of the level-L nodes themselves (topNodes,
+// mask 0 where nothing is: one load per top cell, no index to follow), topDims = ceil(dims / 4^L),
+// L = bvxTreeLevels(dims): the smallest L >= 1 with at most BVX_TOP_MAX top cells. `nodes` holds
+// levels 1 .. L - 1 (none when L = 1), level 1 first, each level in key order.
 // A cell's key orders cells as the tree does: top index, then one 6-bit digit per level (most
 // significant first); bricks are numbered in key order. Keys stay below 2^32 - 64 (bvxKeySpace, checked
 // by validateGrid and the grid pass).

@@ -65,7 +65,7 @@
 #define BVX_TRACE_BINDING 0
 #endif
 
-layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 0) readonly buffer BvxTraceTopNodes { uint bvxTopNodes[]; };
+layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 0) readonly buffer BvxTraceTopNodes { TreeNode bvxTopNodes[]; };
 layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 4) readonly buffer BvxTraceBrickMask { uvec2 bvxBrickMask[]; };
 layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 5) readonly buffer BvxTraceBrickSubBegin { uint bvxBrickSubBegin[]; };
 layout(scalar, set = BVX_TRACE_SET, binding = BVX_TRACE_BINDING + 6) readonly buffer BvxTraceBrickTris { uint bvxBrickTris[]; };
@@ -261,46 +261,68 @@ bool bvxWalkBrick(BvxTraceGrid g, Ray r, bool anyHit, uint maxSteps, uint b, ive
     return false;
 }
 
-// Cell lookups of the ray being traced: the cached block (level-1 node) and the tree's levels.
+// Cell lookups of the ray being traced: the cached block (level-1 node: its mask and first brick)
+// and the tree's levels. The CPU tracer's TreeWalk.
 ivec3 bvxBlock;
-uint bvxBlockNode, bvxLevels;
+uvec2 bvxBlockMask;
+uint bvxBlockChild, bvxLevels;
 uvec3 bvxTop;
 
-// Child `digit` of node n, or BVX_EMPTY (also for a node id out of range).
-uint bvxChild(BvxTraceGrid g, uint n, uint digit) {
-    if (n >= g.nodes) return BVX_EMPTY;
-    TreeNode node = bvxNodes[n];
-    uint word = digit < 32u ? node.maskLo : node.maskHi;
-    uint bit = digit & 31u;
-    if (((word >> bit) & 1u) == 0u) return BVX_EMPTY;
-    int below = digit < 32u ? bitCount(node.maskLo & ((1u << bit) - 1u)) : bitCount(node.maskLo) + bitCount(node.maskHi & ((1u << bit) - 1u));
-    return node.child + uint(below);
+// Rank of bit `digit` among the set bits of mask (the bits below it).
+uint bvxRank(uvec2 mask, uint digit) {
+    return uint(digit < 32u ? bitCount(mask.x & ((1u << digit) - 1u)) : bitCount(mask.x) + bitCount(mask.y & ((1u << (digit - 32u)) - 1u)));
+}
+bool bvxBit(uvec2 mask, uint digit) { return ((digit < 32u ? mask.x >> digit : mask.y >> (digit - 32u)) & 1u) != 0u; }
+
+// The walk down to c's block, cached (mask 0 when there is none); false, with emptyLog, when the
+// empty box around c is larger than a block (TreeWalk::enterBlock).
+bool bvxEnterBlock(BvxTraceGrid g, ivec3 c, out int emptyLog) {
+    emptyLog = 0;
+    int s = 2 * int(bvxLevels);
+    TreeNode top = bvxTopNodes[bvxCellIndex(uvec3(c >> s), bvxTop)];
+    uvec2 mask = uvec2(top.maskLo, top.maskHi);
+    uint first = top.child;
+    int k = int(bvxLevels);
+    if (mask == uvec2(0u) && k >= 2) {
+        bvxBlock = ivec3(-1);
+        emptyLog = k;
+        return false;
+    }
+    for (; k > 1; --k) {
+        int sh = 2 * (k - 1);
+        uint digit = bvxSubIndex(uvec3((c >> sh) & 3));
+        if (!bvxBit(mask, digit)) {
+            if (k - 1 >= 2) {
+                bvxBlock = ivec3(-1);
+                emptyLog = k - 1;
+                return false;
+            }
+            mask = uvec2(0u);
+            break;
+        }
+        uint n = first + bvxRank(mask, digit);
+        if (n >= g.nodes) {  // an incomplete tree: treat as empty
+            mask = uvec2(0u);
+            break;
+        }
+        TreeNode node = bvxNodes[n];
+        mask = uvec2(node.maskLo, node.maskHi);
+        first = node.child;
+    }
+    bvxBlockMask = mask;
+    bvxBlockChild = first;
+    bvxBlock = c >> 2;
+    return true;
 }
 
 // The brick of cell c, or BVX_EMPTY with emptyLog = log4 of the edge (in cells) of the aligned
-// empty box around c the walk found (0: only the cell). The CPU tracer's TreeWalk::find.
+// empty box around c to jump over (0: step to the next cell). TreeWalk::find.
 uint bvxFindBrick(BvxTraceGrid g, ivec3 c, out int emptyLog) {
     emptyLog = 0;
-    if (bvxBlock != (c >> 2)) {
-        bvxBlock = ivec3(-1);
-        int s = 2 * int(bvxLevels);
-        uint n = bvxTopNodes[bvxCellIndex(uvec3(c >> s), bvxTop)];
-        if (n == BVX_EMPTY) {
-            emptyLog = int(bvxLevels);
-            return BVX_EMPTY;
-        }
-        for (int k = int(bvxLevels); k > 1; --k) {
-            int sh = 2 * (k - 1);
-            n = bvxChild(g, n, bvxSubIndex(uvec3((c >> sh) & 3)));
-            if (n == BVX_EMPTY) {
-                emptyLog = k - 1;
-                return BVX_EMPTY;
-            }
-        }
-        bvxBlockNode = n;
-        bvxBlock = c >> 2;
-    }
-    return bvxChild(g, bvxBlockNode, bvxSubIndex(uvec3(c & 3)));
+    if (bvxBlock != (c >> 2) && !bvxEnterBlock(g, c, emptyLog)) return BVX_EMPTY;
+    uint digit = bvxSubIndex(uvec3(c & 3));
+    if (!bvxBit(bvxBlockMask, digit)) return BVX_EMPTY;
+    return bvxBlockChild + bvxRank(bvxBlockMask, digit);
 }
 
 // The brick of coarse cell `cell` (inside the grid), or BVX_EMPTY: one walk down the tree.

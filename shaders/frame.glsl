@@ -43,7 +43,7 @@ layout(scalar, binding = BVX_B_CELL_TRIS) buffer CellTris { uint cellTris[]; };
 layout(scalar, binding = BVX_B_ENTRY_KEY) buffer EntryKey { uint entryKey[]; };
 layout(scalar, binding = BVX_B_RUN_SCAN) buffer RunScan { uint runScan[]; };
 layout(scalar, binding = BVX_B_TREE) buffer Tree {
-    uint topNodes[BVX_TOP_MAX];
+    TreeNode topNodes[BVX_TOP_MAX];
     TreeNode nodes[];
 };
 layout(scalar, binding = BVX_B_BRICK_CELL) buffer BrickCell { uint brickCell[]; };

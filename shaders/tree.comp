@@ -8,9 +8,10 @@
 // brick's), scanned into runScan (total: FrameInfo::levelNodes); and this level's node slots cleared;
 // phase 1 `nodes`: brick b lies in node n = FrameInfo::nodes (the lower levels' nodes) + its inclusive
 // scan - 1: sets its level-k digit in n's mask; the first brick of n also writes n's child, the
-// brick itself (k = 1) or its level-(k-1) node (brickNode[b], from the round before), and at the
-// top level (k = L) topNodes. brickNode[b] = n for the next round. The args pass then adds
-// levelNodes to FrameInfo::nodes.
+// brick itself (k = 1) or its level-(k-1) node (brickNode[b], from the round before).
+// brickNode[b] = n for the next round. The args pass then adds levelNodes to FrameInfo::nodes.
+// The top level (k = L) goes to the dense topNodes instead (cleared by the host each frame): node
+// key >> 6L, no flags to count (phase 0 writes runFlags = 0).
 // The workgroup size comes first: frame.glsl reads gl_WorkGroupSize.
 layout(local_size_x = 64) in;
 #include "frame.glsl"
@@ -28,6 +29,18 @@ void main() {
     }
     uint key = brickKey(b);
     bool start = b == 0u || (key >> (6u * k)) != (brickKey(b - 1u) >> (6u * k));
+    uint digit = (key >> (6u * (k - 1u))) & 63u;
+    if (k == levels) {  // the dense top
+        if ((pc.mode & 1u) == 0u) {
+            runFlags[b] = 0u;
+            return;
+        }
+        uint t = key >> (6u * levels);
+        if (digit < 32u) atomicOr(topNodes[t].maskLo, 1u << digit);
+        else atomicOr(topNodes[t].maskHi, 1u << (digit - 32u));
+        if (start) topNodes[t].child = k == 1u ? b : brickNode[b];
+        return;
+    }
     if ((pc.mode & 1u) == 0u) {
         runFlags[b] = start ? 1u : 0u;
         uint slot = info.nodes + b;  // a level has at most one node per brick
@@ -38,10 +51,7 @@ void main() {
     uint below = k == 1u ? b : brickNode[b];
     brickNode[b] = n;
     if (n >= pc.nodeCap) return;
-    uint digit = (key >> (6u * (k - 1u))) & 63u;
     if (digit < 32u) atomicOr(nodes[n].maskLo, 1u << digit);
     else atomicOr(nodes[n].maskHi, 1u << (digit - 32u));
-    if (!start) return;
-    nodes[n].child = below;
-    if (k == levels) topNodes[key >> (6u * levels)] = n;
+    if (start) nodes[n].child = below;
 }

@@ -354,16 +354,19 @@ TEST(Vdb, RejectsInconsistentMap) {
     // A broken tree: a node's children past the bricks, a top level of the wrong size.
     bvx::Brickmap tree = build(sceneOf(randomTriangles(3, 5, 1.0f)), bvx::GridSpec::fit(16));
     ASSERT_TRUE(bvx::checkTopLevel(tree).isOk());
-    ASSERT_FALSE(tree.nodes.empty());
+    std::size_t used = 0;  // a top node with children
+    while (used < tree.topNodes.size() && tree.topNodes[used].maskLo == 0 && tree.topNodes[used].maskHi == 0) ++used;
+    ASSERT_LT(used, tree.topNodes.size());
     bvx::Brickmap broken = tree;
-    broken.nodes[0].child = std::uint32_t(broken.brickCount());
+    broken.topNodes[used].child = std::uint32_t(broken.brickCount() + broken.nodes.size());
+    EXPECT_EQ(bvx::validateOccupancy(broken).status().code(), bvx::ErrorCode::InvalidArgument);
+    EXPECT_NE(bvx::checkTopLevel(broken).message().find("out of range"), std::string::npos) << bvx::checkTopLevel(broken).message();
+    broken = tree;
+    broken.topNodes.push_back({});
     EXPECT_EQ(bvx::validateOccupancy(broken).status().code(), bvx::ErrorCode::InvalidArgument);
     broken = tree;
-    broken.topNodes.push_back(bvx::kEmpty);
-    EXPECT_EQ(bvx::validateOccupancy(broken).status().code(), bvx::ErrorCode::InvalidArgument);
-    broken = tree;
-    broken.topNodes[0] = std::uint32_t(broken.nodes.size());
-    EXPECT_NE(bvx::checkTopLevel(broken).message().find("out of range"), std::string::npos);
+    broken.topNodes[used].maskLo ^= 1u;  // a brick lost or one too many: the bricks no longer match their cells
+    EXPECT_EQ(bvx::checkTopLevel(broken).code(), bvx::ErrorCode::InvalidArgument);
 }
 
 void expectCatchesErrors(const bvx::Brickmap& good);

@@ -14,8 +14,8 @@ namespace bvx {
 // TreeNode, bvxTreeLevels, bvxCellKey), and every per-cell array exists for occupied cells only.
 struct Brickmap {
     GridDesc grid{};
-    std::vector<std::uint32_t> topNodes;      // per top cell (bvxTopDims): level-L node, or kEmpty
-    std::vector<TreeNode> nodes;              // the tree's nodes: level 1 first, then 2 .. L
+    std::vector<TreeNode> topNodes;           // per top cell (bvxTopDims): its level-L node (mask 0: empty)
+    std::vector<TreeNode> nodes;              // the tree's levels 1 .. L - 1, level 1 first
     std::vector<std::uint32_t> brickCell;     // per brick: linear coarse cell index (bricks in key order)
     std::vector<std::uint32_t> cellTriBegin;  // per brick: CSR offsets of its coarse cell's list, bricks + 1
     std::vector<std::uint32_t> cellTris;      // triangle indices (into `triangles`)

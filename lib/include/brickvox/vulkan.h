@@ -61,7 +61,7 @@ struct VulkanBufferRange {
 // brickSubBegin (bricks + 1: the first occupied sub-cell of each brick), brickTris,
 // triangleRecords (TriRecord), subTriBegin (occupiedSubCells + 1: CSR offsets into brickTris per
 // occupied sub-cell), nodeRecords (TreeNode; topNodes and nodeRecords are two ranges of one buffer,
-// nodeRecords at offset 4 * BVX_TOP_MAX = 65536).
+// nodeRecords at offset 12 * BVX_TOP_MAX = 196608).
 struct VulkanBrickmapBuffers {
     GridDesc grid{};
     std::uint32_t bricks = 0, cellEntries = 0, subCellEntries = 0, occupiedSubCells = 0, triangles = 0, nodes = 0;

@@ -24,16 +24,16 @@ std::uint32_t Brickmap::findBrick(std::uint32_t x, std::uint32_t y, std::uint32_
     if (x >= g.dims.x || y >= g.dims.y || z >= g.dims.z || topNodes.empty()) return kEmpty;
     const std::uint32_t levels = layout::bvxTreeLevels(g.dims);
     const std::uint32_t s = 2 * levels;
-    std::uint32_t n = topNodes[layout::bvxCellIndex(layout::uvec3(x >> s, y >> s, z >> s), layout::bvxTopDims(g.dims, levels))];
-    for (std::uint32_t k = levels; k > 0 && n != kEmpty; --k) {
+    const TreeNode* node = &topNodes[layout::bvxCellIndex(layout::uvec3(x >> s, y >> s, z >> s), layout::bvxTopDims(g.dims, levels))];
+    for (std::uint32_t k = levels;; --k) {
         const std::uint32_t sh = 2 * (k - 1);
         const std::uint32_t digit = layout::bvxSubIndex(layout::uvec3((x >> sh) & 3, (y >> sh) & 3, (z >> sh) & 3));
-        const TreeNode& node = nodes[n];
-        const std::uint64_t mask = std::uint64_t(node.maskLo) | std::uint64_t(node.maskHi) << 32;
+        const std::uint64_t mask = std::uint64_t(node->maskLo) | std::uint64_t(node->maskHi) << 32;
         if (!(mask >> digit & 1)) return kEmpty;
-        n = node.child + std::uint32_t(std::popcount(mask & ((std::uint64_t(1) << digit) - 1)));
+        const std::uint32_t n = node->child + std::uint32_t(std::popcount(mask & ((std::uint64_t(1) << digit) - 1)));
+        if (k == 1) return n;
+        node = &nodes[n];
     }
-    return n;
 }
 
 bool Brickmap::subCellOccupied(std::uint32_t x, std::uint32_t y, std::uint32_t z) const {

@@ -10,31 +10,37 @@ namespace bvx {
 
 namespace detail {
 
-void buildTree(const GridDesc& g, std::span<const std::uint32_t> brickKeys, std::vector<std::uint32_t>& topNodes,
+void buildTree(const GridDesc& g, std::span<const std::uint32_t> brickKeys, std::vector<TreeNode>& topNodes,
                std::vector<TreeNode>& nodes) {
     const std::uint32_t levels = layout::bvxTreeLevels(g.dims);
     const std::size_t bricks = brickKeys.size();
+    const layout::uvec3 top = layout::bvxTopDims(g.dims, levels);
     nodes.clear();
+    topNodes.assign(std::size_t(top.x) * top.y * top.z, TreeNode{0, 0, 0});
     std::vector<std::uint32_t> below(bricks), here(bricks);
     for (std::size_t b = 0; b < bricks; ++b) below[b] = std::uint32_t(b);
     for (std::uint32_t k = 1; k <= levels; ++k) {
         for (std::size_t b = 0; b < bricks; ++b) {
             const std::uint32_t key = brickKeys[b];
-            if (b == 0 || key >> 6 * k != brickKeys[b - 1] >> 6 * k) {
-                here[b] = std::uint32_t(nodes.size());
-                nodes.push_back({0, 0, below[b]});
+            const bool start = b == 0 || key >> 6 * k != brickKeys[b - 1] >> 6 * k;
+            TreeNode* node;
+            if (k == levels) {  // the dense top: the node of top cell key >> 6L
+                node = &topNodes[key >> 6 * k];
+                if (start) node->child = below[b];
             } else {
-                here[b] = here[b - 1];
+                if (start) {
+                    here[b] = std::uint32_t(nodes.size());
+                    nodes.push_back({0, 0, below[b]});
+                } else {
+                    here[b] = here[b - 1];
+                }
+                node = &nodes[here[b]];
             }
             const std::uint32_t digit = key >> 6 * (k - 1) & 63;
-            TreeNode& node = nodes[here[b]];
-            (digit < 32 ? node.maskLo : node.maskHi) |= 1u << (digit & 31);
+            (digit < 32 ? node->maskLo : node->maskHi) |= 1u << (digit & 31);
         }
         below.swap(here);
     }
-    const layout::uvec3 top = layout::bvxTopDims(g.dims, levels);
-    topNodes.assign(std::size_t(top.x) * top.y * top.z, kEmpty);
-    for (std::size_t b = 0; b < bricks; ++b) topNodes[brickKeys[b] >> 6 * levels] = below[b];
 }
 
 }  // namespace detail
@@ -73,23 +79,25 @@ Status checkTopLevel(const Brickmap& map) {
     // Every node reached once, children in range (a node reached twice would be shared).
     const std::size_t bricks = map.brickCell.size();
     std::vector<std::uint8_t> seen(map.nodes.size(), 0);
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> stack;  // node, level
-    for (std::uint32_t n : map.topNodes)
-        if (n != kEmpty) stack.push_back({n, levels});
+    std::vector<std::pair<const TreeNode*, std::uint32_t>> stack;  // node, level
+    for (const TreeNode& t : map.topNodes) stack.push_back({&t, levels});
     while (!stack.empty()) {
-        auto [n, k] = stack.back();
+        auto [node, k] = stack.back();
         stack.pop_back();
-        if (n >= map.nodes.size()) return bad("node index " + std::to_string(n) + " out of range (" + std::to_string(map.nodes.size()) + " nodes)");
-        if (seen[n]) return bad("node " + std::to_string(n) + " is reached twice");
-        seen[n] = 1;
-        const TreeNode& node = map.nodes[n];
-        const std::uint32_t count = std::uint32_t(std::popcount(node.maskLo) + std::popcount(node.maskHi));
+        const std::uint32_t count = std::uint32_t(std::popcount(node->maskLo) + std::popcount(node->maskHi));
         const std::size_t limit = k == 1 ? bricks : map.nodes.size();
-        if (std::uint64_t(node.child) + count > limit)
-            return bad("node " + std::to_string(n) + ": children " + std::to_string(node.child) + ".." +
-                       std::to_string(std::uint64_t(node.child) + count) + " out of range");
-        if (k > 1)
-            for (std::uint32_t i = 0; i < count; ++i) stack.push_back({node.child + i, k - 1});
+        const std::string name = k == levels ? "top node " + std::to_string(node - map.topNodes.data())
+                                             : "node " + std::to_string(node - map.nodes.data());
+        if (std::uint64_t(node->child) + count > limit)
+            return bad(name + ": children " + std::to_string(node->child) + ".." + std::to_string(std::uint64_t(node->child) + count) +
+                       " out of range");
+        if (k == 1) continue;
+        for (std::uint32_t i = 0; i < count; ++i) {
+            const std::uint32_t n = node->child + i;
+            if (seen[n]) return bad("node " + std::to_string(n) + " is reached twice");
+            seen[n] = 1;
+            stack.push_back({&map.nodes[n], k - 1});
+        }
     }
     for (std::size_t b = 0; b < bricks; ++b) {
         const std::uint32_t c = map.brickCell[b];

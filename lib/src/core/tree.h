@@ -12,7 +12,8 @@ namespace bvx::detail {
 // bottom-up, one pass over the bricks per level (as shaders/tree.comp): a level-k node starts at
 // each brick whose key >> 6k differs from the previous brick's; its child is the level-(k-1) node
 // (k = 1: the brick) of its first brick, its mask the level-k digits of its bricks.
-void buildTree(const GridDesc& grid, std::span<const std::uint32_t> brickKeys, std::vector<std::uint32_t>& topNodes,
+// Level L goes to the dense top (topNodes, one node per top cell), levels 1 .. L - 1 to `nodes`.
+void buildTree(const GridDesc& grid, std::span<const std::uint32_t> brickKeys, std::vector<TreeNode>& topNodes,
                std::vector<TreeNode>& nodes);
 
 }  // namespace bvx::detail

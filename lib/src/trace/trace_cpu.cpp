@@ -93,53 +93,44 @@ bool setupWalk(const GridDesc& g, const Ray& r, Walk& w) {
     return w.t0 <= w.t1;
 }
 
-// Cell lookups along one ray: a walk down the tree from the top, or, while the ray stays in one
-// block (level-1 node), that block's mask alone (the shader does the same).
-class TreeWalk {
-public:
-    explicit TreeWalk(const Brickmap& m)
-        : mMap(m), mLevels(int(layout::bvxTreeLevels(m.grid.dims))), mTop(layout::bvxTopDims(m.grid.dims, std::uint32_t(mLevels))) {}
-
-    // The brick of cell c, or kEmpty with emptyLog = log4 of the edge (in cells) of the aligned
-    // empty box around c the walk found (0: only the cell is known to be empty).
-    std::uint32_t find(const int c[3], int& emptyLog) {
-        emptyLog = 0;
-        if (!(mBlock[0] == c[0] >> 2 && mBlock[1] == c[1] >> 2 && mBlock[2] == c[2] >> 2)) {
-            mBlock[0] = -1;
-            const int s = 2 * mLevels;
-            std::uint32_t n = mMap.topNodes[layout::bvxCellIndex(layout::uvec3(c[0] >> s, c[1] >> s, c[2] >> s), mTop)];
-            if (n == kEmpty) {
-                emptyLog = mLevels;
-                return kEmpty;
-            }
-            for (int k = mLevels; k > 1; --k) {
-                const int sh = 2 * (k - 1);
-                n = child(n, layout::bvxSubIndex(layout::uvec3(c[0] >> sh & 3, c[1] >> sh & 3, c[2] >> sh & 3)));
-                if (n == kEmpty) {
-                    emptyLog = k - 1;
-                    return kEmpty;
-                }
-            }
-            mNode = n;
-            for (int a = 0; a < 3; ++a) mBlock[a] = c[a] >> 2;
-        }
-        return child(mNode, layout::bvxSubIndex(layout::uvec3(c[0] & 3, c[1] & 3, c[2] & 3)));
-    }
-
-private:
-    std::uint32_t child(std::uint32_t n, std::uint32_t digit) const {
-        const TreeNode& node = mMap.nodes[n];
-        const std::uint64_t mask = std::uint64_t(node.maskLo) | std::uint64_t(node.maskHi) << 32;
-        if (!(mask >> digit & 1)) return kEmpty;
-        return node.child + std::uint32_t(std::popcount(mask & ((std::uint64_t(1) << digit) - 1)));
-    }
-
-    const Brickmap& mMap;
-    int mLevels;
-    layout::uvec3 mTop;
-    int mBlock[3] = {-1, -1, -1};
-    std::uint32_t mNode = 0;
+// The block (level-1 node) of a cell, as the walk caches it: its mask and first brick (mask 0:
+// no block there), or, when the empty box around the cell is larger than a block, emptyLog = log4
+// of that box's edge in cells (>= 2: the walk jumps over it).
+struct BlockLookup {
+    std::uint64_t mask = 0;
+    std::uint32_t child = 0;
+    int emptyLog = 0;
 };
+
+// The walk down the tree to the block of cell (cx, cy, cz). Out of line and by value, so that the
+// walk's state stays in registers: most steps stay in the cached block.
+[[gnu::always_inline]] inline BlockLookup lookupBlock(const Brickmap& m, int levels, layout::uvec3 topDims, int cx, int cy, int cz) {
+    BlockLookup r;
+    const int c[3] = {cx, cy, cz};
+    const int s = 2 * levels;
+    const TreeNode& top = m.topNodes[layout::bvxCellIndex(layout::uvec3(c[0] >> s, c[1] >> s, c[2] >> s), topDims)];
+    std::uint64_t mask = std::uint64_t(top.maskLo) | std::uint64_t(top.maskHi) << 32;
+    std::uint32_t first = top.child;
+    int k = levels;
+    if (mask == 0 && k >= 2) {  // a whole empty top cell: a box of 4^L cells
+        r.emptyLog = k;
+        return r;
+    }
+    for (; k > 1; --k) {  // down to the block: the level-(k-1) child
+        const int sh = 2 * (k - 1);
+        const std::uint32_t digit = layout::bvxSubIndex(layout::uvec3(c[0] >> sh & 3, c[1] >> sh & 3, c[2] >> sh & 3));
+        if (!(mask >> digit & 1)) {  // no node at level k - 1: an empty box of 4^(k-1) cells
+            if (k - 1 >= 2) r.emptyLog = k - 1;
+            return r;                // (an empty block: mask 0, stepped through cell by cell)
+        }
+        const TreeNode& n = m.nodes[first + std::uint32_t(std::popcount(mask & ((std::uint64_t(1) << digit) - 1)))];
+        mask = std::uint64_t(n.maskLo) | std::uint64_t(n.maskHi) << 32;
+        first = n.child;
+    }
+    r.mask = mask;
+    r.child = first;
+    return r;
+}
 
 struct RayResult {
     Hit hit;
@@ -150,7 +141,7 @@ class Tracer {
 public:
     Tracer(const Brickmap& m, const TraceOptions& o) : mMap(m), mOpt(o) {}
 
-    RayResult trace(const Ray& r) const {
+    [[gnu::always_inline]] RayResult trace(const Ray& r) const {
         RayResult res{detail::missHit(0), {}};
         if (detail::rayInvalid(r)) {
             res.hit.flags = kInvalid;
@@ -168,7 +159,20 @@ public:
         }
         float tCur = w.t0;
         std::uint32_t steps = 0;
-        TreeWalk tree(mMap);
+        // Cell lookups: the cached block's mask and first brick while the ray stays in it (the
+        // shader does the same).
+        const int levels = int(layout::bvxTreeLevels(g.dims));
+        const layout::uvec3 topDims = layout::bvxTopDims(g.dims, std::uint32_t(levels));
+        // Deeper trees: the cell's digit in its block is kept up to date step by step, and the
+        // block is looked up again only when a step leaves it.
+        bool inBlock = false;
+        std::uint64_t blockMask = 0;
+        std::uint32_t blockChild = 0, digit = 0, digitStep[3];
+        int blockEdge[3];  // c & 3 just past a block boundary in the step direction
+        for (int a = 0; a < 3; ++a) {
+            digitStep[a] = w.step[a] > 0 ? 1u << 2 * a : 0u - (1u << 2 * a);
+            blockEdge[a] = w.step[a] > 0 ? 0 : 3;
+        }
         const int maxIter = int(g.dims.x + g.dims.y + g.dims.z) + 3;  // cells on any axis-monotone path
         for (int it = 0; it < maxIter; ++it) {
             if (mOpt.maxSteps && steps >= mOpt.maxSteps) {
@@ -178,8 +182,21 @@ public:
             ++steps;
             ++res.cost.cells;
             int emptyLog = 0;
-            const std::uint32_t b = tree.find(c, emptyLog);
-            if (b != kEmpty) {
+            if (levels == 1) {  // the top cells are the blocks: one load, as a dense grid's (no branch on block changes)
+                const TreeNode& n = mMap.topNodes[layout::bvxCellIndex(layout::uvec3(c[0] >> 2, c[1] >> 2, c[2] >> 2), topDims)];
+                blockMask = std::uint64_t(n.maskLo) | std::uint64_t(n.maskHi) << 32;
+                blockChild = n.child;
+                digit = layout::bvxSubIndex(layout::uvec3(c[0] & 3, c[1] & 3, c[2] & 3));
+            } else if (!inBlock) {
+                const BlockLookup l = lookupBlock(mMap, levels, topDims, c[0], c[1], c[2]);
+                emptyLog = l.emptyLog;
+                blockMask = l.mask;
+                blockChild = l.child;
+                digit = layout::bvxSubIndex(layout::uvec3(c[0] & 3, c[1] & 3, c[2] & 3));
+                inBlock = emptyLog == 0;
+            }
+            if (blockMask >> digit & 1) {
+                const std::uint32_t b = blockChild + std::uint32_t(std::popcount(blockMask & ((std::uint64_t(1) << digit) - 1)));
                 const Outcome out = walkBrick(r, w, b, c, tCur, steps, res);
                 if (out != Outcome::Continue) return res;
             }
@@ -191,30 +208,19 @@ public:
                 if (c[a] < 0 || c[a] >= int(g.dims[a])) return res;
                 tCur = std::max(tCur, tCellExit);
                 tMaxC[a] = w.exitT(a, 4 * c[a] + (w.step[a] < 0 ? 0 : 3));
+                // Branch-free (block changes are frequent and unpredictable): the digit moves with
+                // the cell, and a step out of the block calls for a lookup.
+                digit += digitStep[a];
+                inBlock = inBlock && (c[a] & 3) != blockEdge[a];
                 continue;
             }
-            // Past the empty box of 4^emptyLog cells around c: out through its nearest exit face,
-            // the other axes' cells at that t (within the box, never behind the current ones).
-            const int sh = 2 * emptyLog;
-            int lo[3], hi[3];
-            float tBox[3];
+            const Jump j = jumpBox(w, emptyLog, c[0], c[1], c[2], tCur);
+            if (!j.ok) return res;
             for (int a = 0; a < 3; ++a) {
-                lo[a] = c[a] >> sh << sh;
-                hi[a] = std::min(lo[a] + (1 << sh) - 1, int(g.dims[a]) - 1);
-                tBox[a] = w.exitT(a, 4 * (w.step[a] < 0 ? lo[a] : hi[a]) + (w.step[a] < 0 ? 0 : 3));
+                c[a] = j.c[a];
+                tMaxC[a] = j.tMaxC[a];
             }
-            const float tExit = min3(tBox);
-            if (tExit >= w.t1) return res;
-            const int x = argMin3(tBox);
-            for (int a = 0; a < 3; ++a) {
-                if (a == x || w.step[a] == 0) continue;
-                const int v = w.fineAt(a, tExit, 4 * lo[a], 4 * hi[a] + 3) >> 2;
-                c[a] = w.step[a] > 0 ? std::max(c[a], v) : std::min(c[a], v);
-            }
-            c[x] = w.step[x] > 0 ? hi[x] + 1 : lo[x] - 1;
-            if (c[x] < 0 || c[x] >= int(g.dims[x])) return res;
-            tCur = std::max(tCur, tExit);
-            for (int a = 0; a < 3; ++a) tMaxC[a] = w.exitT(a, 4 * c[a] + (w.step[a] < 0 ? 0 : 3));
+            tCur = j.tCur;
         }
         return res;
     }
@@ -222,10 +228,48 @@ public:
 private:
     enum class Outcome { Continue, Done };
 
+    // Past the empty box of 4^emptyLog >= 16 cells around c: out through its nearest exit face,
+    // the other axes' cells at that t (within the box, never behind the current ones); not ok when
+    // the ray leaves the grid or ends first. Out of line, the state by value (kept in registers).
+    struct Jump {
+        int c[3];
+        float tMaxC[3];
+        float tCur;
+        bool ok;
+    };
+    [[gnu::always_inline]] Jump jumpBox(const Walk& w, int emptyLog, int cx, int cy, int cz, float tCur) const {
+        const GridDesc& g = mMap.grid;
+        Jump j{{cx, cy, cz}, {}, tCur, false};
+        int* c = j.c;
+        const int sh = 2 * emptyLog;
+        int lo[3], hi[3];
+        float tBox[3];
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = c[a] >> sh << sh;
+            hi[a] = std::min(lo[a] + (1 << sh) - 1, int(g.dims[a]) - 1);
+            tBox[a] = w.exitT(a, 4 * (w.step[a] < 0 ? lo[a] : hi[a]) + (w.step[a] < 0 ? 0 : 3));
+        }
+        const float tExit = min3(tBox);
+        if (tExit >= w.t1) return j;
+        const int x = argMin3(tBox);
+        for (int a = 0; a < 3; ++a) {
+            if (a == x || w.step[a] == 0) continue;
+            const int v = w.fineAt(a, tExit, 4 * lo[a], 4 * hi[a] + 3) >> 2;
+            c[a] = w.step[a] > 0 ? std::max(c[a], v) : std::min(c[a], v);
+        }
+        c[x] = w.step[x] > 0 ? hi[x] + 1 : lo[x] - 1;
+        if (c[x] < 0 || c[x] >= int(g.dims[x])) return j;
+        j.tCur = std::max(tCur, tExit);
+        for (int a = 0; a < 3; ++a) j.tMaxC[a] = w.exitT(a, 4 * c[a] + (w.step[a] < 0 ? 0 : 3));
+        j.ok = true;
+        return j;
+    }
+
     // Walks the sub-cells of brick b (coarse cell c) from tCur. Done: hit, capped or the ray ended.
     Outcome walkBrick(const Ray& r, const Walk& w, std::uint32_t b, const int c[3], float tCur, std::uint32_t& steps,
                       RayResult& res) const {
         const std::uint64_t mask = mMap.brickMask[b];
+        const std::uint32_t first = mMap.brickSubBegin[b];
         int f[3];
         float tMaxF[3];
         for (int a = 0; a < 3; ++a) {
@@ -243,7 +287,9 @@ private:
             const float tSubExit = min3(tMaxF);
             const std::uint32_t s = layout::bvxSubIndex(layout::uvec3(f[0] - 4 * c[0], f[1] - 4 * c[1], f[2] - 4 * c[2]));
             if (mask >> s & 1u) {
-                if (testSubCell(r, b * kBrickCells + s, tSub - w.eps, tSubExit + w.eps, res)) return Outcome::Done;
+                // Occupied sub-cell `first + rank`: the rank of s among the brick's set mask bits.
+                const std::uint32_t i = first + std::uint32_t(std::popcount(mask & ((std::uint64_t(1) << s) - 1)));
+                if (testSubCell(r, i, tSub - w.eps, tSubExit + w.eps, res)) return Outcome::Done;
             }
             if (tSubExit >= w.t1) return Outcome::Done;
             const int a = argMin3(tMaxF);
@@ -255,10 +301,10 @@ private:
         return Outcome::Continue;
     }
 
-    // Tests the triangles of sub-cell `sub`; true when a hit was accepted (written to res).
-    bool testSubCell(const Ray& r, std::uint64_t sub, float lo, float hi, RayResult& res) const {
-        const Brickmap::ListRange list = mMap.subCellList(std::size_t(sub / layout::BVX_BRICK_CELLS), std::uint32_t(sub % layout::BVX_BRICK_CELLS));
-        const std::uint32_t begin = list.first, end = list.last;
+    // Tests the triangles of occupied sub-cell `i` (brickSubBegin numbering); true when a hit was
+    // accepted (written to res).
+    bool testSubCell(const Ray& r, std::uint32_t i, float lo, float hi, RayResult& res) const {
+        const std::uint32_t begin = mMap.subTriBegin[i], end = mMap.subTriBegin[i + 1];
         const float o[3] = {r.origin.x, r.origin.y, r.origin.z}, d[3] = {r.dir.x, r.dir.y, r.dir.z};
         float bestT = kInf, bestU = 0, bestV = 0;
         std::uint32_t best = kNoTriangle;

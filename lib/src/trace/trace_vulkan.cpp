@@ -127,7 +127,7 @@ struct VulkanTracer::Impl {
         const char* names[kMapBindings] = {"topNodes", "cellTriBegin", "cellTris", "brickCell", "brickMask",
                                            "brickSubBegin", "brickTris", "triangles", "subTriBegin", "nodes"};
         const layout::uvec3 top = layout::bvxTopDims(map.grid.dims, layout::bvxTreeLevels(map.grid.dims));
-        const VkDeviceSize need[kMapBindings] = {VkDeviceSize(top.x) * top.y * top.z * 4, (VkDeviceSize(map.bricks) + 1) * 4,
+        const VkDeviceSize need[kMapBindings] = {VkDeviceSize(top.x) * top.y * top.z * sizeof(TreeNode), (VkDeviceSize(map.bricks) + 1) * 4,
                                                  VkDeviceSize(map.cellEntries) * 4,
                                                  VkDeviceSize(map.bricks) * 4, VkDeviceSize(map.bricks) * 8,
                                                  (VkDeviceSize(map.bricks) + 1) * 4, VkDeviceSize(map.subCellEntries) * 4,

@@ -343,7 +343,7 @@ private:
         // Brickmap::byteSize(): topNodes, nodes, cellTriBegin + brickCell + brickMask + brickSubBegin, cellTris,
         // subTriBegin, brickTris, triangles.
         const uvec3 top = bvxTopDims(I.grid.dims, bvxTreeLevels(I.grid.dims));
-        st.bytes = sizeof(GridDesc) + std::uint64_t(top.x) * top.y * top.z * 4 + std::uint64_t(I.nodes) * sizeof(TreeNode) + 4 +
+        st.bytes = sizeof(GridDesc) + std::uint64_t(top.x) * top.y * top.z * sizeof(TreeNode) + std::uint64_t(I.nodes) * sizeof(TreeNode) + 4 +
                    std::uint64_t(I.cellEntries) * 4 +
                    std::uint64_t(I.bricks) * (4 + 4 + 8 + 4) + 4 + (std::uint64_t(I.occupiedSubCells) + 1) * 4 +
                    std::uint64_t(I.subCellEntries) * 4 + std::uint64_t(f.triangles) * 48;
@@ -432,7 +432,7 @@ private:
             const uvec3 top = bvxTopDims(I.grid.dims, bvxTreeLevels(I.grid.dims));
             const std::uint64_t nodes = std::min<std::uint64_t>(I.nodes, f.capacity.nodeCap);
             mBuffers.nodes = std::uint32_t(nodes);
-            mBuffers.topNodes = range(BVX_B_TREE, std::uint64_t(top.x) * top.y * top.z * 4);
+            mBuffers.topNodes = range(BVX_B_TREE, std::uint64_t(top.x) * top.y * top.z * sizeof(TreeNode));
             mBuffers.nodeRecords = VulkanBufferRange{f.buffers[BVX_B_TREE].buffer, kTopBytes, nodes * sizeof(TreeNode)};
             mBuffers.cellTriBegin = range(BVX_B_CELL_TRI_BEGIN, (bricks + 1) * 4);
             mBuffers.cellTris = range(BVX_B_CELL_TRIS, entries * 4);

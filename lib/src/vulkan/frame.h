@@ -35,8 +35,8 @@ inline constexpr const char* kPassNames[kStamps - 1] = {"grid", "setup", "coarse
 inline constexpr VkDeviceSize kGuardBytes = 64;
 inline constexpr std::uint32_t kGuardWord = 0xB0B0B0B0u;  // start, after setup, coarse, bricks, fine
 inline constexpr std::uint32_t kScanSets = 5;
-// The tree binding (BVX_B_TREE) holds topNodes (BVX_TOP_MAX uints), then the TreeNodes.
-inline constexpr VkDeviceSize kTopBytes = VkDeviceSize(layout::BVX_TOP_MAX) * 4;  // kScanIo in frame.cpp; the last runs scanMasks
+// The tree binding (BVX_B_TREE) holds topNodes (BVX_TOP_MAX TreeNodes), then the lower levels'.
+inline constexpr VkDeviceSize kTopBytes = VkDeviceSize(layout::BVX_TOP_MAX) * sizeof(layout::TreeNode);  // kScanIo in frame.cpp; the last runs scanMasks
 // The FrameInfo buffer: FrameInfo, then the automatic grid's two edge histograms (brickvox_frame.h).
 inline constexpr VkDeviceSize kInfoBytes = sizeof(layout::FrameInfo) + 2 * VkDeviceSize(layout::BVX_EDGE_BINS) * 4;
 

@@ -104,7 +104,7 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     vkCmdUpdateBuffer(cmd, info, 0, sizeof init, &init);
     // The edge histograms after it start every frame at zero (the bounds pass counts into them in automatic mode).
     vkCmdFillBuffer(cmd, info, sizeof init, kInfoBytes - sizeof init, 0);
-    vkCmdFillBuffer(cmd, B[BVX_B_TREE].buffer, 0, kTopBytes, BVX_EMPTY);  // topNodes: nothing yet
+    vkCmdFillBuffer(cmd, B[BVX_B_TREE].buffer, 0, kTopBytes, 0);  // topNodes: empty (the top level's round fills them)
     if (f.guardsPending) {  // new buffers: fill their guard bands (see kGuardBytes)
         for (std::uint32_t b = 0; b < BVX_FRAME_BINDINGS; ++b)
             vkCmdFillBuffer(cmd, B[b].buffer, std::max<VkDeviceSize>(16, bindingBytes(b, cap)), VK_WHOLE_SIZE, kGuardWord);
