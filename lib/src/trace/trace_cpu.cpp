@@ -12,6 +12,7 @@
 #include <atomic>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <thread>
 #include <vector>
 
@@ -93,6 +94,18 @@ bool setupWalk(const GridDesc& g, const Ray& r, Walk& w) {
     return w.t0 <= w.t1;
 }
 
+// A node's 64-bit child mask: maskLo and maskHi are adjacent words, low first (one load on a
+// little-endian host; assembled from the two words elsewhere).
+inline std::uint64_t nodeMask(const TreeNode& n) {
+    if constexpr (std::endian::native == std::endian::little) {
+        std::uint64_t m;
+        std::memcpy(&m, &n.maskLo, sizeof m);
+        return m;
+    }
+    return std::uint64_t(n.maskLo) | std::uint64_t(n.maskHi) << 32;
+}
+static_assert(offsetof(TreeNode, maskHi) == offsetof(TreeNode, maskLo) + 4);
+
 // The block (level-1 node) of a cell, as the walk caches it: its mask and first brick (mask 0:
 // no block there), or, when the empty box around the cell is larger than a block, emptyLog = log4
 // of that box's edge in cells (>= 2: the walk jumps over it).
@@ -109,7 +122,7 @@ struct BlockLookup {
     const int c[3] = {cx, cy, cz};
     const int s = 2 * levels;
     const TreeNode& top = m.topNodes[layout::bvxCellIndex(layout::uvec3(c[0] >> s, c[1] >> s, c[2] >> s), topDims)];
-    std::uint64_t mask = std::uint64_t(top.maskLo) | std::uint64_t(top.maskHi) << 32;
+    std::uint64_t mask = nodeMask(top);
     std::uint32_t first = top.child;
     int k = levels;
     if (mask == 0 && k >= 2) {  // a whole empty top cell: a box of 4^L cells
@@ -124,7 +137,7 @@ struct BlockLookup {
             return r;                // (an empty block: mask 0, stepped through cell by cell)
         }
         const TreeNode& n = m.nodes[first + std::uint32_t(std::popcount(mask & ((std::uint64_t(1) << digit) - 1)))];
-        mask = std::uint64_t(n.maskLo) | std::uint64_t(n.maskHi) << 32;
+        mask = nodeMask(n);
         first = n.child;
     }
     r.mask = mask;
@@ -184,7 +197,7 @@ public:
             int emptyLog = 0;
             if (levels == 1) {  // the top cells are the blocks: one load, as a dense grid's (no branch on block changes)
                 const TreeNode& n = mMap.topNodes[layout::bvxCellIndex(layout::uvec3(c[0] >> 2, c[1] >> 2, c[2] >> 2), topDims)];
-                blockMask = std::uint64_t(n.maskLo) | std::uint64_t(n.maskHi) << 32;
+                blockMask = nodeMask(n);
                 blockChild = n.child;
                 digit = layout::bvxSubIndex(layout::uvec3(c[0] & 3, c[1] & 3, c[2] & 3));
             } else if (!inBlock) {
