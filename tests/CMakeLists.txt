@@ -67,6 +67,14 @@ if(BRICKVOX_BUILD_TOOLS)
   add_test(NAME Cli.TraceCheckVulkan COMMAND $<TARGET_FILE:brickvox_cli> trace ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb
            --backend vulkan --vk-validation --check --size 160x160 --out ${CMAKE_CURRENT_BINARY_DIR}/trace_cesium.png --json)
   set_tests_properties(Cli.TraceCheckVulkan PROPERTIES PASS_REGULAR_EXPRESSION "\"mismatches\": 0, .*\"validation_messages\": 0" TIMEOUT 300)
+  # The stadium (sparse top level, a fine automatic grid over a 200 m square): both tracers against
+  # brute force, the camera on a corner head.
+  foreach(backend cpu vulkan)
+    add_test(NAME Cli.TraceStadiumCheck.${backend} COMMAND $<TARGET_FILE:brickvox_cli> trace stadium --resolution auto
+             --camera 96,1.5,96,100,1,100,0,1,0,50 --check --size 128x128 --backend ${backend} --vk-validation --json)
+    set_tests_properties(Cli.TraceStadiumCheck.${backend} PROPERTIES ENVIRONMENT "BRICKVOX_ASSETS=${BRICKVOX_ASSETS}"
+                         PASS_REGULAR_EXPRESSION "\"mismatches\": 0" TIMEOUT 300)
+  endforeach()
   add_test(NAME Cli.TraceTimeNeedsScene COMMAND $<TARGET_FILE:brickvox_cli> trace --time 1.5)
   set_tests_properties(Cli.TraceTimeNeedsScene PROPERTIES PASS_REGULAR_EXPRESSION "--time needs a SCENE file")
   add_test(NAME Cli.TraceAnimatedCheckVulkan COMMAND $<TARGET_FILE:brickvox_cli> trace ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb
