@@ -262,7 +262,7 @@ bool bvxWalkBrick(BvxTraceGrid g, Ray r, bool anyHit, uint maxSteps, uint b, ive
 }
 
 // Cell lookups of the ray being traced: the cached block (level-1 node: its mask and first brick)
-// and the tree's levels. The CPU tracer's TreeWalk.
+// and the tree's levels, as the CPU tracer keeps them (trace_cpu.cpp).
 ivec3 bvxBlock;
 uvec2 bvxBlockMask;
 uint bvxBlockChild, bvxLevels;
@@ -275,7 +275,7 @@ uint bvxRank(uvec2 mask, uint digit) {
 bool bvxBit(uvec2 mask, uint digit) { return ((digit < 32u ? mask.x >> digit : mask.y >> (digit - 32u)) & 1u) != 0u; }
 
 // The walk down to c's block, cached (mask 0 when there is none); false, with emptyLog, when the
-// empty box around c is larger than a block (TreeWalk::enterBlock).
+// empty box around c is larger than a block (the CPU tracer's lookupBlock).
 bool bvxEnterBlock(BvxTraceGrid g, ivec3 c, out int emptyLog) {
     emptyLog = 0;
     int s = 2 * int(bvxLevels);
@@ -316,7 +316,7 @@ bool bvxEnterBlock(BvxTraceGrid g, ivec3 c, out int emptyLog) {
 }
 
 // The brick of cell c, or BVX_EMPTY with emptyLog = log4 of the edge (in cells) of the aligned
-// empty box around c to jump over (0: step to the next cell). TreeWalk::find.
+// empty box around c to jump over (0: step to the next cell).
 uint bvxFindBrick(BvxTraceGrid g, ivec3 c, out int emptyLog) {
     emptyLog = 0;
     if (bvxBlock != (c >> 2) && !bvxEnterBlock(g, c, emptyLog)) return BVX_EMPTY;

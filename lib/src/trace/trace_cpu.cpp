@@ -115,8 +115,8 @@ struct BlockLookup {
     int emptyLog = 0;
 };
 
-// The walk down the tree to the block of cell (cx, cy, cz). Out of line and by value, so that the
-// walk's state stays in registers: most steps stay in the cached block.
+// The walk down the tree to the block of cell (cx, cy, cz), by value (no pointer into the walk's
+// state, which then stays in registers).
 [[gnu::always_inline]] inline BlockLookup lookupBlock(const Brickmap& m, int levels, layout::uvec3 topDims, int cx, int cy, int cz) {
     BlockLookup r;
     const int c[3] = {cx, cy, cz};
@@ -243,7 +243,7 @@ private:
 
     // Past the empty box of 4^emptyLog >= 16 cells around c: out through its nearest exit face,
     // the other axes' cells at that t (within the box, never behind the current ones); not ok when
-    // the ray leaves the grid or ends first. Out of line, the state by value (kept in registers).
+    // the ray leaves the grid or ends first. The state goes in and out by value (kept in registers).
     struct Jump {
         int c[3];
         float tMaxC[3];
