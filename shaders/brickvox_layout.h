@@ -21,7 +21,7 @@ using ivec3 = glm::ivec3;
 #define BVX_CONST const
 #endif
 
-// Coarse cell value of an unoccupied cell in `cellBrick`.
+// No brick (an empty cell: Brickmap::findBrick, bvxLookupBrick).
 BVX_CONST uint BVX_EMPTY = 0xFFFFFFFFu;
 // A brick is BVX_BRICK_DIM^3 sub-cells; a sub-cell has edge cellSize / BVX_BRICK_DIM.
 BVX_CONST uint BVX_BRICK_DIM = 4u;
