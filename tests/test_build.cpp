@@ -261,6 +261,25 @@ TEST(Build, BadResolutionAndGridAreClearErrors) {
     EXPECT_FALSE(b->build({&v, 1}, GridSpec::fixed(nanOrigin)).isOk());
 }
 
+// Large grids: a triangle piece longer than 4096 sub-cells is an error naming it (its plane test
+// would overflow int64), and the previous result stays; shorter ones build.
+TEST(Build, APieceOfMoreThan4096SubCellsIsAnError) {
+    auto b = cpuBuilder();
+    const float h = 0.0078125f;  // 2^-7: sub-cells of an exact-snap grid (cells of 2^-5, anchor 0)
+    Soup fits, tooLong;
+    fits.pos = {{0, 0, 0}, {4000 * h, 0, 0}, {0, 8 * h, 0}};
+    tooLong.pos = {{0, 0, 0}, {5000 * h, 0, 0}, {0, 8 * h, 0}};
+    MeshView vf = fits.view(), vt = tooLong.view();
+    ASSERT_TRUE(b->build({&vf, 1}, GridSpec::anchoredAt(4 * h)).isOk());
+    const Brickmap before = b->result();
+    EXPECT_GT(before.grid.dims.x, 512u);
+    Status st = b->build({&vt, 1}, GridSpec::anchoredAt(4 * h));
+    ASSERT_FALSE(st.isOk());
+    EXPECT_NE(st.message().find("mesh 0 triangle 0 spans"), std::string::npos) << st.message();
+    EXPECT_NE(st.message().find("at most 4096"), std::string::npos) << st.message();
+    EXPECT_TRUE(sameMap(before, b->result()));
+}
+
 TEST(Build, PartlyAndWhollyOutsideTriangles) {
     GridDesc g{{0, 0, 0}, 1.0f, {4, 4, 4}, 0};
     Soup s;

@@ -190,6 +190,21 @@ TEST_F(VulkanBuild, OverflowGrowsAndRebuilds) {
     EXPECT_EQ(firstDifference(strict->result(), sCpu->result()), "");
 }
 
+// The GPU's twin of Build.APieceOfMoreThan4096SubCellsIsAnError: BVX_STATUS_EXTENT, an error.
+TEST_F(VulkanBuild, APieceOfMoreThan4096SubCellsIsAnError) {
+    const float h = 0.0078125f;
+    Soup fits, tooLong;
+    fits.pos = {{0, 0, 0}, {4000 * h, 0, 0}, {0, 8 * h, 0}};
+    tooLong.pos = {{0, 0, 0}, {5000 * h, 0, 0}, {0, 8 * h, 0}};
+    MeshView vf = fits.view(), vt = tooLong.view();
+    ASSERT_TRUE(sVk->build({&vf, 1}, GridSpec::anchoredAt(4 * h)).isOk()) << sVk->stats().capacityNote;
+    ASSERT_TRUE(sCpu->build({&vf, 1}, GridSpec::anchoredAt(4 * h)).isOk());
+    EXPECT_EQ(firstDifference(sCpu->result(), sVk->result()), "");
+    Status st = sVk->build({&vt, 1}, GridSpec::anchoredAt(4 * h));
+    ASSERT_FALSE(st.isOk());
+    EXPECT_NE(st.message().find("spans more than 4096 sub-cells"), std::string::npos) << st.message();
+}
+
 TEST_F(VulkanBuild, BadInputKeepsThePreviousResult) {
     Soup s = randomSoup(6, 200);
     MeshView v = s.view();
