@@ -152,7 +152,8 @@ struct RayResult {
 
 class Tracer {
 public:
-    Tracer(const Brickmap& m, const TraceOptions& o) : mMap(m), mOpt(o) {}
+    Tracer(const Brickmap& m, const TraceOptions& o)
+        : mMap(m), mOpt(o), mLevels(int(layout::bvxTreeLevels(m.grid.dims))), mTopDims(layout::bvxTopDims(m.grid.dims, std::uint32_t(mLevels))) {}
 
     [[gnu::always_inline]] RayResult trace(const Ray& r) const {
         RayResult res{detail::missHit(0), {}};
@@ -174,8 +175,8 @@ public:
         std::uint32_t steps = 0;
         // Cell lookups: the cached block's mask and first brick while the ray stays in it (the
         // shader does the same).
-        const int levels = int(layout::bvxTreeLevels(g.dims));
-        const layout::uvec3 topDims = layout::bvxTopDims(g.dims, std::uint32_t(levels));
+        const int levels = mLevels;
+        const layout::uvec3 topDims = mTopDims;
         // Deeper trees: the cell's digit in its block is kept up to date step by step, and the
         // block is looked up again only when a step leaves it.
         bool inBlock = false;
@@ -346,6 +347,8 @@ private:
 
     const Brickmap& mMap;
     const TraceOptions& mOpt;
+    int mLevels;              // of the map's tree (per map, not per ray)
+    layout::uvec3 mTopDims;
 };
 
 constexpr std::size_t kBlock = 256;  // rays per work item
