@@ -67,10 +67,7 @@ void checkStructure(const Brickmap& m) {
         ASSERT_LT(m.cellTriBegin[b], m.cellTriBegin[b + 1]) << "a brick without triangles";
         for (auto e = m.cellTriBegin[b] + 1; e < m.cellTriBegin[b + 1]; ++e) ASSERT_LT(m.cellTris[e - 1], m.cellTris[e]);
         if (b > 0) {  // bricks in key order
-            auto key = [&](std::uint32_t c) {
-                return layout::bvxCellKey(layout::uvec3(c % m.grid.dims.x, c / m.grid.dims.x % m.grid.dims.y, c / (m.grid.dims.x * m.grid.dims.y)),
-                                          m.grid.dims, levels);
-            };
+            auto key = [&](std::uint32_t c) { return layout::bvxCellKey(cellCoord(m.grid, c), m.grid.dims, levels); };
             ASSERT_LT(key(m.brickCell[b - 1]), key(m.brickCell[b]));
         }
     }

@@ -133,7 +133,7 @@ void setSubCell(bvx::Brickmap& map, int i, int j, int k, bool on) {
         ASSERT_TRUE(on);
         const std::uint32_t levels = bvx::layout::bvxTreeLevels(g.dims);
         auto key = [&](std::uint32_t cell) {
-            return bvx::layout::bvxCellKey(glm::uvec3(cell % g.dims.x, cell / g.dims.x % g.dims.y, cell / (g.dims.x * g.dims.y)), g.dims, levels);
+            return bvx::layout::bvxCellKey(bvx::cellCoord(g, cell), g.dims, levels);
         };
         const std::uint32_t cell = std::uint32_t(bvx::cellIndex64(g, c.x, c.y, c.z));
         b = 0;

@@ -18,5 +18,10 @@ inline std::uint64_t cellCount(const GridDesc& g) {
 inline std::uint64_t cellIndex64(const GridDesc& g, std::uint32_t x, std::uint32_t y, std::uint32_t z) {
     return x + std::uint64_t(g.dims.x) * (y + std::uint64_t(g.dims.y) * z);
 }
+// Coarse cell (x,y,z) of linear index c (the inverse of cellIndex64).
+inline layout::uvec3 cellCoord(const GridDesc& g, std::uint64_t c) {
+    return layout::uvec3(std::uint32_t(c % g.dims.x), std::uint32_t(c / g.dims.x % g.dims.y),
+                         std::uint32_t(c / (std::uint64_t(g.dims.x) * g.dims.y)));
+}
 inline float subCellSize(const GridDesc& g) { return g.cellSize / float(kBrickDim); }
 }  // namespace bvx

@@ -47,9 +47,6 @@ void buildTree(const GridDesc& g, std::span<const std::uint32_t> brickKeys, std:
 
 namespace {
 Status bad(const std::string& s) { return Status(ErrorCode::InvalidArgument, "brickmap: " + s); }
-layout::uvec3 cellOf(const GridDesc& g, std::uint64_t c) {
-    return layout::uvec3(std::uint32_t(c % g.dims.x), std::uint32_t(c / g.dims.x % g.dims.y), std::uint32_t(c / (std::uint64_t(g.dims.x) * g.dims.y)));
-}
 }  // namespace
 
 Status buildTopLevel(Brickmap& map) {
@@ -60,7 +57,7 @@ Status buildTopLevel(Brickmap& map) {
     for (std::size_t b = 0; b < keys.size(); ++b) {
         if (map.brickCell[b] >= cellCount(g))
             return bad("brick " + std::to_string(b) + " names cell " + std::to_string(map.brickCell[b]) + " (out of range)");
-        keys[b] = layout::bvxCellKey(cellOf(g, map.brickCell[b]), g.dims, levels);
+        keys[b] = layout::bvxCellKey(cellCoord(g, map.brickCell[b]), g.dims, levels);
         if (b > 0 && keys[b] <= keys[b - 1])
             return bad("brick " + std::to_string(b) + " (cell " + std::to_string(map.brickCell[b]) + ") is not in key order");
     }
@@ -102,7 +99,7 @@ Status checkTopLevel(const Brickmap& map) {
     for (std::size_t b = 0; b < bricks; ++b) {
         const std::uint32_t c = map.brickCell[b];
         if (c >= cellCount(g)) return bad("brick " + std::to_string(b) + " names cell " + std::to_string(c) + " (out of range)");
-        const layout::uvec3 cc = cellOf(g, c);
+        const layout::uvec3 cc = cellCoord(g, c);
         if (map.findBrick(cc.x, cc.y, cc.z) != b)
             return bad("brick " + std::to_string(b) + " names cell " + std::to_string(c) + " whose tree entry is not this brick");
     }

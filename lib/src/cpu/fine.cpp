@@ -24,7 +24,8 @@ Status stageFine(const FrameTriangles& tris, unsigned threads, Brickmap& out) {
         std::vector<std::pair<std::uint32_t, std::uint64_t>> triMask;
         for (std::size_t brick = lo; brick < hi; ++brick) {
             const std::uint32_t cell = out.brickCell[brick];
-            const IVec3 c{i64(cell % g.dims.x), i64((cell / g.dims.x) % g.dims.y), i64(cell / (std::uint64_t(g.dims.x) * g.dims.y))};
+            const layout::uvec3 cc = cellCoord(g, cell);
+            const IVec3 c{i64(cc.x), i64(cc.y), i64(cc.z)};
             const IVec3 rlo{4 * c[0], 4 * c[1], 4 * c[2]};
             const IVec3 rhi{rlo[0] + 3, rlo[1] + 3, rlo[2] + 3};
             triMask.clear();

@@ -71,10 +71,8 @@ void forEachOccupied(const Brickmap& map, F&& f) {
     for (std::size_t b = 0; b < map.brickCell.size(); ++b) {
         std::uint64_t m = map.brickMask[b];
         if (!m) continue;
-        const std::uint64_t cell = map.brickCell[b];
-        const std::int32_t cx = std::int32_t(cell % g.dims.x);
-        const std::int32_t cy = std::int32_t((cell / g.dims.x) % g.dims.y);
-        const std::int32_t cz = std::int32_t(cell / (std::uint64_t(g.dims.x) * g.dims.y));
+        const layout::uvec3 cc = cellCoord(g, map.brickCell[b]);
+        const std::int32_t cx = std::int32_t(cc.x), cy = std::int32_t(cc.y), cz = std::int32_t(cc.z);
         while (m) {
             const std::uint32_t s = std::uint32_t(std::countr_zero(m));
             m &= m - 1;
@@ -204,10 +202,10 @@ Status exportVdb(const Brickmap& map, const std::string& path, const VdbExportOp
             cells->setGridClass(openvdb::GRID_UNKNOWN);
             cells->setCreator("brickvox");
             openvdb::BoolGrid::Accessor acc = cells->getAccessor();
-            for (std::uint32_t c : map.brickCell)
-                acc.setValueOn(openvdb::Coord(std::int32_t(c % g.dims.x), std::int32_t((c / g.dims.x) % g.dims.y),
-                                              std::int32_t(c / (std::uint64_t(g.dims.x) * g.dims.y))),
-                               true);
+            for (std::uint32_t c : map.brickCell) {
+                const layout::uvec3 cc = cellCoord(g, c);
+                acc.setValueOn(openvdb::Coord(std::int32_t(cc.x), std::int32_t(cc.y), std::int32_t(cc.z)), true);
+            }
             addMeta(*cells);
             grids.push_back(cells);
         }

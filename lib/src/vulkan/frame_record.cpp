@@ -254,7 +254,8 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     stamp(10);
     // The tree over the bricks, level by level (after the fine fill: it reuses runFlags / runScan,
     // which gave the entries their bricks); levels past the frame's do nothing.
-    for (std::uint32_t k = 1; k <= maxTreeLevels(); ++k) {
+    const std::uint32_t levels = maxTreeLevels();
+    for (std::uint32_t k = 1; k <= levels; ++k) {
         run(P.tree, 2 * k, 0, offsetof(FrameInfo, brickArgs));
         passBarrier(cmd);
         scan(1, cap.brickCap, BVX_INFO_SLOT(levelNodes), BVX_INFO_SLOT(bricks), 1, offsetof(FrameInfo, brickScanArgs));
