@@ -14,6 +14,14 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# x86-64-v2 (POPCNT, SSE4.2; every x86-64 CPU since 2009): without it std::popcount, used by every
+# tree lookup and sub-cell rank of the tracer, is a libgcc call. OFF for a baseline x86-64 build.
+option(BRICKVOX_X86_64_V2 "Compile for x86-64-v2 on x86-64" ON)
+if(BRICKVOX_X86_64_V2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$"
+   AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options(-march=x86-64-v2)
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
