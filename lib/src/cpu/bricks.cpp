@@ -3,24 +3,27 @@
 
 namespace bvx::cpu {
 
-void stageBricks(CoarseEntries& entries, Brickmap& out) {
+void stageBricks(const CoarseEntries& entries, Brickmap& out) {
     const GridDesc& g = out.grid;
     const std::uint32_t levels = layout::bvxTreeLevels(g.dims);
-    const std::size_t n = entries.keys.size();
+    const std::vector<CoarseEntry>& e = entries.sorted;
+    const std::size_t n = e.size();
     // Bricks: one per run of equal keys.
     std::vector<std::uint32_t> brickKey;
     out.brickCell.clear();
     out.cellTriBegin.clear();
-    for (std::size_t e = 0; e < n; ++e)
-        if (e == 0 || entries.keys[e] != entries.keys[e - 1]) {
-            const layout::uvec3 c = layout::bvxKeyCell(entries.keys[e], g.dims, levels);
-            brickKey.push_back(entries.keys[e]);
+    out.cellTris.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t key = std::uint32_t(e[i].keyTri >> 32);
+        out.cellTris[i] = std::uint32_t(e[i].keyTri);
+        if (i == 0 || key != std::uint32_t(e[i - 1].keyTri >> 32)) {
+            const layout::uvec3 c = layout::bvxKeyCell(key, g.dims, levels);
+            brickKey.push_back(key);
             out.brickCell.push_back(std::uint32_t(cellIndex64(g, c.x, c.y, c.z)));
-            out.cellTriBegin.push_back(std::uint32_t(e));
+            out.cellTriBegin.push_back(std::uint32_t(i));
         }
+    }
     out.cellTriBegin.push_back(std::uint32_t(n));
-    out.cellTris = std::move(entries.tris);
-    std::vector<std::uint32_t>().swap(entries.keys);
 
     detail::buildTree(g, brickKey, out.topNodes, out.nodes);
 }

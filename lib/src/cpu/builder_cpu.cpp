@@ -32,20 +32,22 @@ public:
             grid = resolveFrameGrid(spec, meshes);
         }
         if (!grid) return grid.status();
-        Brickmap map;
+        // Built into mNext (last frame's result buffers, or empty), swapped in on success; the
+        // stages' buffers are kept, so a frame like the last one allocates nothing.
+        Brickmap& map = mNext;
         map.grid = grid->grid;
-        FrameTriangles tris;
+        FrameTriangles& tris = mTris;
         if (Status s = stageSetup(meshes, *grid, mThreads, tris); !s) return s;
         lap("setup");
-        CoarseEntries entries;
+        CoarseEntries& entries = mEntries;
         if (Status s = stageCoarse(tris, map.grid, mThreads, entries); !s) return s;
         const std::uint64_t outside = entries.outside;
         lap("coarse");
         stageBricks(entries, map);
         lap("bricks");
-        if (Status s = stageFine(tris, mThreads, map); !s) return s;
+        if (Status s = stageFine(entries, mThreads, map); !s) return s;
         lap("fine");
-        map.triangles = std::move(tris.records);
+        map.triangles.swap(tris.records);
 
         st.inputTriangles = tris.input;
         st.acceptedTriangles = tris.input - tris.rejected;
@@ -60,7 +62,7 @@ public:
         st.bytes = map.byteSize();
         for (const auto& s : st.stages) st.totalMs += s.ms;
         st.hostMs = std::chrono::duration<double, std::milli>(clock::now() - start).count();
-        mResult = std::move(map);
+        std::swap(mResult, mNext);
         mStats = std::move(st);
         return Status::ok();
     }
@@ -70,7 +72,9 @@ public:
 
 private:
     unsigned mThreads;
-    Brickmap mResult;
+    Brickmap mResult, mNext;
+    FrameTriangles mTris;
+    CoarseEntries mEntries;
     BuildStats mStats;
 };
 }  // namespace

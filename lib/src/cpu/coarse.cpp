@@ -13,68 +13,169 @@ using detail::IVec3;
 
 namespace {
 
-// Stable LSD radix sort of (key << 32 | tri) words by their key's low `keyBits` bits (8-bit digits).
-void radixSortByKey(std::vector<std::uint64_t>& v, std::uint32_t keyBits) {
-    std::vector<std::uint64_t> tmp(v.size());
-    for (std::uint32_t shift = 32; shift < 32 + keyBits; shift += 8) {
-        std::array<std::size_t, 257> count{};
-        for (std::uint64_t x : v) ++count[(x >> shift & 0xFF) + 1];
-        if (count[1] == v.size()) continue;  // every digit 0: nothing moves
-        for (int d = 0; d < 256; ++d) count[d + 1] += count[d];
-        for (std::uint64_t x : v) tmp[count[x >> shift & 0xFF]++] = x;
-        v.swap(tmp);
+constexpr i64 kCellUnits = i64(layout::BVX_BRICK_DIM) * layout::BVX_LATTICE;
+// A triangle whose cell bounds hold at most this many cells is rasterized once at sub-cell size
+// into a table of per-cell masks; a larger one cell by cell (coarse raster, then each cell's 4^3).
+constexpr i64 kTableCells = 512;
+
+using Entry = CoarseEntry;
+
+// The (key, mask) entries of triangle t, appended to `out` (each key once, any order). The mask of
+// cell c is the set of its sub-cells whose grown box overlaps a piece of t: the cell's grown box
+// is the union of its sub-cells' grown boxes, so the cells with a nonzero mask are exactly the
+// cells the coarse raster accepts, and each mask is what the per-cell fine raster gives.
+class TriangleCells {
+public:
+    TriangleCells(const GridDesc& grid) : mDims(grid.dims), mLevels(layout::bvxTreeLevels(grid.dims)) {
+        mSubHi = {i64(mDims.x) * 4 - 1, i64(mDims.y) * 4 - 1, i64(mDims.z) * 4 - 1};
+        mTable.resize(kTableCells, 0);
+    }
+
+    void collect(std::span<const detail::SnappedTri> pieces, std::uint32_t t, std::vector<Entry>& out) {
+        // Cell bounds of the pieces' grown bounding boxes, clamped to the grid.
+        constexpr i64 m = layout::BVX_MARGIN;
+        IVec3 lo{i64(1) << 62, i64(1) << 62, i64(1) << 62}, hi{-(i64(1) << 62), -(i64(1) << 62), -(i64(1) << 62)};
+        for (const auto& p : pieces)
+            for (int i = 0; i < 3; ++i)
+                for (int k = 0; k < 3; ++k) {
+                    lo[i] = std::min(lo[i], p.v[k][i]);
+                    hi[i] = std::max(hi[i], p.v[k][i]);
+                }
+        i64 volume = 1;
+        for (int i = 0; i < 3; ++i) {
+            lo[i] = std::max<i64>(0, detail::ceilDiv(lo[i] - m - kCellUnits, kCellUnits));  // closed boxes: as the raster
+            hi[i] = std::min<i64>(mSubHi[i] / 4, detail::floorDiv(hi[i] + m, kCellUnits));
+            if (lo[i] > hi[i]) return;
+            volume *= hi[i] - lo[i] + 1;
+        }
+        if (volume <= kTableCells) {
+            const i64 nx = hi[0] - lo[0] + 1, ny = hi[1] - lo[1] + 1;
+            std::fill_n(mTable.begin(), volume, 0);
+            const IVec3 slo{4 * lo[0], 4 * lo[1], 4 * lo[2]};
+            const IVec3 shi{4 * hi[0] + 3, 4 * hi[1] + 3, 4 * hi[2] + 3};
+            for (const auto& p : pieces)
+                detail::rasterize(p, layout::BVX_LATTICE, slo, shi, [&](i64 x, i64 y, i64 z) {
+                    x -= slo[0];
+                    y -= slo[1];
+                    z -= slo[2];
+                    const i64 cell = (x >> 2) + nx * ((y >> 2) + ny * (z >> 2));
+                    mTable[cell] |= std::uint64_t(1) << ((x & 3) + 4 * (y & 3) + 16 * (z & 3));
+                });
+            i64 i = 0;
+            for (i64 z = lo[2]; z <= hi[2]; ++z)
+                for (i64 y = lo[1]; y <= hi[1]; ++y)
+                    for (i64 x = lo[0]; x <= hi[0]; ++x, ++i)
+                        if (mTable[i]) out.push_back({key(x, y, z) << 32 | t, mTable[i]});
+            return;
+        }
+        // Large: the coarse raster finds the cells, then each cell's sub-cells. Clipped pieces may
+        // share cells, so a multi-piece triangle's entries are merged by key.
+        const std::size_t first = out.size();
+        for (const auto& p : pieces)
+            detail::rasterize(p, kCellUnits, lo, hi, [&](i64 cx, i64 cy, i64 cz) {
+                const IVec3 slo{4 * cx, 4 * cy, 4 * cz};
+                const IVec3 shi{slo[0] + 3, slo[1] + 3, slo[2] + 3};
+                std::uint64_t mask = 0;
+                detail::rasterize(p, layout::BVX_LATTICE, slo, shi, [&](i64 x, i64 y, i64 z) {
+                    mask |= std::uint64_t(1) << ((x - slo[0]) + 4 * (y - slo[1]) + 16 * (z - slo[2]));
+                });
+                if (mask) out.push_back({key(cx, cy, cz) << 32 | t, mask});
+            });
+        if (pieces.size() > 1) {
+            std::sort(out.begin() + first, out.end(), [](const Entry& a, const Entry& b) { return a.keyTri < b.keyTri; });
+            std::size_t w = first;
+            for (std::size_t r = first; r < out.size(); ++r)
+                if (w > first && out[w - 1].keyTri == out[r].keyTri)
+                    out[w - 1].mask |= out[r].mask;
+                else
+                    out[w++] = out[r];
+            out.resize(w);
+        }
+    }
+
+private:
+    std::uint64_t key(i64 x, i64 y, i64 z) const {
+        return layout::bvxCellKey(layout::uvec3(std::uint32_t(x), std::uint32_t(y), std::uint32_t(z)), mDims, mLevels);
+    }
+    layout::uvec3 mDims;
+    std::uint32_t mLevels;
+    IVec3 mSubHi;
+    std::vector<std::uint64_t> mTable;
+};
+
+// Stable LSD radix sort of the blocks' entries (each block in triangle order, blocks in order) by
+// key, 11-bit digits, into `out`; histograms and scatters run per block in parallel.
+void sortByKey(std::vector<std::vector<Entry>>& blocks, std::uint32_t keyBits, unsigned threads, std::vector<Entry>& out,
+               std::vector<Entry>& tmp) {
+    constexpr std::uint32_t kDigitBits = 11, kDigits = 1u << kDigitBits;
+    std::size_t n = 0;
+    std::vector<std::size_t> begin(blocks.size() + 1, 0);
+    for (std::size_t b = 0; b < blocks.size(); ++b) begin[b + 1] = n += blocks[b].size();
+    out.resize(n);
+    tmp.resize(n);
+    // Gather the blocks into `out` (in parallel), then sort out <-> tmp.
+    detail::parallelBlocks(blocks.size(), blocks.size(), threads, [&](std::size_t, std::size_t, std::size_t b) {
+        std::copy(blocks[b].begin(), blocks[b].end(), out.begin() + std::ptrdiff_t(begin[b]));
+    });
+    const std::size_t parts = std::max<std::size_t>(1, std::min<std::size_t>(n / 16384, 2 * std::size_t(threads)));
+    std::vector<std::uint32_t> count(parts * kDigits);
+    for (std::uint32_t shift = 32; shift < 32 + keyBits; shift += kDigitBits) {
+        std::fill(count.begin(), count.end(), 0);
+        detail::parallelBlocks(n, parts, threads, [&](std::size_t lo, std::size_t hi, std::size_t p) {
+            std::uint32_t* c = &count[p * kDigits];
+            for (std::size_t e = lo; e < hi; ++e) ++c[out[e].keyTri >> shift & (kDigits - 1)];
+        });
+        // Exclusive offsets, digit-major then part: stable.
+        std::uint32_t sum = 0;
+        bool moves = true;
+        for (std::uint32_t d = 0; d < kDigits; ++d) {
+            const std::uint32_t first = sum;
+            for (std::size_t p = 0; p < parts; ++p) {
+                const std::uint32_t c = count[p * kDigits + d];
+                count[p * kDigits + d] = sum;
+                sum += c;
+            }
+            if (sum - first == n) moves = false;
+        }
+        if (!moves) continue;  // one digit value holds every entry: nothing moves
+        detail::parallelBlocks(n, parts, threads, [&](std::size_t lo, std::size_t hi, std::size_t p) {
+            std::uint32_t* c = &count[p * kDigits];
+            for (std::size_t e = lo; e < hi; ++e) tmp[c[out[e].keyTri >> shift & (kDigits - 1)]++] = out[e];
+        });
+        out.swap(tmp);
     }
 }
 
 }  // namespace
 
 Status stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned threads, CoarseEntries& out) {
-    const i64 C = i64(layout::BVX_BRICK_DIM) * layout::BVX_LATTICE;
-    const IVec3 rangeLo{0, 0, 0};
-    const IVec3 rangeHi{i64(grid.dims.x) - 1, i64(grid.dims.y) - 1, i64(grid.dims.z) - 1};
-    const std::uint32_t levels = layout::bvxTreeLevels(grid.dims);
     const std::size_t n = tris.records.size();
     const std::size_t blocks = std::max<std::size_t>(1, std::min<std::size_t>(n / 256, 64));
 
-    // Each block rasterizes a contiguous triangle range into (key, triangle) words, in triangle order.
-    std::vector<std::vector<std::uint64_t>> pairs(blocks);
+    // Each block rasterizes a contiguous triangle range, in triangle order.
+    out.blocks.resize(blocks);
     std::vector<std::uint64_t> outside(blocks, 0);
     detail::parallelBlocks(n, blocks, threads, [&](std::size_t lo, std::size_t hi, std::size_t b) {
-        std::vector<std::uint32_t> local;
+        TriangleCells cells(grid);
+        std::vector<Entry>& v = out.blocks[b];
+        v.clear();
         for (std::size_t t = lo; t < hi; ++t) {
-            local.clear();
-            for (std::uint32_t p = tris.pieceBegin[t]; p < tris.pieceBegin[t + 1]; ++p)
-                detail::rasterize(tris.pieces[p], C, rangeLo, rangeHi, [&](i64 x, i64 y, i64 z) {
-                    local.push_back(layout::bvxCellKey(layout::uvec3(std::uint32_t(x), std::uint32_t(y), std::uint32_t(z)), grid.dims, levels));
-                });
-            if (tris.pieceBegin[t + 1] - tris.pieceBegin[t] > 1) {  // clipped pieces may share cells
-                std::sort(local.begin(), local.end());
-                local.erase(std::unique(local.begin(), local.end()), local.end());
-            }
-            if (local.empty() && !tris.rejectedFlag[t]) ++outside[b];
-            for (std::uint32_t k : local) pairs[b].push_back(std::uint64_t(k) << 32 | std::uint32_t(t));
+            const std::size_t before = v.size();
+            const std::span<const detail::SnappedTri> pieces(tris.pieces.data() + tris.pieceBegin[t],
+                                                             tris.pieceBegin[t + 1] - tris.pieceBegin[t]);
+            if (!pieces.empty()) cells.collect(pieces, std::uint32_t(t), v);
+            if (v.size() == before && !tris.rejectedFlag[t]) ++outside[b];
         }
     });
+    out.blocks.resize(blocks);
 
     std::uint64_t entries = 0;
-    for (const auto& v : pairs) entries += v.size();
+    for (const auto& v : out.blocks) entries += v.size();
     if (entries > 0xFFFFFFFFull)
         return Status(ErrorCode::OutOfMemory, "coarse stage: " + std::to_string(entries) + " cell entries exceed 2^32-1");
-    std::vector<std::uint64_t> all;
-    all.reserve(entries);
-    for (auto& v : pairs) {
-        all.insert(all.end(), v.begin(), v.end());
-        std::vector<std::uint64_t>().swap(v);
-    }
     std::uint32_t keyBits = 1;
     while (keyBits < 32 && (std::uint64_t(1) << keyBits) < layout::bvxKeySpace(grid.dims)) ++keyBits;
-    radixSortByKey(all, keyBits);
-    out.keys.resize(entries);
-    out.tris.resize(entries);
-    for (std::size_t e = 0; e < all.size(); ++e) {
-        out.keys[e] = std::uint32_t(all[e] >> 32);
-        out.tris[e] = std::uint32_t(all[e]);
-    }
+    sortByKey(out.blocks, keyBits, threads, out.sorted, out.scratch);
     out.outside = 0;
     for (auto o : outside) out.outside += o;
     return Status::ok();

@@ -46,31 +46,35 @@ namespace bvx::cpu {
 
 Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& frame, unsigned threads, FrameTriangles& out) {
     const GridDesc& grid = frame.grid;
-    out = FrameTriangles{};
+    // Reset in place: the vectors keep their capacity from the previous frame (no page faults).
+    out.input = out.rejected = out.clipped = 0;
     if (Status s = detail::checkMeshViews(meshes, out.input); !s) return s;
     const std::uint64_t n = out.input;
     out.records.resize(n);
-    out.rejectedFlag.assign(n, 0);
-    std::vector<std::uint8_t> pieceCount(n, 0);
+    out.rejectedFlag.resize(n);
+    out.pieceBegin.resize(n + 1);  // piece counts first (at t + 1), then their prefix sums
     // Snapped against the frame's anchor (the origin itself unless the grid is world-anchored).
     const detail::SnapParams sp = detail::snapParamsAnchored(grid, frame.anchor, frame.anchorCells);
     // Contiguous blocks of triangles in parallel; pieces are joined in block order, so the result
     // does not depend on the thread count. An index error reports the first bad triangle.
     const std::size_t blocks = std::max<std::size_t>(1, std::min<std::size_t>(n / 4096, 64));
     struct Block {
-        std::vector<detail::SnappedTri> pieces;
         std::uint64_t rejected = 0, clipped = 0;
         Status error, tooLarge;
     };
     std::vector<Block> part(blocks);
+    out.blockPieces.resize(blocks);
     detail::parallelBlocks(n, blocks, threads, [&](std::size_t lo, std::size_t hi, std::size_t b) {
         Block& blk = part[b];
+        std::vector<detail::SnappedTri>& pieces = out.blockPieces[b];
+        pieces.clear();
         std::size_t g = lo;  // frame index of the triangle being visited
         blk.error = detail::forEachTriangleIn(meshes, lo, hi, [&](const glm::vec3 p[3], const MeshView& m, std::size_t t, bool finite) {
             if (!finite) {
                 ++blk.rejected;
                 out.records[g] = detail::rejectedRecord(m, t);
-                out.rejectedFlag[g++] = 1;
+                out.rejectedFlag[g] = 1;
+                out.pieceBegin[++g] = 0;
                 return;
             }
             TriRecord& r = out.records[g];
@@ -80,11 +84,12 @@ Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& frame,
             r.meshId = m.meshId;
             r.primId = std::uint32_t(t);
             r.instanceId = m.instanceId;
-            const std::size_t before = blk.pieces.size();
-            if (detail::snapTriangle(sp, p, blk.pieces) == detail::SnapOutcome::Clipped) ++blk.clipped;
-            for (std::size_t k = before; k < blk.pieces.size() && blk.tooLarge; ++k)
+            out.rejectedFlag[g] = 0;
+            const std::size_t before = pieces.size();
+            if (detail::snapTriangle(sp, p, pieces) == detail::SnapOutcome::Clipped) ++blk.clipped;
+            for (std::size_t k = before; k < pieces.size() && blk.tooLarge; ++k)
                 for (int i = 0; i < 3; ++i) {
-                    const auto& v = blk.pieces[k].v;
+                    const auto& v = pieces[k].v;
                     const detail::i64 extent = std::max({v[0][i], v[1][i], v[2][i]}) - std::min({v[0][i], v[1][i], v[2][i]});
                     if (extent > detail::kMaxPieceExtent && blk.tooLarge)
                         blk.tooLarge = Status(ErrorCode::InvalidArgument,
@@ -94,7 +99,7 @@ Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& frame,
                                                std::to_string(detail::kMaxPieceExtent / layout::BVX_LATTICE) +
                                                " in one piece (use coarser sub-cells)");
                 }
-            pieceCount[g++] = std::uint8_t(blk.pieces.size() - before);
+            out.pieceBegin[++g] = std::uint32_t(pieces.size() - before);
         });
     });
     for (const Block& blk : part)
@@ -102,20 +107,21 @@ Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& frame,
     for (const Block& blk : part)
         if (!blk.tooLarge) return blk.tooLarge;
     std::size_t total = 0;
-    for (const Block& blk : part) {
-        out.rejected += blk.rejected;
-        out.clipped += blk.clipped;
-        total += blk.pieces.size();
+    for (std::size_t b = 0; b < blocks; ++b) {
+        out.rejected += part[b].rejected;
+        out.clipped += part[b].clipped;
+        total += out.blockPieces[b].size();
     }
-    out.pieces.reserve(total);
-    for (const Block& blk : part) out.pieces.insert(out.pieces.end(), blk.pieces.begin(), blk.pieces.end());
-    out.pieceBegin.resize(n + 1);
-    std::uint32_t sum = 0;
-    for (std::uint64_t t = 0; t < n; ++t) {
-        out.pieceBegin[t] = sum;
-        sum += pieceCount[t];
+    if (total > 0xFFFFFFFFull)
+        return Status(ErrorCode::OutOfMemory, "setup stage: " + std::to_string(total) + " triangle pieces exceed 2^32-1");
+    out.pieces.resize(total);
+    std::size_t at = 0;
+    for (const auto& v : out.blockPieces) {
+        std::copy(v.begin(), v.end(), out.pieces.begin() + std::ptrdiff_t(at));
+        at += v.size();
     }
-    out.pieceBegin[n] = sum;
+    out.pieceBegin[0] = 0;
+    for (std::uint64_t t = 0; t < n; ++t) out.pieceBegin[t + 1] += out.pieceBegin[t];
     return Status::ok();
 }
 

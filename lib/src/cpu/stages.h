@@ -15,12 +15,14 @@ namespace bvx::cpu {
 
 // The frame's triangles (all of them, in input order) with their lattice pieces (CSR: pieces of
 // triangle t are pieces[pieceBegin[t] .. pieceBegin[t+1])). A triangle with no piece misses the
-// grid or is rejected (rejectedFlag[t]: a non-finite coordinate).
+// grid or is rejected (rejectedFlag[t]: a non-finite coordinate). Kept from frame to frame by the
+// builder, so the vectors' capacity is reused.
 struct FrameTriangles {
     std::vector<TriRecord> records;
     std::vector<detail::SnappedTri> pieces;
     std::vector<std::uint32_t> pieceBegin{0};
     std::vector<std::uint8_t> rejectedFlag;
+    std::vector<std::vector<detail::SnappedTri>> blockPieces;  // scratch: per triangle block
     std::uint64_t input = 0;
     std::uint64_t rejected = 0;  // a NaN/Inf coordinate
     std::uint64_t clipped = 0;
@@ -30,23 +32,34 @@ struct FrameTriangles {
 // lattice. Fails (naming mesh, triangle and index) on an index >= vertexCount or a bad view.
 Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& grid, unsigned threads, FrameTriangles& out);
 
-// The coarse stage's (cell, triangle) entries sorted by cell key (bvxCellKey), then by triangle.
-struct CoarseEntries {
-    std::vector<std::uint32_t> keys;
-    std::vector<std::uint32_t> tris;
-    std::uint64_t outside = 0;  // accepted triangles in no cell
+// One (cell, triangle) pair of the coarse stage, with the triangle's sub-cells in that cell.
+struct CoarseEntry {
+    std::uint64_t keyTri;  // cell key (bvxCellKey) << 32 | triangle
+    std::uint64_t mask;    // bit bvxSubIndex(s) for each sub-cell s of the cell the triangle overlaps (never 0)
 };
 
-// coarse: rasterizes every triangle into coarse cells: (key, triangle) pairs in triangle order,
-// then a stable radix sort by key. Fails when the entries exceed 2^32-1.
+// The coarse stage's entries sorted by cell key, then by triangle. The vectors are kept from frame
+// to frame (their capacity is reused).
+struct CoarseEntries {
+    std::vector<CoarseEntry> sorted;
+    std::vector<std::vector<CoarseEntry>> blocks;  // scratch: per triangle block, in triangle order
+    std::vector<CoarseEntry> scratch;              // scratch of the sort
+    std::uint64_t outside = 0;                     // accepted triangles in no cell
+};
+
+// coarse: rasterizes every triangle at sub-cell size (the fine raster) and groups its sub-cells by
+// coarse cell: (key, triangle, mask) entries in triangle order, then a stable radix sort by key.
+// The cells with a nonzero mask are exactly the coarse raster's cells (a cell's grown box is the
+// union of its sub-cells'), so this is coarse.comp's output and fine.comp's masks at once.
+// Fails when the entries exceed 2^32-1.
 Status stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned threads, CoarseEntries& out);
 
 // bricks: one brick per run of equal keys (bricks in key order): brickCell, cellTriBegin /
-// cellTris, and the tree over them (topNodes, nodes). Consumes the entries.
-void stageBricks(CoarseEntries& entries, Brickmap& out);
+// cellTris, and the tree over them (topNodes, nodes).
+void stageBricks(const CoarseEntries& entries, Brickmap& out);
 
-// fine: rasterizes each (cell, triangle) pair into the cell's 4x4x4 sub-cells: brickMask and
-// brickSubBegin / subTriBegin / brickTris sorted by triangle.
-Status stageFine(const FrameTriangles& tris, unsigned threads, Brickmap& out);
+// fine: the sub-cell lists from the entries' masks: brickMask and brickSubBegin / subTriBegin /
+// brickTris, each sub-cell's list sorted by triangle. Precondition: stageBricks ran on `entries`.
+Status stageFine(const CoarseEntries& entries, unsigned threads, Brickmap& out);
 
 }  // namespace bvx::cpu
