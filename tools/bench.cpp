@@ -12,9 +12,11 @@
 #include <brickvox/io.h>
 
 #include "args.h"
+#include "builder_options.h"
 #include "commands.h"
 #include "frames.h"
 #include "json.h"
+#include "limits.h"
 
 namespace bvxtool {
 
@@ -29,15 +31,17 @@ const char* kHelp =
     "options:\n"
     "  --assets DIR       models folder (default ../shared/assets)\n"
     "  --backends LIST    comma-separated: cpu,vulkan (default both)\n"
-    "  --resolution N     sub-cells along the longest axis (default 256)\n"
-    "  --instances N      CesiumMan copies in the crowd scene (default 20)\n"
-    "  --repeat N         builds per scene and backend, after one warm-up (default 5)\n"
-    "  --device N|NAME    Vulkan device\n"
+    "  --resolution N     sub-cells along the longest axis, 4..2048 (default 256)\n"
+    "  --instances N      CesiumMan copies in the crowd scene, 0..1000 (default 20; 0: no crowd)\n"
+    "  --repeat N         builds per scene and backend, after one warm-up, 1..100 (default 5)\n"
+    "  --device N|NAME    Vulkan device by index (0..65535) or name substring\n"
     "  --no-animated      skip the animated crowd (skinned CesiumMan copies, deform + build per frame)\n"
     "  --passes           Vulkan: also print the GPU time of every pass (always in --json: passes_ms)\n"
     "  --no-dense         skip the dense-cell scene (20,000 triangles in one coarse cell vs spread)\n"
     "  --json             one JSON object\n"
-    "  --help             this text\n";
+    "  --help             this text\n"
+    "\n"
+    "exit status: 0 success, 2 bad usage, a model that does not load or any failed build (each named)\n";
 
 // `n` copies of the scene's meshes on a square grid in x/z, spaced by its extent.
 bvx::Scene crowd(const bvx::Scene& one, unsigned n) {
@@ -138,20 +142,37 @@ int runBench(int argc, char** argv) {
         std::fputs(kHelp, stdout);
         return 0;
     }
-    std::string err;
-    auto res = args.getUnsigned("resolution", 256, err), inst = args.getUnsigned("instances", 20, err),
-         repeat = args.getUnsigned("repeat", 5, err);
-    if (!res || !inst || !repeat) {
-        std::fprintf(stderr, "brickvox bench: %s\n", err.c_str());
+    auto bad = [](const std::string& m) {
+        std::fprintf(stderr, "brickvox bench: %s\n", m.c_str());
         return 2;
-    }
+    };
+    std::string err;
+    auto res = args.getUnsignedIn("resolution", 256, 4, 2048, err);
+    if (!res) return bad(err);
+    auto inst = args.getUnsignedIn("instances", 20, 0, 1000, err);
+    if (!inst) return bad(err);
+    auto repeat = args.getUnsignedIn("repeat", 5, 1, 100, err);
+    if (!repeat) return bad(err);
+    bvx::VulkanDeviceDesc vkDevice;
+    if (std::string e = applyDevice(args, vkDevice); !e.empty()) return bad(e);
     const std::string list = args.get("backends", "cpu,vulkan");
     std::vector<bvx::Backend> backends;
-    if (list.find("cpu") != std::string::npos) backends.push_back(bvx::Backend::Cpu);
-    if (list.find("vulkan") != std::string::npos) backends.push_back(bvx::Backend::Vulkan);
+    {
+        const std::string l = list + ",";
+        for (std::size_t p = 0, q; (q = l.find(',', p)) != std::string::npos; p = q + 1) {
+            const std::string b = l.substr(p, q - p);
+            const bvx::Backend be = b == "cpu" ? bvx::Backend::Cpu : bvx::Backend::Vulkan;
+            if (b != "cpu" && b != "vulkan") return bad("--backends takes cpu and vulkan, comma-separated; got '" + b + "' in '" + list + "'");
+            if (std::find(backends.begin(), backends.end(), be) == backends.end()) backends.push_back(be);
+        }
+    }
 
     std::vector<bvx::Scene> scenes;
     auto load = [&](const std::string& p) {
+        if (std::string e = checkInputFile(p); !e.empty()) {
+            std::fprintf(stderr, "brickvox bench: %s\n", e.c_str());
+            return false;
+        }
         auto s = bvx::loadScene(p);
         if (!s) {
             std::fprintf(stderr, "brickvox bench: %s\n", s.status().message().c_str());
@@ -178,6 +199,9 @@ int runBench(int argc, char** argv) {
         scenes.push_back(bvx::builtinScene());
         for (const auto& s : scenes)
             if (s.source.find("CesiumMan") != std::string::npos && *inst > 0) {
+                if (s.triangleCount() * *inst > kMaxFrameTriangles)
+                    return bad("--instances " + std::to_string(*inst) + " x " + std::to_string(s.triangleCount()) + " triangles is more than the " +
+                               std::to_string(kMaxFrameTriangles) + " a frame may have");
                 scenes.push_back(crowd(s, unsigned(*inst)));
                 break;
             }
@@ -187,7 +211,7 @@ int runBench(int argc, char** argv) {
     for (auto be : backends) {
         bvx::BuilderDesc d;
         d.backend = be;
-        if (args.has("device")) d.vulkan.deviceName = args.get("device");
+        d.vulkan = vkDevice;
         auto b = bvx::Builder::create(d);
         if (!b) {
             std::fprintf(stderr, "brickvox bench: %s backend unavailable: %s\n", bvx::toString(be), b.status().message().c_str());
@@ -204,11 +228,15 @@ int runBench(int argc, char** argv) {
         for (auto& b : builders) std::printf("  %s: %s\n", bvx::toString(b->backend()), b->deviceName().c_str());
         std::printf("\n%-44s %8s  %-7s %9s %9s %9s %9s %9s %9s\n", "scene", "tris", "backend", "setup", "coarse", "bricks", "fine", "stages", "host");
     }
+    std::vector<std::string> failed;  // "scene (backend): error" of every failed build
+    unsigned attempted = 0;
     for (const auto& s : scenes) {
         j.beginObject().value("scene", s.source).value("triangles", (unsigned long long)s.triangleCount()).beginArray("backends");
         std::vector<double> hosts;
         for (auto& b : builders) {
             Timing t = timeBuild(*b, s, bvx::GridSpec::fit(unsigned(*res)), unsigned(*repeat));
+            ++attempted;
+            if (!t.error.empty()) failed.push_back(s.source + " (" + bvx::toString(b->backend()) + "): " + t.error);
             j.beginObject().value("backend", bvx::toString(b->backend())).value("device", t.device);
             if (!t.error.empty()) j.value("error", t.error);
             j.beginObject("stages_ms");
@@ -260,6 +288,9 @@ int runBench(int argc, char** argv) {
             const std::uint64_t denseEntries = b->stats().cellEntries;
             const Timing ts = timeBuild(*b, spread, grid, unsigned(*repeat));
             const std::uint64_t spreadEntries = b->stats().cellEntries;
+            attempted += 2;
+            for (const Timing* t : {&td, &ts})
+                if (!t->error.empty()) failed.push_back(std::string(t == &td ? "dense cell" : "spread") + " (" + bvx::toString(b->backend()) + "): " + t->error);
             const bool gpu = b->backend() == bvx::Backend::Vulkan;
             const double d = gpu ? td.gpuTotal : td.host, sp = gpu ? ts.gpuTotal : ts.host;
             j.beginObject().value("backend", bvx::toString(b->backend())).value("dense_ms", d).value("spread_ms", sp)
@@ -283,7 +314,7 @@ int runBench(int argc, char** argv) {
         for (auto be : backends) {
             bvx::BuilderDesc d;
             d.backend = be;
-            if (args.has("device")) d.vulkan.deviceName = args.get("device");
+            d.vulkan = vkDevice;
             FrameOptions fo;
             fo.path = cesium;
             fo.instances = unsigned(*inst);
@@ -317,8 +348,15 @@ int runBench(int argc, char** argv) {
         }
         j.endObject();
     }
+    if (!failed.empty()) j.value("failed_builds", (unsigned long long)failed.size());
     j.endObject();
     if (json) std::printf("%s\n", j.str().c_str());
+    if (!failed.empty()) {
+        std::string all;
+        for (const auto& f : failed) all += (all.empty() ? "" : "; ") + f;
+        std::fprintf(stderr, "brickvox bench: %zu of %u builds failed: %s\n", failed.size(), attempted, all.c_str());
+        return 2;
+    }
     return 0;
 }
 

@@ -9,6 +9,8 @@
 
 #include "args.h"
 #include "bench_measure.h"
+#include "builder_options.h"
+#include "limits.h"
 #include "bench_plot.h"
 #include "bench_rays.h"
 #include "commands.h"
@@ -39,11 +41,11 @@ const char* kHelp =
     "  --resolution N     sub-cells along the longest axis of the fitted grid, 128..1024 (default 256)\n"
     "  --repeat N         timed frames and trace runs, 1..100 (default 5)\n"
     "  --warmup N         frames before the timed ones, 1..10 (default 1)\n"
-    "  --size WxH         primary rays, 1..8192 each (default 1024x768)\n"
+    "  --size WxH         primary rays, 1..8192 each, W*H*(2+ao) at most 67108864 (default 1024x768)\n"
     "  --ao N             AO rays per primary hit, 1..64 (default 4)\n"
     "  --threads N        CPU threads of every peer, 0 = all cores (default 0)\n"
     "  --backends LIST    cpu or cpu,vulkan: also the Vulkan backend's build and trace (default cpu)\n"
-    "  --device N|NAME    Vulkan device\n"
+    "  --device N|NAME    Vulkan device by index (0..65535) or name substring\n"
     "  --assets DIR       models folder (default ../shared/assets)\n"
     "  --instances N      crowd copies, 1..1000 (default 20)\n"
     "  --subdiv-level L   subdiv scene level, 1..4 (default 3)\n"
@@ -59,7 +61,7 @@ const char* kHelp =
     "the animated frame (pose, skinning, instancing), which the peers get for free: they read the frame's\n"
     "triangles from brickvox's result. frame_ms = build + primary + shadow (Embree: its LOW/LOW build and\n"
     "rays on that BVH). A progress line goes to stderr when it is a terminal.\n"
-    "exit status: 0 success, 2 bad usage, missing models or a failed build\n";
+    "exit status: 0 success, 2 bad usage, missing models or a failed build (the Vulkan one included)\n";
 
 int fail(const std::string& msg) {
     std::fprintf(stderr, "brickvox bench: %s\n", msg.c_str());
@@ -67,9 +69,9 @@ int fail(const std::string& msg) {
 }
 
 bool parseSize(const std::string& s, std::uint32_t& w, std::uint32_t& h) {
-    unsigned long a = 0, b = 0;
-    char x = 0, extra = 0;
-    if (std::sscanf(s.c_str(), "%lu%c%lu%c", &a, &x, &b, &extra) != 3 || (x != 'x' && x != 'X')) return false;
+    const std::size_t x = s.find_first_of("xX");
+    unsigned long long a = 0, b = 0;
+    if (x == std::string::npos || !parseUnsigned(s.substr(0, x), a) || !parseUnsigned(s.substr(x + 1), b)) return false;
     if (a < 1 || b < 1 || a > 8192 || b > 8192) return false;
     w = std::uint32_t(a), h = std::uint32_t(b);
     return true;
@@ -179,6 +181,20 @@ int runBenchScene(int argc, char** argv) {
     std::uint32_t width = 1024, height = 768;
     if (args.has("size") && !parseSize(args.get("size"), width, height))
         return fail("--size expects WxH with 1..8192 pixels each, got '" + args.get("size") + "'");
+    // The rays and their hits are held for every peer: W*H primary, as many shadow, W*H*ao AO rays at most.
+    if (const std::uint64_t rays = std::uint64_t(width) * height * (2 + *ao); rays > kMaxBenchRays)
+        return fail("--size " + std::to_string(width) + "x" + std::to_string(height) + " with --ao " + std::to_string(*ao) + " makes up to " +
+                    std::to_string(rays) + " rays (W*H*(2+ao)), more than the limit of " + std::to_string(kMaxBenchRays));
+    else if (std::string e = checkMemory("--size and --ao", rays * kBenchBytesPerRay); !e.empty())
+        return fail(e);
+    if (args.has("plot")) {
+        namespace fs = std::filesystem;
+        std::error_code ec;
+        const auto st = fs::status(args.get("plot"), ec);
+        if (args.get("plot").empty()) return fail("--plot needs a directory, got ''");
+        if (!ec && st.type() != fs::file_type::not_found && st.type() != fs::file_type::directory)
+            return fail("--plot " + args.get("plot") + ": is " + fileKind(st.type()) + ", not a directory");
+    }
     bool wantVulkan = false;
     {
         const std::string list = args.get("backends", "cpu") + ",";
@@ -199,7 +215,7 @@ int runBenchScene(int argc, char** argv) {
     so.subdivLevel = int(*level);
     bvx::BuilderDesc desc;
     desc.threads = threads;
-    if (args.has("device")) desc.vulkan.deviceName = args.get("device");
+    if (std::string e = applyDevice(args, desc.vulkan); !e.empty()) return fail(e);
     auto scene = BenchScene::create(which, so, desc);
     if (!scene) return fail(scene.status().message());
     const bvx::GridSpec spec = bvx::GridSpec::fit(unsigned(*res));
@@ -322,7 +338,7 @@ int runBenchScene(int argc, char** argv) {
         }
         j.endObject();
         std::printf("%s\n", j.str().c_str());
-        return 0;
+        return wantVulkan && !vk.error.empty() ? fail("the Vulkan backend failed: " + vk.error) : 0;
     }
     auto ms = [](double v) { return v >= 0 ? std::to_string(v).substr(0, std::to_string(v).find('.') + 3) : std::string("-"); };
     std::printf("%s: %llu triangles, grid %u x %u x %u cells (resolution %llu), %u threads, medians of %llu frames after %llu warm-up\n",
@@ -363,7 +379,7 @@ int runBenchScene(int argc, char** argv) {
     for (const auto& f : plots.files) std::printf("wrote %s\n", f.c_str());
     if (!bm.embreeError.empty()) std::printf("embree: %s\n", bm.embreeError.c_str());
     if (!bm.openvdbError.empty()) std::printf("openvdb: %s\n", bm.openvdbError.c_str());
-    return 0;
+    return wantVulkan && !vk.error.empty() ? fail("the Vulkan backend failed: " + vk.error) : 0;
 }
 
 }  // namespace bvxtool

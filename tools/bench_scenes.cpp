@@ -6,6 +6,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "limits.h"
+
 namespace bvxtool {
 
 namespace {
@@ -39,6 +41,7 @@ bvx::Result<std::unique_ptr<BenchScene>> BenchScene::create(const std::string& w
     if (which == "builtin") {
         s->mScene = bvx::builtinScene();
     } else {
+        if (std::string e = checkInputFile(which); !e.empty()) return bvx::Status(bvx::ErrorCode::InvalidArgument, e);
         auto loaded = bvx::loadScene(which);
         if (!loaded) return loaded.status();
         s->mScene = std::move(*loaded);

@@ -1,6 +1,8 @@
 // brickvox: the command-line tool. One subcommand per job.
 #include <cstdio>
 #include <cstring>
+#include <exception>
+#include <new>
 #include <string>
 
 #include "commands.h"
@@ -25,9 +27,21 @@ int main(int argc, char** argv) {
         return argc < 2 ? 2 : 0;
     }
     const std::string cmd = argv[1];
-    if (cmd == "voxelize") return bvxtool::runVoxelize(argc, argv);
-    if (cmd == "trace") return bvxtool::runTrace(argc, argv);
-    if (cmd == "bench") return bvxtool::runBench(argc, argv);
-    std::fprintf(stderr, "brickvox: unknown command '%s'\n\n%s", cmd.c_str(), kUsage);
+    int (*run)(int, char**) = cmd == "voxelize" ? bvxtool::runVoxelize : cmd == "trace" ? bvxtool::runTrace : cmd == "bench" ? bvxtool::runBench : nullptr;
+    if (!run) {
+        std::fprintf(stderr, "brickvox: unknown command '%s'\n\n%s", cmd.c_str(), kUsage);
+        return 2;
+    }
+    // No exception leaves a command: one line naming it, exit status 2 (a bad request or a failed
+    // build, as the commands' own errors). The commands check their limits first; this is the net.
+    try {
+        return run(argc, argv);
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "brickvox %s: out of memory (the request is too large for this machine)\n", cmd.c_str());
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "brickvox %s: unexpected error: %s\n", cmd.c_str(), e.what());
+    } catch (...) {
+        std::fprintf(stderr, "brickvox %s: unexpected error (unknown exception)\n", cmd.c_str());
+    }
     return 2;
 }

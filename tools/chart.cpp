@@ -11,6 +11,8 @@
 #pragma GCC diagnostic ignored "-Wunused-function"
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 #include <stb/stb_easy_font.h>
+
+#include "limits.h"
 #pragma GCC diagnostic pop
 
 namespace bvxtool {
@@ -66,6 +68,8 @@ std::string label(double v) {
 }
 
 bvx::Status save(const std::string& path, const Canvas& c) {
+    if (std::string e = checkOutputFile("--plot", path); !e.empty() && e.find("does not exist") == std::string::npos)
+        return bvx::Status(bvx::ErrorCode::InvalidArgument, e);  // (a missing directory is made below)
     std::error_code ec;
     const std::filesystem::path dir = std::filesystem::path(path).parent_path();
     if (!dir.empty()) std::filesystem::create_directories(dir, ec);

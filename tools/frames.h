@@ -11,6 +11,9 @@
 
 namespace bvxtool {
 
+// Subdivision levels of an OBJ cage (--subdiv): each level has four times the faces.
+inline constexpr int kMaxSubdivLevel = 4;
+
 struct FrameOptions {
     std::string path;
     std::string animation;  // name or index; empty = the first

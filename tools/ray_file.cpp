@@ -9,6 +9,8 @@
 #include <fstream>
 #include <iterator>
 
+#include "limits.h"
+
 namespace bvxtool {
 
 namespace {
@@ -30,6 +32,7 @@ std::vector<unsigned char> header(const char magic[4], std::uint64_t count) {
 }
 
 bvx::Status writeAll(const std::string& path, const std::vector<unsigned char>& bytes) {
+    if (std::string e = checkOutputFile("output", path); !e.empty()) return bvx::Status(bvx::ErrorCode::InvalidArgument, e);
     const std::string tmp = path + ".tmp";  // written aside, then renamed: no half-written file
     {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -46,6 +49,7 @@ bvx::Status writeAll(const std::string& path, const std::vector<unsigned char>& 
 // Reads `path` and checks its header against `magic` and the record size; returns the records' bytes.
 bvx::Result<std::vector<unsigned char>> readChecked(const std::string& path, const char magic[4], std::size_t record, const char* what,
                                                     std::uint64_t& count) {
+    if (std::string e = checkInputFile(path); !e.empty()) return bvx::Status(bvx::ErrorCode::InvalidArgument, e);
     std::ifstream in(path, std::ios::binary);
     if (!in) return bvx::Status(bvx::ErrorCode::IoError, path + ": cannot open: " + std::strerror(errno));
     std::vector<unsigned char> b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -10,6 +10,8 @@
 #include <glm/geometric.hpp>
 #include <stb/stb_image_write.h>  // implementation in libstb
 
+#include "limits.h"
+
 namespace bvxtool {
 
 namespace {
@@ -166,6 +168,7 @@ bvx::Status shade(const ShadeParams& p, std::span<const Ray> primary, std::span<
 
 bvx::Status writePng(const std::string& path, const Image& img) {
     namespace fs = std::filesystem;
+    if (std::string e = checkOutputFile("--out", path); !e.empty()) return bvx::Status(bvx::ErrorCode::InvalidArgument, e);
     const fs::path target(path);
     std::string name = ".";  // (built by appends: GCC 12 warns falsely on "." + string)
     name += target.filename().string();

@@ -6,6 +6,8 @@
 
 #include <brickvox/io.h>
 
+#include "limits.h"
+
 namespace bvxtool {
 
 inline bvx::Result<bvx::Scene> loadSceneArgument(const std::string& arg) {
@@ -13,6 +15,7 @@ inline bvx::Result<bvx::Scene> loadSceneArgument(const std::string& arg) {
         const char* env = std::getenv("BRICKVOX_ASSETS");
         return bvx::loadStadiumScene(env && *env ? env : "../shared/assets");
     }
+    if (std::string e = checkInputFile(arg); !e.empty()) return bvx::Status(bvx::ErrorCode::InvalidArgument, e);
     return bvx::loadScene(arg);
 }
 

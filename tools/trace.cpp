@@ -20,6 +20,7 @@
 #include "scene_arg.h"
 #include "frames.h"
 #include "json.h"
+#include "limits.h"
 #include "ray_file.h"
 #include "render.h"
 
@@ -36,24 +37,27 @@ const char* kHelp =
     "options:\n"
     "  --resolution N|auto  sub-cells along the longest axis of the fitted grid (4..2048, default 256),\n"
     "                     or auto: sized by the triangles, as voxelize's default (256 MB budget)\n"
-    "  --size WxH         image size in pixels (default 512x512)\n"
+    "  --size WxH         image size in pixels, 1..16384 each and at most 16777216 in all (default 512x512)\n"
     "  --camera ex,ey,ez,tx,ty,tz,ux,uy,uz,fov\n"
-    "                     eye, target, up and vertical field of view in degrees (default: frames the scene)\n"
+    "                     eye, target, up and vertical field of view in degrees, 0 < fov < 180 (default:\n"
+    "                     frames the scene)\n"
     "  --mode M           normals | shaded (Lambert, hard shadows by any-hit rays; default)\n"
     "                     | ao (ambient occlusion, --ao-rays hemisphere rays up to 10% of the scene size)\n"
     "                     | heat (traversal cost: cells + sub-cells + triangle tests, 99th percentile = white)\n"
-    "  --ao-rays N        rays per pixel for --mode ao (default 16)\n"
-    "  --max-steps N      cap on cells + sub-cells per ray (0 = none, default); capped pixels are magenta\n"
+    "  --ao-rays N        rays per pixel for --mode ao, 1..1024 (default 16)\n"
+    "  --max-steps N      cap on cells + sub-cells per ray, 0..4294967295 (0 = none, default); capped\n"
+    "                     pixels are magenta\n"
     "  --backend B        cpu or vulkan: builder and tracer (default cpu)\n"
-    "  --device N|NAME    Vulkan device by index or name substring (also: env BRICKVOX_DEVICE)\n"
+    "  --device N|NAME    Vulkan device by index (0..65535) or name substring (also: env BRICKVOX_DEVICE)\n"
     "  --vk-validation    enable the Vulkan validation layer; exit status 1 on any message\n"
-    "  --threads N        CPU worker threads (default: all cores)\n"
-    "  --out FILE.png     write the picture (written to a temporary name, then renamed)\n"
+    "  --threads N        CPU worker threads, 0..1024 (default 0: all cores)\n"
+    "  --out FILE.png     write the picture (written to a temporary name, then renamed; replaces only a\n"
+    "                     regular file)\n"
     "  --check            trace every primary ray also by brute force over all triangles; exit status 1\n"
     "                     on any mismatch (other hit/miss, or another triangle farther than 2 eps)\n"
     "  --time T           animated SCENE (glTF animation, or an OBJ cage with --subdiv): trace the\n"
     "                     frame at T seconds, deformed as `brickvox voxelize --time` does\n"
-    "  --subdiv L         OBJ cage: subdivide to level L (with --time)\n"
+    "  --subdiv L         OBJ cage: subdivide to level L, 1..4 (with --time)\n"
     "  --rays IN          trace the rays of the ray file IN instead of a camera's (format: README,\n"
     "                     tools/ray_file.h) and write one hit record per ray to --hits OUT\n"
     "  --hits OUT         the hit file of --rays (t, triangle, u, v, flags; a miss has flags 0)\n"
@@ -69,23 +73,39 @@ int fail(const std::string& msg) {
     return 2;
 }
 
+// `n` comma-separated numbers, each finite as a float.
 bool parseFloats(const std::string& s, float* v, int n) {
-    std::istringstream in(s);
-    char comma;
-    for (int i = 0; i < n; ++i) {
-        if (!(in >> v[i]) || !std::isfinite(v[i])) return false;
-        if (i + 1 < n && !(in >> comma && comma == ',')) return false;
-    }
-    return !(in >> comma);
+    double d[16];
+    if (n > 16 || !parseFiniteList(s, d, n)) return false;
+    for (int i = 0; i < n; ++i)
+        if (!std::isfinite(v[i] = float(d[i]))) return false;
+    return true;
 }
 
-bool parseSize(const std::string& s, std::uint32_t& w, std::uint32_t& h) {
-    unsigned long a = 0, b = 0;
-    char x = 0, extra = 0;
-    if (std::sscanf(s.c_str(), "%lu%c%lu%c", &a, &x, &b, &extra) != 3 || (x != 'x' && x != 'X')) return false;
-    if (a < 1 || b < 1 || a > 16384 || b > 16384) return false;
+// --size WxH: an error message, empty when fine. Each side 1..16384, at most kMaxTracePixels in
+// all, and no more memory than the machine has.
+std::string parseSize(const std::string& s, std::uint32_t& w, std::uint32_t& h) {
+    const std::size_t x = s.find_first_of("xX");
+    unsigned long long a = 0, b = 0;
+    if (x == std::string::npos || !parseUnsigned(s.substr(0, x), a) || !parseUnsigned(s.substr(x + 1), b))
+        return "--size expects WxH (two whole numbers), got '" + s + "'";
+    if (a < 1 || b < 1 || a > 16384 || b > 16384) return "--size expects WxH with 1..16384 pixels each, got '" + s + "'";
+    if (a * b > kMaxTracePixels)
+        return "--size " + s + " is " + std::to_string(a * b) + " pixels, more than the limit of " + std::to_string(kMaxTracePixels) + " (4096x4096)";
+    if (std::string e = checkMemory("--size " + s, a * b * kTraceBytesPerPixel); !e.empty()) return e;
     w = std::uint32_t(a), h = std::uint32_t(b);
-    return true;
+    return {};
+}
+
+// A camera that makes rays: eye apart from target, up not along the view, 0 < fov < 180.
+std::string checkCamera(const float* c) {
+    const glm::vec3 eye(c[0], c[1], c[2]), target(c[3], c[4], c[5]), up(c[6], c[7], c[8]);
+    const glm::vec3 view = target - eye;
+    if (!(glm::length(view) > 0) || !std::isfinite(glm::length(view))) return "--camera: the eye and the target must be apart (and their distance finite)";
+    if (!(glm::length(glm::cross(glm::normalize(view), up)) > 1e-6f * glm::length(up)) || !std::isfinite(glm::length(up)))
+        return "--camera: the up vector must be nonzero and not along the view direction";
+    if (!(c[9] > 0 && c[9] < 180)) return "--camera: the field of view must be between 0 and 180 degrees, got " + fmtNum(c[9]);
+    return {};
 }
 
 // Primary-ray mismatches between the tracer and the brute-force oracle (capped rays excluded).
@@ -175,34 +195,44 @@ int runTrace(int argc, char** argv) {
         return 0;
     }
     if (args.positional().size() > 1) return fail("expected at most one SCENE, got " + std::to_string(args.positional().size()));
+    if (!args.positional().empty() && args.positional()[0].empty()) return fail("SCENE is an empty file name");
+    for (const char* o : {"out", "write-rays", "hits"})
+        if (args.has(o))
+            if (std::string e = checkOutputFile(std::string("--") + o, args.get(o)); !e.empty()) return fail(e);
     float animTime = 0;
     const bool animated = args.has("time");
     if (animated) {
-        if (!parseFloats(args.get("time"), &animTime, 1)) return fail("--time expects a number, got '" + args.get("time") + "'");
+        if (!parseFloats(args.get("time"), &animTime, 1)) return fail("--time expects seconds (a finite number within float range), got '" + args.get("time") + "'");
         if (args.positional().empty()) return fail("--time needs a SCENE file (a glTF animation or an OBJ cage with --subdiv)");
     }
     std::string err;
     const bool autoRes = args.get("resolution", "") == "auto";
     auto res = autoRes ? std::optional<unsigned long long>(256) : args.getUnsigned("resolution", 256, err);
-    auto threads = args.getUnsigned("threads", 0, err);
-    auto maxSteps = args.getUnsigned("max-steps", 0, err);
-    auto aoRays = args.getUnsigned("ao-rays", 16, err);
-    if (!res || !threads || !maxSteps || !aoRays) return fail(err + (res ? "" : " (--resolution takes N or auto)"));
+    if (!res && err.find("out of range") != std::string::npos) return fail("resolution " + args.get("resolution") + " is out of range: it must be 4..2048");
+    if (!res) return fail(err + " (--resolution takes N or auto)");
+    if (*res < 4 || *res > 2048) return fail("resolution " + args.get("resolution") + " is out of range: it must be 4..2048");
+    auto threads = args.getUnsignedIn("threads", 0, 0, 1024, err);
+    if (!threads) return fail(err);
+    auto maxSteps = args.getUnsignedIn("max-steps", 0, 0, 0xFFFFFFFFull, err);
+    if (!maxSteps) return fail(err);
+    auto aoRays = args.getUnsignedIn("ao-rays", 16, 1, 1024, err);
+    if (!aoRays) return fail(err);
+    auto level = args.getUnsignedIn("subdiv", 0, 1, kMaxSubdivLevel, err);
+    if (!level) return fail(err);
     const bvx::GridSpec gridSpec = autoRes ? bvx::GridSpec::autoSized() : bvx::GridSpec::fit(unsigned(*res));
-    if (*res < 4 || *res > 2048) return fail("resolution " + std::to_string(*res) + " is out of range: it must be 4..2048");
-    if (*maxSteps > 0xFFFFFFFFull) return fail("--max-steps is too large");
-    if (*aoRays < 1 || *aoRays > 1024) return fail("--ao-rays must be 1..1024");
     std::uint32_t width = 512, height = 512;
-    if (args.has("size") && !parseSize(args.get("size"), width, height))
-        return fail("--size expects WxH with 1..16384 pixels each, got '" + args.get("size") + "'");
+    if (args.has("size"))
+        if (std::string e = parseSize(args.get("size"), width, height); !e.empty()) return fail(e);
     Mode mode = Mode::Shaded;
     if (args.has("mode") && !parseMode(args.get("mode"), mode))
         return fail("unknown mode '" + args.get("mode") + "' (normals, shaded, ao or heat)");
     const std::string backend = args.get("backend", "cpu");
     if (backend != "cpu" && backend != "vulkan") return fail("unknown backend '" + backend + "' (cpu or vulkan)");
     float cam[10];
-    if (args.has("camera") && !parseFloats(args.get("camera"), cam, 10))
-        return fail("--camera expects ex,ey,ez,tx,ty,tz,ux,uy,uz,fov (10 numbers)");
+    if (args.has("camera")) {
+        if (!parseFloats(args.get("camera"), cam, 10)) return fail("--camera expects ex,ey,ez,tx,ty,tz,ux,uy,uz,fov (10 finite numbers), got '" + args.get("camera") + "'");
+        if (std::string e = checkCamera(cam); !e.empty()) return fail(e);
+    }
 
     // Rays as data: read (and reject a bad file) before any build.
     const bool rayFile = args.has("rays");
@@ -233,7 +263,8 @@ int runTrace(int argc, char** argv) {
     for (const auto& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
 
     auto vkMessageCount = std::make_shared<std::atomic<std::uint64_t>>(0);
-    const bvx::BuilderDesc desc = builderDesc(args, backend, unsigned(*threads), vkMessageCount);
+    const bvx::BuilderDesc desc = builderDesc(args, backend, unsigned(*threads), vkMessageCount, err);
+    if (!err.empty()) return fail(err);
     const std::atomic<std::uint64_t>& vkMessages = *vkMessageCount;
     std::unique_ptr<bvx::Builder> ownBuilder;
     std::unique_ptr<FrameSource> frames;
@@ -242,21 +273,19 @@ int runTrace(int argc, char** argv) {
     if (animated) {
         FrameOptions fo;
         fo.path = args.positional()[0];
-        auto level = args.getUnsigned("subdiv", 0, err);
-        if (!level) return fail(err);
-        fo.subdivLevel = int(std::min<unsigned long long>(*level, 100));
+        fo.subdivLevel = int(*level);
         auto fs = FrameSource::create(fo, desc);
         if (!fs) return fail(fs.status().message());
         frames = std::move(*fs);
-        if (bvx::Status s = frames->setTime(animTime); !s) return fail(s.message());
-        if (bvx::Status s = frames->scene().build(gridSpec); !s) return fail("build failed: " + s.message());
+        if (bvx::Status s = frames->setTime(animTime); !s) return fail(fo.path + ": at t=" + fmtNum(animTime) + ": " + s.message());
+        if (bvx::Status s = frames->scene().build(gridSpec); !s) return fail(fo.path + ": build failed: " + s.message());
         bld = &frames->scene().builder();
     } else {
         auto builder = bvx::Builder::create(desc);
         if (!builder) return fail(builder.status().message());
         ownBuilder = std::move(*builder);
         bld = ownBuilder.get();
-        if (bvx::Status s = bld->build(views, gridSpec); !s) return fail("build failed: " + s.message());
+        if (bvx::Status s = bld->build(views, gridSpec); !s) return fail(scene.source + ": build failed: " + s.message());
     }
     const bvx::BuildStats buildStats = bld->stats();
 

@@ -18,6 +18,7 @@
 #include "scene_arg.h"
 #include "frames.h"
 #include "json.h"
+#include "limits.h"
 #include "progress.h"
 
 namespace bvxtool {
@@ -37,17 +38,18 @@ const char* kHelp =
     "                     2..4 sub-cells — on a world-anchored lattice, doubled while the grid would\n"
     "                     exceed 16384 cells per axis or the memory budget; N: a fitted grid with N\n"
     "                     sub-cells along the longest axis (4..2048, rounded up to a multiple of 4)\n"
-    "  --memory MB        memory budget of the automatic grid (default 256)\n"
+    "  --memory MB        memory budget of the automatic grid, 1 MB up to the machine's memory (default 256)\n"
     "  --grid X,Y,Z,S,NX,NY,NZ\n"
     "                     explicit grid instead: origin X,Y,Z, coarse cell size S, NX*NY*NZ cells\n"
     "  --cell-size H      world-anchored grid instead: coarse cells of size H on a lattice through the\n"
     "                     world origin, dims following the frame's bounds (static geometry keeps its\n"
     "                     voxels from frame to frame; on Vulkan computed on the GPU)\n"
     "  --backend B        cpu (reference, multi-threaded) or vulkan (compute shaders; default cpu)\n"
-    "  --device N|NAME    Vulkan device by index or name substring (also: env BRICKVOX_DEVICE)\n"
+    "  --device N|NAME    Vulkan device by index (0..65535) or name substring (also: env BRICKVOX_DEVICE)\n"
     "  --vk-validation    enable the Vulkan validation layer; exit status 1 on any message\n"
-    "  --threads N        CPU worker threads (default: all cores)\n"
-    "  --out FILE.vdb     write the occupancy as an OpenVDB BoolGrid 'occupancy'\n"
+    "  --threads N        CPU worker threads, 0..1024 (default 0: all cores)\n"
+    "  --out FILE.vdb     write the occupancy as an OpenVDB BoolGrid 'occupancy' (replaces only a regular\n"
+    "                     file; OpenVDB takes sub-cells of at least 1.4423e-05)\n"
     "  --cells            with --out, also write the coarse cells as a BoolGrid 'cells'\n"
     "  --validate         check the occupancy against OpenVDB's unsigned distance field;\n"
     "                     exit status 1 unless missed = spurious = 0\n"
@@ -55,28 +57,69 @@ const char* kHelp =
     "                     OBJ cages with --subdiv: a travelling wave on the cage)\n"
     "  --animation A      glTF animation by name or index (default the first)\n"
     "  --instances N      N copies of a glTF model side by side, each at its own animation phase\n"
+    "                     (1..10000, and at most 16777216 triangles in all)\n"
     "  --subdiv L         OBJ cage: subdivide to level L (1..4; Catmull-Clark, Loop or bilinear by the\n"
     "                     file name prefix catmark_/loop_/bilinear_)\n"
     "  --frames A:B:S     animated input: build every frame from A to B seconds in steps of S and\n"
-    "                     report each (with --validate, each is validated)\n"
+    "                     report each (with --validate, each is validated); at most 100000 frames\n"
     "  --json             print one JSON object instead of text\n"
     "  --help             this text\n"
     "\n"
-    "exit status: 0 success, 1 validation failed, 2 bad usage, input or build failure\n";
+    "exit status: 0 success, 1 validation failed, 2 bad usage, input or build failure (one line on stderr\n"
+    "naming the option or file and the problem)\n";
 
-bool parseGrid(const std::string& s, bvx::GridDesc& g) {
-    std::istringstream in(s);
+// --grid X,Y,Z,S,NX,NY,NZ; an error message, empty when fine. The grid's limits are the
+// library's (validateGrid: cell size 2^-38..2^62, 1..16384 cells per axis, < 2^32 cell keys).
+std::string parseGrid(const std::string& s, bvx::GridDesc& g) {
     double v[7];
-    char comma;
-    for (int i = 0; i < 7; ++i) {
-        if (!(in >> v[i])) return false;
-        if (i < 6 && !(in >> comma && comma == ',')) return false;
-    }
-    if (in >> comma) return false;
+    if (!parseFiniteList(s, v, 7)) return "--grid expects X,Y,Z,S,NX,NY,NZ (7 finite numbers), got '" + s + "'";
     for (int i = 4; i < 7; ++i)
-        if (v[i] < 1 || v[i] > 1e6 || v[i] != double(long(v[i]))) return false;
+        if (v[i] < 1 || v[i] > 16384 || v[i] != std::floor(v[i]))
+            return "--grid cell counts NX,NY,NZ must be whole numbers 1..16384, got '" + s + "'";
+    for (int i = 0; i < 4; ++i)
+        if (!std::isfinite(float(v[i]))) return "--grid value " + fmtNum(v[i]) + " is beyond float range";
     g = bvx::GridDesc{{float(v[0]), float(v[1]), float(v[2])}, float(v[3]), {unsigned(v[4]), unsigned(v[5]), unsigned(v[6])}, 0};
-    return true;
+    if (bvx::Status st = bvx::validateGrid(g); !st) return "--grid: " + st.message();
+    return {};
+}
+
+// --frames A:B:STEP: the frame times a + i * STEP up to B, each later than the one before.
+std::string parseFrames(const std::string& s, std::vector<double>& times) {
+    double v[3];
+    if (!parseFiniteList(s, v, 3, ':')) return "--frames expects A:B:STEP (3 finite numbers), got '" + s + "'";
+    const double a = v[0], b = v[1], step = v[2];
+    if (!(step > 0)) return "--frames STEP must be > 0, got '" + s + "'";
+    if (!(b >= a)) return "--frames needs A <= B, got '" + s + "'";
+    const double n = std::floor((b - a) / step + 1e-9) + 1;
+    if (!(n <= double(kMaxFrames)))
+        return "--frames " + s + " gives " + std::to_string((unsigned long long)std::min(n, 1e19)) + " frames, more than the limit of " +
+               std::to_string(kMaxFrames);
+    for (std::uint64_t i = 0; i < std::uint64_t(n); ++i) {
+        const double t = a + double(i) * step;
+        if (t > b + 1e-9 && i > 0) break;
+        if (!times.empty() && !(t > times.back()))
+            return "--frames STEP " + fmtNum(step) + " does not advance A " + fmtNum(a, 17) + " (below its double precision), got '" + s + "'";
+        times.push_back(t);
+    }
+    return {};
+}
+
+// OpenVDB cannot take a voxel below kMinVdbVoxel, but the occupancy does not change when the
+// whole map is scaled by a power of two (exact in float): validate such a map scaled up.
+bvx::Brickmap scaledForVdb(const bvx::Brickmap& map) {
+    const double h = double(map.grid.cellSize) / 4;
+    if (!(h < kMinVdbVoxel) || !(h > 0)) return map;
+    const int k = int(std::ceil(std::log2(kMinVdbVoxel / h)));
+    bvx::Brickmap m = map;
+    auto sc = [k](glm::vec3& p) { p = glm::vec3(std::ldexp(p.x, k), std::ldexp(p.y, k), std::ldexp(p.z, k)); };
+    sc(m.grid.origin);
+    m.grid.cellSize = std::ldexp(m.grid.cellSize, k);
+    for (auto& t : m.triangles) {
+        sc(t.v0);
+        sc(t.e1);
+        sc(t.e2);
+    }
+    return m;
 }
 
 int fail(const std::string& msg) {
@@ -117,14 +160,20 @@ int runVoxelize(int argc, char** argv) {
         return 0;
     }
     if (args.positional().size() > 1) return fail("expected at most one SCENE, got " + std::to_string(args.positional().size()));
+    if (!args.positional().empty() && args.positional()[0].empty()) return fail("SCENE is an empty file name");
     std::string err;
     const bool autoRes = !args.has("resolution") || args.get("resolution") == "auto";
     auto res = autoRes ? std::optional<unsigned long long>(0) : args.getUnsigned("resolution", 256, err);
-    auto threads = args.getUnsigned("threads", 0, err);
+    if (!res && err.find("out of range") != std::string::npos) return fail("resolution " + args.get("resolution") + " is out of range: it must be 4..2048");
+    if (!res) return fail(err + " (--resolution takes N or auto)");
+    if (!autoRes && (*res < 4 || *res > 2048)) return fail("resolution " + args.get("resolution") + " is out of range: it must be 4..2048");
+    auto threads = args.getUnsignedIn("threads", 0, 0, 1024, err);
+    if (!threads) return fail(err);
     auto memory = args.getUnsigned("memory", unsigned(bvx::GridSpec::kDefaultMemoryBudget >> 20), err);
-    if (!res || !threads || !memory) return fail(err + " (--resolution takes N or auto)");
-    if (!autoRes && *res > 1000000) return fail("resolution " + std::to_string(*res) + " is out of range: it must be 4..2048");
-    if (*memory < 1 || *memory > (1ull << 24)) return fail("--memory " + std::to_string(*memory) + " is out of range: it must be 1..16777216 MB");
+    if (!memory) return fail(err);
+    if (*memory < 1 || *memory > (1ull << 24)) return fail("--memory " + args.get("memory") + " is out of range: it must be 1..16777216 MB");
+    if (const std::uint64_t have = physicalMemory(); have && (*memory << 20) > have)
+        return fail("--memory " + args.get("memory") + " MB is more than this machine's " + std::to_string(have >> 20) + " MiB of memory");
     const std::string backend = args.get("backend", "cpu");
     if (backend != "cpu" && backend != "vulkan") return fail("unknown backend '" + backend + "' (cpu or vulkan)");
 #ifndef BRICKVOX_WITH_OPENVDB
@@ -133,41 +182,44 @@ int runVoxelize(int argc, char** argv) {
     bvx::GridSpec spec = autoRes ? bvx::GridSpec::autoSized(*memory << 20) : bvx::GridSpec::fit(unsigned(*res));
     if (args.has("grid")) {
         bvx::GridDesc g;
-        if (!parseGrid(args.get("grid"), g)) return fail("--grid expects X,Y,Z,S,NX,NY,NZ with whole positive cell counts");
+        if (std::string e = parseGrid(args.get("grid"), g); !e.empty()) return fail(e);
         spec = bvx::GridSpec::fixed(g);
     }
     if (args.has("cell-size")) {
         if (args.has("grid")) return fail("--cell-size and --grid exclude each other");
-        char* end = nullptr;
         const std::string v = args.get("cell-size");
-        const float h = std::strtof(v.c_str(), &end);
-        if (v.empty() || *end || !(h > 0) || !std::isfinite(h)) return fail("--cell-size expects a positive cell size, got '" + v + "'");
-        spec = bvx::GridSpec::anchoredAt(h);
+        double h = 0;
+        if (!parseFinite(v, h) || !(h > 0)) return fail("--cell-size expects a positive cell size, got '" + v + "'");
+        if (!(h >= 0x1p-38 && h <= 0x1p62)) return fail("--cell-size " + v + " is out of range: it must be 2^-38..2^62");
+        spec = bvx::GridSpec::anchoredAt(float(h));
     }
+    if (args.has("out")) {
+        if (std::string e = checkOutputFile("--out", args.get("out")); !e.empty()) return fail(e);
+        if (args.has("frames")) return fail("--out writes one frame: it does not apply with --frames");
+    }
+    if (args.has("cells") && !args.has("out")) return fail("--cells applies with --out only");
 
     using clock = std::chrono::steady_clock;
     auto vkMessageCount = std::make_shared<std::atomic<std::uint64_t>>(0);
-    const bvx::BuilderDesc desc = builderDesc(args, backend, unsigned(*threads), vkMessageCount);
+    const bvx::BuilderDesc desc = builderDesc(args, backend, unsigned(*threads), vkMessageCount, err);
+    if (!err.empty()) return fail(err);
     const std::atomic<std::uint64_t>& vkMessages = *vkMessageCount;
 
     // Animated input: the frame times to build.
     const bool animated = args.has("time") || args.has("animation") || args.has("frames") || args.has("subdiv") || args.has("instances");
     std::vector<double> times;
     if (args.has("frames")) {
-        double a, b, step;
-        char c1, c2;
-        std::istringstream in(args.get("frames"));
-        if (!(in >> a >> c1 >> b >> c2 >> step) || c1 != ':' || c2 != ':' || !(step > 0) || !(b >= a) || (b - a) / step > 100000)
-            return fail("--frames expects A:B:STEP with A <= B and STEP > 0, got '" + args.get("frames") + "'");
-        for (double t = a; t <= b + 1e-9; t += step) times.push_back(t);
+        if (args.has("time")) return fail("--time and --frames exclude each other");
+        if (std::string e = parseFrames(args.get("frames"), times); !e.empty()) return fail(e);
     } else {
         double t = 0;
-        if (args.has("time")) {
-            std::istringstream in(args.get("time"));
-            if (!(in >> t) || !std::isfinite(t)) return fail("--time expects seconds, got '" + args.get("time") + "'");
-        }
+        if (args.has("time") && !parseFinite(args.get("time"), t)) return fail("--time expects seconds (a finite number), got '" + args.get("time") + "'");
         times.push_back(t);
     }
+    auto inst = args.getUnsignedIn("instances", 1, 1, 10000, err);
+    if (!inst) return fail(err);
+    auto level = args.getUnsignedIn("subdiv", 0, 1, kMaxSubdivLevel, err);
+    if (!level) return fail(err);
     if (animated && args.positional().empty()) return fail("--time, --animation, --frames, --subdiv and --instances need a SCENE file");
 
     auto t0 = clock::now();
@@ -180,12 +232,9 @@ int runVoxelize(int argc, char** argv) {
         FrameOptions fo;
         fo.path = args.positional()[0];
         fo.animation = args.get("animation");
-        auto inst = args.getUnsigned("instances", 1, err);
-        auto level = args.getUnsigned("subdiv", 0, err);
-        if (!inst || !level) return fail(err);
-        if (*inst < 1 || *inst > 10000) return fail("--instances must be 1..10000");
+        if (args.has("animation") && fo.animation.empty()) return fail("--animation expects a name or an index, got ''");
         fo.instances = unsigned(*inst);
-        fo.subdivLevel = int(std::min<unsigned long long>(*level, 100));
+        fo.subdivLevel = int(*level);
         auto fs = FrameSource::create(fo, desc);
         if (!fs) return fail(fs.status().message());
         frames = std::move(*fs);
@@ -225,11 +274,12 @@ int runVoxelize(int argc, char** argv) {
     for (double time : times) {
         if (many) progress.update("frame %zu/%zu (t=%g)", ++frameNo, times.size(), time);
         if (frames) {
-            if (bvx::Status s = frames->setTime(time); !s) return fail(s.message());
-            if (bvx::Status s = frames->scene().build(spec); !s) return fail("build failed at t=" + std::to_string(time) + ": " + s.message());
+            if (bvx::Status s = frames->setTime(time); !s) return fail(args.positional()[0] + ": at t=" + fmtNum(time) + ": " + s.message());
+            if (bvx::Status s = frames->scene().build(spec); !s)
+                return fail(args.positional()[0] + ": build failed at t=" + fmtNum(time) + ": " + s.message());
         } else {
             const auto views = scene.views();
-            if (bvx::Status s = builder->build(views, spec); !s) return fail("build failed: " + s.message());
+            if (bvx::Status s = builder->build(views, spec); !s) return fail(source + ": build failed: " + s.message());
         }
         progress.done();
         const bvx::Brickmap& map = builder->result();
@@ -238,6 +288,9 @@ int runVoxelize(int argc, char** argv) {
         if (args.has("out") && !many) {
             bvx::VdbExportOptions o;
             o.coarseCells = args.has("cells");
+            if (const double h = double(map.grid.cellSize) / 4; h < kMinVdbVoxel)
+                return fail("--out " + args.get("out") + ": the sub-cell size " + fmtNum(h) + " is below the smallest voxel an OpenVDB file takes (" +
+                            fmtNum(kMinVdbVoxel, 5) + ": its transform needs voxel^3 >= 3e-15); use a coarser grid, e.g. --cell-size 6.103515625e-05 (2^-14)");
             if (bvx::Status s = bvx::exportVdb(map, args.get("out"), o); !s) return fail(s.message());
         }
         bvx::ValidationCounts vc;
@@ -255,7 +308,7 @@ int runVoxelize(int argc, char** argv) {
                                ref.brickMask == map.brickMask && ref.brickSubBegin == map.brickSubBegin && ref.subTriBegin == map.subTriBegin && ref.brickTris == map.brickTris;
                 checked.triangles = ref.triangles;
             }
-            auto r = bvx::validateOccupancy(checked);
+            auto r = bvx::validateOccupancy(scaledForVdb(checked));
             if (!r) return fail("validation failed to run: " + r.status().message());
             vc = *r;
             validateMs = std::chrono::duration<double, std::milli>(clock::now() - t1).count();
