@@ -173,6 +173,12 @@ if(BRICKVOX_BUILD_TOOLS)
   add_test(NAME Cli.TraceRayFile COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/ray_file_cli.sh $<TARGET_FILE:brickvox_cli>
            ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb ${CMAKE_CURRENT_BINARY_DIR}/ray-file)
   set_tests_properties(Cli.TraceRayFile PROPERTIES PASS_REGULAR_EXPRESSION "ok: round trip" TIMEOUT 120)
+  # Bad command-line values and malformed files: exit 2 and one line naming the problem, each row
+  # of the README's "Bad input" table (the script prints the table with --table).
+  add_test(NAME Cli.BadInputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs_cli.sh $<TARGET_FILE:brickvox_cli>
+           ${BRICKVOX_ASSETS} ${CMAKE_CURRENT_BINARY_DIR}/bad-inputs)
+  set_tests_properties(Cli.BadInputs PROPERTIES PASS_REGULAR_EXPRESSION "ok: [0-9]+ bad inputs" SKIP_REGULAR_EXPRESSION "^SKIP:"
+                       TIMEOUT 600)
   add_test(NAME Cli.BenchBadResolution COMMAND ${bvx} bench --scene builtin --resolution 64)
   set_tests_properties(Cli.BenchBadResolution PROPERTIES PASS_REGULAR_EXPRESSION "--resolution must be 128..1024, got 64")
   add_test(NAME Cli.BenchSceneHelp COMMAND ${bvx} bench --scene builtin --help)
