@@ -44,7 +44,7 @@ head -c 100 "$cesium" > truncated.glb
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99\n' > badindex.obj
 printf 'v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n' > nan.obj
 printf 'BVXR' > short.bin
-mkfifo fifo || exit 1
+mkfifo fifo out.vdb.tmp || exit 1
 mkdir adir || exit 1
 ln -s /dev/null devnull # a link to a device: replacing it must be refused (the link is what would go)
 
@@ -89,7 +89,9 @@ row "resolution beyond 64 bits" "resolution 99999999999999999999999 is out of ra
 row "resolution not a number" "--resolution expects a non-negative integer, got 'abc'" voxelize --resolution abc
 row "negative thread count" "--threads expects a non-negative integer, got '-1'" voxelize --threads -1
 row "huge thread count" "--threads must be 0\.\.1024, got 99999999" voxelize --threads 99999999
+row "trace thread count beyond 64 bits" "--threads must be 0\.\.1024, got 99999999999999999999" trace --threads 99999999999999999999
 row "memory budget 0" "--memory 0 is out of range: it must be 1\.\.16777216 MB" voxelize --memory 0
+row "memory budget beyond 64 bits" "--memory 99999999999999999999 is out of range \(more than 18446744073709551615\)" voxelize --memory 99999999999999999999
 row "memory budget above the machine's" "--memory 16777216 MB is more than this machine's [0-9]+ MiB of memory" voxelize --memory 16777216
 row "grid of 2^42 cells" "--grid: grid: dims 16384x16384x16384 need 2\^32 cell keys" voxelize --grid 0,0,0,1,16384,16384,16384
 row "grid with 6 numbers" "--grid expects X,Y,Z,S,NX,NY,NZ \(7 finite numbers\)" voxelize --grid 0,0,0,1,4,4
@@ -104,6 +106,7 @@ row "trace time beyond float range" "--time expects seconds \(a finite number wi
 row "frames with step 0" "--frames STEP must be > 0" voxelize "$cesium" --frames 0:1:0
 row "frames whose step does not advance A" "--frames STEP 1 does not advance A 1e\+17" voxelize "$cesium" --frames 1e17:1.0000000000000001e17:1
 row "frames: 10^12 frames" "--frames 0:1e9:0.001 gives 1000000000001 frames, more than the limit of 100000" voxelize "$cesium" --frames 0:1e9:0.001
+row "frames spanning the double range" "--frames -1e308:1e308:1 gives [0-9]+ frames, more than the limit of 100000" voxelize "$cesium" --frames -1e308:1e308:1
 row "frames with B < A" "--frames needs A <= B" voxelize "$cesium" --frames 1:0:0.5
 row "frames with two numbers" "--frames expects A:B:STEP \(3 finite numbers\)" voxelize "$cesium" --frames 0:1
 row "animation index beyond 64 bits" "CesiumMan.glb: --animation 99999999999999999999: no animation with that index \(the file has 1\)" voxelize "$cesium" --animation 99999999999999999999
@@ -137,6 +140,7 @@ row "ray file is a FIFO" "fifo: is a FIFO, not a regular file" trace --rays "$di
 row "--out a link to /dev/null" "--out .*devnull: is a character device; only a regular file is replaced" voxelize --out "$dir/devnull"
 row "--out a FIFO" "--out .*fifo: is a FIFO; only a regular file is replaced" trace --out "$dir/fifo"
 row "--out a directory" "--out .*adir: is a directory; only a regular file is replaced" voxelize --out "$dir/adir"
+row "--out whose temporary name is a FIFO" "--out .*out.vdb: its temporary name .*out.vdb.tmp is a FIFO; remove it" voxelize --out "$dir/out.vdb"
 row "--out in a missing directory" "--out /nonexistent-dir/x.vdb: directory /nonexistent-dir does not exist" voxelize --out /nonexistent-dir/x.vdb
 row "--hits a directory" "--hits .*adir: is a directory; only a regular file is replaced" trace --rays "$dir/rays.bin" --hits "$dir/adir"
 row "--write-rays a link to /dev/null" "--write-rays .*devnull: is a character device" trace --write-rays "$dir/devnull"
@@ -151,12 +155,14 @@ row "camera field of view 180" "--camera: the field of view must be between 0 an
 row "camera with 9 numbers" "--camera expects ex,ey,ez,tx,ty,tz,ux,uy,uz,fov \(10 finite numbers\)" trace --camera 0,0,5,0,0,0,0,1,0
 row "max steps beyond 32 bits" "--max-steps must be 0\.\.4294967295, got 4294967296" trace --max-steps 4294967296
 row "ao rays 0" "--ao-rays must be 1\.\.1024, got 0" trace --ao-rays 0
+row "17 billion AO rays" "--mode ao: 4096x4096 pixels x --ao-rays 1024 = 17179869184 rays, more than the limit of 268435456" trace --size 4096x4096 --mode ao --ao-rays 1024
 row "unknown mode" "unknown mode 'x' \(normals, shaded, ao or heat\)" trace --mode x
 # bench.
 row "bench resolution 3" "--resolution must be 4\.\.2048, got 3" bench --resolution 3
 row "bench crowd of 1001" "--instances must be 0\.\.1000, got 1001" bench --instances 1001
 row "bench repeat 0" "--repeat must be 1\.\.100, got 0" bench --repeat 0
 row "bench unknown backend" "--backends takes cpu and vulkan, comma-separated; got 'gpu'" bench --backends gpu
+row "bench empty backend list" "--backends takes cpu and vulkan, comma-separated; got ''" bench --backends ""
 row "bench where every build fails" "1 of 1 builds failed: .*huge.gltf \(cpu\): scene bounds are too large" bench "$dir/huge.gltf" --backends cpu --repeat 1
 row "bench device index beyond 64 bits" "--device index 99999999999 is out of range \(0\.\.65535\)" bench --device 99999999999
 row "bench --scene at its documented size maximum" "--size 8192x8192 with --ao 4 makes up to 402653184 rays \(W\*H\*\(2\+ao\)\), more than the limit of 67108864" bench --scene builtin --size 8192x8192
@@ -166,7 +172,7 @@ row "bench --plot a FIFO" "--plot .*fifo: is a FIFO, not a directory" bench --sc
 [ "$table" = --table ] && exit 0
 # Nothing refused was replaced.
 [ -L devnull ] && [ -c devnull ] || { echo "FAIL: the link to /dev/null was replaced"; fails=$((fails + 1)); }
-[ -p fifo ] || { echo "FAIL: the FIFO was replaced"; fails=$((fails + 1)); }
+[ -p fifo ] && [ -p out.vdb.tmp ] || { echo "FAIL: the FIFO was replaced"; fails=$((fails + 1)); }
 [ -d adir ] || { echo "FAIL: the directory was replaced"; fails=$((fails + 1)); }
 [ ! -e x.vdb ] || { echo "FAIL: x.vdb was written"; fails=$((fails + 1)); }
 # The model 10 micrometres across validates (below OpenVDB's smallest voxel, so validated scaled by a power of two).

@@ -21,6 +21,8 @@ inline constexpr std::uint64_t kMaxFrameTriangles = std::uint64_t(1) << 24;
 // Pixels of `brickvox trace` (each about 190 bytes of host memory: ray, hit, cost, shading).
 inline constexpr std::uint64_t kMaxTracePixels = std::uint64_t(1) << 24;
 inline constexpr std::uint64_t kTraceBytesPerPixel = 190;
+// AO rays of `brickvox trace --mode ao` (W*H*ao-rays): minutes of tracing at the limit.
+inline constexpr std::uint64_t kMaxTraceAoRays = std::uint64_t(1) << 28;
 // Rays of `brickvox bench --scene`: W*H primary + as many shadow + W*H*ao AO rays, each with its
 // hits for every peer (about 160 bytes).
 inline constexpr std::uint64_t kMaxBenchRays = std::uint64_t(1) << 26;
@@ -77,7 +79,8 @@ inline std::string checkInputFile(const std::string& path) {
 
 // An output file of `option`: written to a temporary name beside it and renamed over it, so it
 // must be a regular file if it exists (symbolic links followed: the link is what gets replaced,
-// but a link to a device is refused as the device) and its directory must exist.
+// but a link to a device is refused as the device), so must the temporary, and its directory
+// must exist.
 inline std::string checkOutputFile(const std::string& option, const std::string& path) {
     namespace fs = std::filesystem;
     if (path.empty()) return option + " needs a file name, got ''";
@@ -85,7 +88,16 @@ inline std::string checkOutputFile(const std::string& option, const std::string&
     const auto st = fs::status(path, ec);
     if (!ec && st.type() != fs::file_type::not_found && st.type() != fs::file_type::regular)
         return option + " " + path + ": is " + std::string(fileKind(st.type())) + "; only a regular file is replaced";
+    // The temporary names the tools write first (FILE.tmp; .FILE.tmp for PNGs): a FIFO there would block.
     const fs::path parent = fs::path(path).parent_path();
+    std::string dotName = ".";  // (built by appends: GCC 12 warns falsely on "." + string)
+    dotName += fs::path(path).filename().string();
+    dotName += ".tmp";
+    for (const fs::path& tmp : {fs::path(path + ".tmp"), parent / dotName}) {
+        const auto ts = fs::status(tmp, ec);
+        if (!ec && ts.type() != fs::file_type::not_found && ts.type() != fs::file_type::regular)
+            return option + " " + path + ": its temporary name " + tmp.string() + " is " + std::string(fileKind(ts.type())) + "; remove it";
+    }
     if (!parent.empty()) {
         const auto ps = fs::status(parent, ec);
         if (ec || ps.type() == fs::file_type::not_found) return option + " " + path + ": directory " + parent.string() + " does not exist";

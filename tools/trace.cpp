@@ -44,7 +44,7 @@ const char* kHelp =
     "  --mode M           normals | shaded (Lambert, hard shadows by any-hit rays; default)\n"
     "                     | ao (ambient occlusion, --ao-rays hemisphere rays up to 10% of the scene size)\n"
     "                     | heat (traversal cost: cells + sub-cells + triangle tests, 99th percentile = white)\n"
-    "  --ao-rays N        rays per pixel for --mode ao, 1..1024 (default 16)\n"
+    "  --ao-rays N        rays per pixel for --mode ao, 1..1024 and W*H*N at most 268435456 (default 16)\n"
     "  --max-steps N      cap on cells + sub-cells per ray, 0..4294967295 (0 = none, default); capped\n"
     "                     pixels are magenta\n"
     "  --backend B        cpu or vulkan: builder and tracer (default cpu)\n"
@@ -226,6 +226,9 @@ int runTrace(int argc, char** argv) {
     Mode mode = Mode::Shaded;
     if (args.has("mode") && !parseMode(args.get("mode"), mode))
         return fail("unknown mode '" + args.get("mode") + "' (normals, shaded, ao or heat)");
+    if (mode == Mode::Ao && std::uint64_t(width) * height * *aoRays > kMaxTraceAoRays)
+        return fail("--mode ao: " + std::to_string(width) + "x" + std::to_string(height) + " pixels x --ao-rays " + std::to_string(*aoRays) + " = " +
+                    std::to_string(std::uint64_t(width) * height * *aoRays) + " rays, more than the limit of " + std::to_string(kMaxTraceAoRays));
     const std::string backend = args.get("backend", "cpu");
     if (backend != "cpu" && backend != "vulkan") return fail("unknown backend '" + backend + "' (cpu or vulkan)");
     float cam[10];
