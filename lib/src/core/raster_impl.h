@@ -12,12 +12,6 @@ struct Span {
     i64 lo, hi;
 };
 
-// A 2D separating axis in the plane normal to `j`: a = e x unit_j, which has a[j] == 0.
-struct EdgeAxis {
-    i64 a[3];
-    Span tri;
-};
-
 inline Span projectTri(const SnappedTri& t, const i64 a[3]) {
     i64 p0 = a[0] * t.v[0][0] + a[1] * t.v[0][1] + a[2] * t.v[0][2];
     i64 p1 = a[0] * t.v[1][0] + a[1] * t.v[1][1] + a[2] * t.v[1][2];
@@ -25,44 +19,34 @@ inline Span projectTri(const SnappedTri& t, const i64 a[3]) {
     return {std::min({p0, p1, p2}), std::max({p0, p1, p2})};
 }
 
-// Projection of the box on axis a, restricted to the axes listed in `axes` (others have a == 0).
-inline bool axisSeparates(const EdgeAxis& e, const LatticeBox& b, int i0, int i1) {
-    i64 lo = 0, hi = 0;
-    for (int i : {i0, i1}) {
-        i64 x = e.a[i] * b.lo[i], y = e.a[i] * b.hi[i];
-        lo += std::min(x, y);
-        hi += std::max(x, y);
-    }
-    return e.tri.hi < lo || e.tri.lo > hi;
+// An edge axis of a 2D projection as a linear test of the cell (a, b): the axis does not separate
+// the grown cell box from the triangle iff lo <= ga * a + gb * b <= hi.
+struct EdgeTest {
+    i64 ga, gb, lo, hi;
+};
+
+// The axis of edge p -> q in the projection onto coordinates (a, b), normal to the third axis j
+// (the frame (a, b, j) cyclic): x = (q_b - p_b, p_a - q_a). The triangle spans [min, max] of
+// x.p and x.p - n_j (the third vertex's value: n = (v1 - v0) x (v2 - v0)). The box [cC - m,
+// (c+1)C + m] projects to [P + kLo, P + kHi], P = C (x_a a + x_b b), kLo = -m|x| + C sum min(x_i, 0),
+// kHi = m|x| + C sum max(x_i, 0).
+inline EdgeTest edgeTest(i64 pa, i64 pb, i64 qa, i64 qb, i64 nj, i64 C, i64 m) {
+    const i64 xa = qb - pb, xb = pa - qa;
+    const i64 xp = xa * pa + xb * pb;
+    const i64 abs = std::llabs(xa) + std::llabs(xb);
+    const i64 neg = std::min<i64>(xa, 0) + std::min<i64>(xb, 0), pos = std::max<i64>(xa, 0) + std::max<i64>(xb, 0);
+    return {xa * C, xb * C, std::min(xp, xp - nj) - (m * abs + C * pos), std::max(xp, xp - nj) + m * abs - C * neg};
 }
 
-// The three edge axes of the projection along axis j.
-inline void edgeAxes(const SnappedTri& t, int j, EdgeAxis out[3]) {
-    for (int k = 0; k < 3; ++k) {
-        const IVec3& p = t.v[k];
-        const IVec3& q = t.v[(k + 1) % 3];
-        i64 e[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
-        // a = e x unit_j
-        int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
-        out[k].a[j] = 0;
-        out[k].a[j1] = e[j2];
-        out[k].a[j2] = -e[j1];
-        out[k].tri = projectTri(t, out[k].a);
-    }
-}
-
+// Dominant-axis rasterization: the triangle goes to the frame (u, v, w), w the largest normal
+// component, relative to the cell of its lower corner (every test is linear in the coordinates,
+// so the cells are the same, and the products depend on the triangle's extent only:
+// kMaxPieceExtent). The footprint's columns (u, v) pass the three edge tests of the projection
+// along w; each column's cells pass the plane test (a range per column, by division, when the
+// column is long) and the six edge tests of the projections along u and v.
 template <typename Emit>
-void rasterizeLocal(const SnappedTri& t, i64 C, const IVec3& rangeLo, const IVec3& rangeHi, Emit&& emit) {
+void rasterize(const SnappedTri& t, i64 C, const IVec3& rangeLo, const IVec3& rangeHi, Emit&& emit) {
     constexpr i64 m = layout::BVX_MARGIN;
-    IVec3 lo, hi;  // cell range of the triangle's bounding box, clamped to the given range
-    i64 tmin[3], tmax[3];
-    for (int i = 0; i < 3; ++i) {
-        tmin[i] = std::min({t.v[0][i], t.v[1][i], t.v[2][i]});
-        tmax[i] = std::max({t.v[0][i], t.v[1][i], t.v[2][i]});
-        lo[i] = std::max(rangeLo[i], ceilDiv(tmin[i] - m - C, C));
-        hi[i] = std::min(rangeHi[i], floorDiv(tmax[i] + m, C));
-        if (lo[i] > hi[i]) return;
-    }
     i64 e1[3], e2[3], n[3];
     for (int i = 0; i < 3; ++i) {
         e1[i] = t.v[1][i] - t.v[0][i];
@@ -71,71 +55,82 @@ void rasterizeLocal(const SnappedTri& t, i64 C, const IVec3& rangeLo, const IVec
     n[0] = e1[1] * e2[2] - e1[2] * e2[1];
     n[1] = e1[2] * e2[0] - e1[0] * e2[2];
     n[2] = e1[0] * e2[1] - e1[1] * e2[0];
-    // Dominant axis w (first of the largest |n_i|); u, v span the footprint plane.
-    int w = 0;
+    int w = 0;  // the first of the largest |n_i|
     for (int i = 1; i < 3; ++i)
         if (std::llabs(n[i]) > std::llabs(n[w])) w = i;
-    const int u = (w + 1) % 3, v = (w + 2) % 3;
-    // Plane oriented so that n[w] > 0 (when the triangle is not degenerate).
-    const i64 s = n[w] < 0 ? -1 : 1;
-    const i64 nu = s * n[u], nv = s * n[v], nw = s * n[w];
-    const i64 d = nu * t.v[0][u] + nv * t.v[0][v] + nw * t.v[0][w];
+    const int axis[3] = {(w + 1) % 3, (w + 2) % 3, w};  // u, v, w: a cyclic permutation of x, y, z
+    i64 P[3][3], base[3], lo[3], hi[3];
+    for (int i = 0; i < 3; ++i) {
+        const int a = axis[i];
+        const i64 tmin = std::min({t.v[0][a], t.v[1][a], t.v[2][a]}), tmax = std::max({t.v[0][a], t.v[1][a], t.v[2][a]});
+        base[i] = floorDiv(tmin, C);
+        for (int k = 0; k < 3; ++k) P[k][i] = t.v[k][a] - base[i] * C;
+        // Cells whose grown box meets the triangle's bounds, within the range.
+        lo[i] = std::max(rangeLo[a] - base[i], ceilDiv(tmin - base[i] * C - m - C, C));
+        hi[i] = std::min(rangeHi[a] - base[i], floorDiv(tmax - base[i] * C + m, C));
+        if (lo[i] > hi[i]) return;
+    }
+    const i64 N[3] = {n[axis[0]], n[axis[1]], n[axis[2]]};
+    // Edge tests of the projections along w (coordinates u, v), u (v, w) and v (w, u).
+    EdgeTest foot[3], alongU[3], alongV[3];
+    for (int k = 0; k < 3; ++k) {
+        const i64* p = P[k];
+        const i64* q = P[(k + 1) % 3];
+        foot[k] = edgeTest(p[0], p[1], q[0], q[1], N[2], C, m);
+        alongU[k] = edgeTest(p[1], p[2], q[1], q[2], N[0], C, m);
+        alongV[k] = edgeTest(p[2], p[0], q[2], q[0], N[1], C, m);
+    }
+    // The plane, oriented so that nw >= 0: n.x = d. A cell passes iff its box's projection
+    // [Q + kLo, Q + kHi], Q = C (nu u + nv v + nw w), contains d.
+    const i64 s = N[2] < 0 ? -1 : 1;
+    const i64 nu = s * N[0], nv = s * N[1], nw = s * N[2];
+    const i64 d = nu * P[0][0] + nv * P[0][1] + nw * P[0][2];
+    const i64 nAbs = std::llabs(nu) + std::llabs(nv) + nw;
+    const i64 nNeg = std::min<i64>(nu, 0) + std::min<i64>(nv, 0), nPos = std::max<i64>(nu, 0) + std::max<i64>(nv, 0) + nw;
+    const i64 planeLo = d - (m * nAbs + C * nPos), planeHi = d + m * nAbs - C * nNeg;
+    // A column of few cells tests the plane per cell; a longer one gets its range by division.
+    const bool planePerCell = nw == 0 || hi[2] - lo[2] < 4;
 
-    EdgeAxis axW[3], axU[3], axV[3];  // footprint (normal w), and the planes normal to u and v
-    edgeAxes(t, w, axW);
-    edgeAxes(t, u, axU);
-    edgeAxes(t, v, axV);
-
-    LatticeBox box;
-    for (i64 cu = lo[u]; cu <= hi[u]; ++cu) {
-        box.lo[u] = cu * C - m;
-        box.hi[u] = (cu + 1) * C + m;
-        for (i64 cv = lo[v]; cv <= hi[v]; ++cv) {
-            box.lo[v] = cv * C - m;
-            box.hi[v] = (cv + 1) * C + m;
-            if (axisSeparates(axW[0], box, u, v) || axisSeparates(axW[1], box, u, v) ||
-                axisSeparates(axW[2], box, u, v))
-                continue;
-            i64 k0 = lo[w], k1 = hi[w];
-            if (nw != 0) {
-                // Range of nu*u + nv*v over the column's corners.
-                i64 aMin = std::min(nu * box.lo[u], nu * box.hi[u]) + std::min(nv * box.lo[v], nv * box.hi[v]);
-                i64 aMax = std::max(nu * box.lo[u], nu * box.hi[u]) + std::max(nv * box.lo[v], nv * box.hi[v]);
-                // Cell k passes the plane test iff nw*(kC - m) <= d - aMin and nw*((k+1)C + m) >= d - aMax.
+    for (i64 cu = lo[0]; cu <= hi[0]; ++cu) {
+        for (i64 cv = lo[1]; cv <= hi[1]; ++cv) {
+            bool in = true;
+            for (const EdgeTest& e : foot) {
+                const i64 x = e.ga * cu + e.gb * cv;
+                in = in && x >= e.lo && x <= e.hi;
+            }
+            if (!in) continue;
+            i64 k0 = lo[2], k1 = hi[2];
+            if (!planePerCell) {
+                // Range of nu*u + nv*v over the column's corners; cell k passes the plane test iff
+                // nw*(kC - m) <= d - aMin and nw*((k+1)C + m) >= d - aMax.
+                const i64 lu = cu * C - m, hu = (cu + 1) * C + m, lv = cv * C - m, hv = (cv + 1) * C + m;
+                const i64 aMin = std::min(nu * lu, nu * hu) + std::min(nv * lv, nv * hv);
+                const i64 aMax = std::max(nu * lu, nu * hu) + std::max(nv * lv, nv * hv);
                 k1 = std::min(k1, floorDiv(floorDiv(d - aMin, nw) + m, C));
                 k0 = std::max(k0, ceilDiv(ceilDiv(d - aMax, nw) - m - C, C));
             }
+            i64 atU[3], atV[3];  // the tests' values at w = 0
+            for (int k = 0; k < 3; ++k) {
+                atU[k] = alongU[k].ga * cv;
+                atV[k] = alongV[k].gb * cu;
+            }
+            const i64 atPlane = C * (nu * cu + nv * cv);
             for (i64 cw = k0; cw <= k1; ++cw) {
-                box.lo[w] = cw * C - m;
-                box.hi[w] = (cw + 1) * C + m;
-                if (axisSeparates(axU[0], box, v, w) || axisSeparates(axU[1], box, v, w) ||
-                    axisSeparates(axU[2], box, v, w) || axisSeparates(axV[0], box, w, u) ||
-                    axisSeparates(axV[1], box, w, u) || axisSeparates(axV[2], box, w, u))
-                    continue;
+                const i64 q = atPlane + C * nw * cw;
+                bool ok = !planePerCell || (q >= planeLo && q <= planeHi);
+                for (int k = 0; k < 3; ++k) {
+                    const i64 a = atU[k] + alongU[k].gb * cw, b = atV[k] + alongV[k].ga * cw;
+                    ok = ok && a >= alongU[k].lo && a <= alongU[k].hi && b >= alongV[k].lo && b <= alongV[k].hi;
+                }
+                if (!ok) continue;
                 IVec3 c;
-                c[u] = cu;
-                c[v] = cv;
-                c[w] = cw;
+                c[axis[0]] = cu + base[0];
+                c[axis[1]] = cv + base[1];
+                c[axis[2]] = cw + base[2];
                 emit(c[0], c[1], c[2]);
             }
         }
     }
-}
-
-// The rasterizer on coordinates relative to the cell of the triangle's lower corner: every test
-// is linear in the coordinates, so the cells are the same, and the products (the plane test is a
-// triple product) depend on the triangle's extent only (kMaxPieceExtent), not on the grid's size.
-template <typename Emit>
-void rasterize(const SnappedTri& t, i64 C, const IVec3& rangeLo, const IVec3& rangeHi, Emit&& emit) {
-    IVec3 base, lo, hi;
-    SnappedTri local;
-    for (int i = 0; i < 3; ++i) {
-        base[i] = floorDiv(std::min({t.v[0][i], t.v[1][i], t.v[2][i]}), C);
-        for (int k = 0; k < 3; ++k) local.v[k][i] = t.v[k][i] - base[i] * C;
-        lo[i] = rangeLo[i] - base[i];
-        hi[i] = rangeHi[i] - base[i];
-    }
-    rasterizeLocal(local, C, lo, hi, [&](i64 x, i64 y, i64 z) { emit(x + base[0], y + base[1], z + base[2]); });
 }
 
 }  // namespace bvx::detail

@@ -157,15 +157,21 @@ Status stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned th
     std::vector<std::uint64_t> outside(blocks, 0);
     detail::parallelBlocks(n, blocks, threads, [&](std::size_t lo, std::size_t hi, std::size_t b) {
         TriangleCells cells(grid);
-        std::vector<Entry>& v = out.blocks[b];
+        // A local vector (its header on this thread's stack: no false sharing with the other
+        // blocks' headers), swapped with the kept one to reuse its capacity.
+        std::vector<Entry> v;
+        v.swap(out.blocks[b]);
         v.clear();
+        std::uint64_t missed = 0;
         for (std::size_t t = lo; t < hi; ++t) {
             const std::size_t before = v.size();
             const std::span<const detail::SnappedTri> pieces(tris.pieces.data() + tris.pieceBegin[t],
                                                              tris.pieceBegin[t + 1] - tris.pieceBegin[t]);
             if (!pieces.empty()) cells.collect(pieces, std::uint32_t(t), v);
-            if (v.size() == before && !tris.rejectedFlag[t]) ++outside[b];
+            if (v.size() == before && !tris.rejectedFlag[t]) ++missed;
         }
+        outside[b] = missed;
+        out.blocks[b].swap(v);
     });
     out.blocks.resize(blocks);
 

@@ -58,6 +58,9 @@ Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& frame,
     // Contiguous blocks of triangles in parallel; pieces are joined in block order, so the result
     // does not depend on the thread count. An index error reports the first bad triangle.
     const std::size_t blocks = std::max<std::size_t>(1, std::min<std::size_t>(n / 4096, 64));
+    // Pieces lie in the clip box: when it is no wider than kMaxPieceExtent, none can be too large.
+    bool clipBoxFits = true;
+    for (int i = 0; i < 3; ++i) clipBoxFits = clipBoxFits && sp.clipHi[i] - sp.clipLo <= detail::kMaxPieceExtent;
     struct Block {
         std::uint64_t rejected = 0, clipped = 0;
         Status error, tooLarge;
@@ -65,8 +68,9 @@ Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& frame,
     std::vector<Block> part(blocks);
     out.blockPieces.resize(blocks);
     detail::parallelBlocks(n, blocks, threads, [&](std::size_t lo, std::size_t hi, std::size_t b) {
-        Block& blk = part[b];
-        std::vector<detail::SnappedTri>& pieces = out.blockPieces[b];
+        Block blk;  // local, as the pieces' vector header: no false sharing between blocks
+        std::vector<detail::SnappedTri> pieces;
+        pieces.swap(out.blockPieces[b]);
         pieces.clear();
         std::size_t g = lo;  // frame index of the triangle being visited
         blk.error = detail::forEachTriangleIn(meshes, lo, hi, [&](const glm::vec3 p[3], const MeshView& m, std::size_t t, bool finite) {
@@ -87,7 +91,7 @@ Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& frame,
             out.rejectedFlag[g] = 0;
             const std::size_t before = pieces.size();
             if (detail::snapTriangle(sp, p, pieces) == detail::SnapOutcome::Clipped) ++blk.clipped;
-            for (std::size_t k = before; k < pieces.size() && blk.tooLarge; ++k)
+            for (std::size_t k = before; k < pieces.size() && blk.tooLarge && !clipBoxFits; ++k)
                 for (int i = 0; i < 3; ++i) {
                     const auto& v = pieces[k].v;
                     const detail::i64 extent = std::max({v[0][i], v[1][i], v[2][i]}) - std::min({v[0][i], v[1][i], v[2][i]});
@@ -101,6 +105,8 @@ Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& frame,
                 }
             out.pieceBegin[++g] = std::uint32_t(pieces.size() - before);
         });
+        part[b] = std::move(blk);
+        out.blockPieces[b].swap(pieces);
     });
     for (const Block& blk : part)
         if (!blk.error) return blk.error;
