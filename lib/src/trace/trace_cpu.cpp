@@ -155,7 +155,13 @@ public:
     Tracer(const Brickmap& m, const TraceOptions& o)
         : mMap(m), mOpt(o), mLevels(int(layout::bvxTreeLevels(m.grid.dims))), mTopDims(layout::bvxTopDims(m.grid.dims, std::uint32_t(mLevels))) {}
 
-    [[gnu::always_inline]] RayResult trace(const Ray& r) const {
+    [[gnu::always_inline]] RayResult trace(const Ray& r) const { return mLevels == 1 ? walk<false>(r) : walk<true>(r); }
+
+private:
+    // The walk, compiled twice: Deep = false for one tree level (the top cells are the blocks:
+    // one load per cell, as a dense grid's), Deep = true for the cached block and the jumps.
+    template <bool Deep>
+    [[gnu::always_inline]] RayResult walk(const Ray& r) const {
         RayResult res{detail::missHit(0), {}};
         if (detail::rayInvalid(r)) {
             res.hit.flags = kInvalid;
@@ -196,7 +202,7 @@ public:
             ++steps;
             ++res.cost.cells;
             int emptyLog = 0;
-            if (levels == 1) {  // the top cells are the blocks: one load, as a dense grid's (no branch on block changes)
+            if constexpr (!Deep) {  // the top cells are the blocks: one load, as a dense grid's (no branch on block changes)
                 const TreeNode& n = mMap.topNodes[layout::bvxCellIndex(layout::uvec3(c[0] >> 2, c[1] >> 2, c[2] >> 2), topDims)];
                 blockMask = nodeMask(n);
                 blockChild = n.child;
@@ -214,7 +220,7 @@ public:
                 const Outcome out = walkBrick(r, w, b, c, tCur, steps, res);
                 if (out != Outcome::Continue) return res;
             }
-            if (emptyLog == 0) {  // one cell ahead
+            if (!Deep || emptyLog == 0) {  // one cell ahead
                 const float tCellExit = min3(tMaxC);
                 if (tCellExit >= w.t1) return res;
                 const int a = argMin3(tMaxC);
@@ -224,8 +230,10 @@ public:
                 tMaxC[a] = w.exitT(a, 4 * c[a] + (w.step[a] < 0 ? 0 : 3));
                 // Branch-free (block changes are frequent and unpredictable): the digit moves with
                 // the cell, and a step out of the block calls for a lookup.
-                digit += digitStep[a];
-                inBlock = inBlock && (c[a] & 3) != blockEdge[a];
+                if constexpr (Deep) {
+                    digit += digitStep[a];
+                    inBlock = inBlock && (c[a] & 3) != blockEdge[a];
+                }
                 continue;
             }
             const Jump j = jumpBox(w, emptyLog, c[0], c[1], c[2], tCur);
