@@ -7,6 +7,8 @@
 
 #include "brickvox/grid.h"
 #include "core/mesh_read.h"
+#include "core/grid_scan.h"
+#include "core/parallel.h"
 
 namespace bvx {
 
@@ -18,11 +20,16 @@ void Bounds::extend(const glm::vec3& p) {
 namespace {
 // Calls f(p0, p1, p2) for every triangle whose indices are in range and whose vertices are finite:
 // the triangles the bounds and the automatic grid's histograms count (the GPU's bounds pass too).
+// Only the triangles whose frame index (mesh by mesh, in order) lies in [lo, hi).
 template <typename F>
-void forEachFiniteTriangle(std::span<const MeshView> meshes, F&& f) {
-    for (const MeshView& m : meshes) {
-        if (!m.positions) continue;
-        for (std::size_t t = 0; t < m.triangleCount; ++t) {
+void forEachFiniteTriangleIn(std::span<const MeshView> meshes, std::uint64_t lo, std::uint64_t hi, F&& f) {
+    std::uint64_t base = 0;
+    for (std::size_t k = 0; k < meshes.size() && base < hi; base += meshes[k].triangleCount, ++k) {
+        const MeshView& m = meshes[k];
+        if (!m.positions || base + m.triangleCount <= lo) continue;
+        const std::size_t first = lo > base ? std::size_t(lo - base) : 0;
+        const std::size_t last = std::size_t(std::min<std::uint64_t>(m.triangleCount, hi - base));
+        for (std::size_t t = first; t < last; ++t) {
             glm::vec3 p[3];
             bool ok = true;
             for (int c = 0; c < 3 && ok; ++c) {
@@ -35,7 +42,57 @@ void forEachFiniteTriangle(std::span<const MeshView> meshes, F&& f) {
         }
     }
 }
+template <typename F>
+void forEachFiniteTriangle(std::span<const MeshView> meshes, F&& f) {
+    forEachFiniteTriangleIn(meshes, 0, ~std::uint64_t(0), f);
+}
 }  // namespace
+
+namespace detail {
+void scanFrame(std::span<const MeshView> meshes, unsigned threads, Bounds& bounds, EdgeHistogram* edges) {
+    std::uint64_t n = 0;
+    for (const MeshView& m : meshes) n += m.triangleCount;
+    const std::size_t blocks = std::max<std::size_t>(1, std::min<std::size_t>(n / 8192, 32));
+    std::vector<Bounds> b(blocks);
+    std::vector<EdgeHistogram> h(edges ? blocks : 0);
+    parallelBlocks(n, blocks, threads, [&](std::size_t lo, std::size_t hi, std::size_t k) {
+        Bounds local;  // min/max: the same whatever the split
+        if (edges) {
+            EdgeHistogram hist;
+            forEachFiniteTriangleIn(meshes, lo, hi, [&](const glm::vec3& p0, const glm::vec3& p1, const glm::vec3& p2) {
+                local.extend(p0);
+                local.extend(p1);
+                local.extend(p2);
+                hist.add(p0, p1, p2);
+            });
+            h[k] = hist;
+        } else {
+            forEachFiniteTriangleIn(meshes, lo, hi, [&](const glm::vec3& p0, const glm::vec3& p1, const glm::vec3& p2) {
+                local.extend(p0);
+                local.extend(p1);
+                local.extend(p2);
+            });
+        }
+        b[k] = local;
+    });
+    bounds = Bounds{};
+    for (const Bounds& x : b)
+        if (!x.empty()) {
+            bounds.extend(x.lo);
+            bounds.extend(x.hi);
+        }
+    if (edges) {
+        *edges = EdgeHistogram{};
+        for (const EdgeHistogram& x : h) {
+            for (int i = 0; i < 256; ++i) {
+                edges->shortest[i] += x.shortest[i];
+                edges->longest[i] += x.longest[i];
+            }
+            edges->total += x.total;
+        }
+    }
+}
+}  // namespace detail
 
 Bounds computeBounds(std::span<const MeshView> meshes) {
     Bounds b;

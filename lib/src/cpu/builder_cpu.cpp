@@ -2,6 +2,7 @@
 #include <chrono>
 
 #include "brickvox/builder.h"
+#include "core/grid_scan.h"
 #include "core/parallel.h"
 #include "cpu/stages.h"
 
@@ -23,13 +24,18 @@ public:
             t0 = t1;
         };
         Result<FrameGrid> grid = FrameGrid{};
+        // The frame's bounds (and for an automatic grid its edge histogram) in one parallel pass.
+        Bounds bounds;
         if (spec.automatic()) {
-            Result<AutoGrid> a = autoGrid(meshes, spec.memoryBudget);
+            EdgeHistogram edges;
+            detail::scanFrame(meshes, mThreads, bounds, &edges);
+            Result<AutoGrid> a = autoGrid(bounds, edges, spec.memoryBudget);
             if (!a) return a.status();
             grid = a->frame;
             st.autoGrid = {true, a->medianBin, a->medianEdge, a->subCellSize, a->doublings, a->estimateBytes, spec.memoryBudget};
         } else {
-            grid = resolveFrameGrid(spec, meshes);
+            if (spec.fitted || spec.anchored()) detail::scanFrame(meshes, mThreads, bounds, nullptr);
+            grid = resolveFrameGrid(spec, bounds);
         }
         if (!grid) return grid.status();
         // Built into mNext (last frame's result buffers, or empty), swapped in on success; the

@@ -120,14 +120,17 @@ Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& frame,
     }
     if (total > 0xFFFFFFFFull)
         return Status(ErrorCode::OutOfMemory, "setup stage: " + std::to_string(total) + " triangle pieces exceed 2^32-1");
+    // Each block copies its pieces to its offset and turns its counts into offsets, in parallel.
+    std::vector<std::size_t> offset(blocks + 1, 0);
+    for (std::size_t b = 0; b < blocks; ++b) offset[b + 1] = offset[b] + out.blockPieces[b].size();
     out.pieces.resize(total);
-    std::size_t at = 0;
-    for (const auto& v : out.blockPieces) {
-        std::copy(v.begin(), v.end(), out.pieces.begin() + std::ptrdiff_t(at));
-        at += v.size();
-    }
     out.pieceBegin[0] = 0;
-    for (std::uint64_t t = 0; t < n; ++t) out.pieceBegin[t + 1] += out.pieceBegin[t];
+    detail::parallelBlocks(n, blocks, threads, [&](std::size_t lo, std::size_t hi, std::size_t b) {
+        const auto& v = out.blockPieces[b];
+        std::copy(v.begin(), v.end(), out.pieces.begin() + std::ptrdiff_t(offset[b]));
+        std::uint32_t sum = std::uint32_t(offset[b]);
+        for (std::size_t t = lo; t < hi; ++t) out.pieceBegin[t + 1] = sum += out.pieceBegin[t + 1];
+    });
     return Status::ok();
 }
 
