@@ -25,15 +25,17 @@ void parallelBlocks(std::size_t count, std::size_t blocks, unsigned threads, Fn&
         }
         return;
     }
-    std::vector<std::thread> pool;
     const unsigned n = unsigned(std::min<std::size_t>(threads, blocks));
-    for (unsigned t = 0; t < n; ++t)
-        pool.emplace_back([&, t] {
-            for (std::size_t b = t; b < blocks; b += n) {
-                auto [lo, hi] = range(b);
-                fn(lo, hi, b);
-            }
-        });
+    auto work = [&](unsigned t) {
+        for (std::size_t b = t; b < blocks; b += n) {
+            auto [lo, hi] = range(b);
+            fn(lo, hi, b);
+        }
+    };
+    // n - 1 new threads; the caller does its share instead of waiting.
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < n; ++t) pool.emplace_back(work, t);
+    work(0);
     for (auto& th : pool) th.join();
 }
 

@@ -42,7 +42,8 @@ LatticeBox cellBox(const IVec3& c, i64 cellSize);
 // Calls emit(x, y, z) once for every cell c in [rangeLo, rangeHi] (inclusive) whose grown box
 // cellBox(c, cellSize) overlaps t: exactly the set overlapsExact() accepts, found by
 // dominant-axis rasterization (2D footprint on the plane of the largest normal component,
-// depth range per column from the plane, two remaining 2D projection tests per cell).
+// depth range per column from the plane, two remaining 2D projection tests per cell), or, when
+// the triangle's bounds meet one cell along an axis, the one 2D projection test that can fail.
 template <typename Emit>
 void rasterize(const SnappedTri& t, i64 cellSize, const IVec3& rangeLo, const IVec3& rangeHi, Emit&& emit);
 

@@ -71,6 +71,61 @@ void rasterize(const SnappedTri& t, i64 C, const IVec3& rangeLo, const IVec3& ra
         if (lo[i] > hi[i]) return;
     }
     const i64 N[3] = {n[axis[0]], n[axis[1]], n[axis[2]]};
+    // One candidate cell along an axis (before the range clamp): every candidate box then holds the
+    // triangle's whole extent on that axis, so it overlaps the triangle iff their projections along
+    // it do (the three edge tests of that projection); with one candidate along two axes, every
+    // candidate overlaps. The other tests cannot fail.
+    int single = -1, singles = 0;
+    for (int i = 0; i < 3; ++i) {
+        const i64 tmin = std::min({P[0][i], P[1][i], P[2][i]}), tmax = std::max({P[0][i], P[1][i], P[2][i]});
+        if (floorDiv(tmax + m, C) == ceilDiv(tmin - m - C, C)) {
+            single = i;
+            ++singles;
+        }
+    }
+    if (singles >= 2) {
+        for (i64 cu = lo[0]; cu <= hi[0]; ++cu)
+            for (i64 cv = lo[1]; cv <= hi[1]; ++cv)
+                for (i64 cw = lo[2]; cw <= hi[2]; ++cw) {
+                    IVec3 c;
+                    c[axis[0]] = cu + base[0];
+                    c[axis[1]] = cv + base[1];
+                    c[axis[2]] = cw + base[2];
+                    emit(c[0], c[1], c[2]);
+                }
+        return;
+    }
+    if (singles == 1) {
+        // The projection along axis `single` (frame index): coordinates (a, b) = the next two, cyclic.
+        const int a = (single + 1) % 3, b = (single + 2) % 3;
+        EdgeTest e[3];
+        for (int k = 0; k < 3; ++k) {
+            const i64* p = P[k];
+            const i64* q = P[(k + 1) % 3];
+            e[k] = edgeTest(p[a], p[b], q[a], q[b], N[single], C, m);
+        }
+        for (i64 ca = lo[a]; ca <= hi[a]; ++ca)
+            for (i64 cb = lo[b]; cb <= hi[b]; ++cb) {
+                bool in = true;
+                for (const EdgeTest& x : e) {
+                    const i64 val = x.ga * ca + x.gb * cb;
+                    in = in && val >= x.lo && val <= x.hi;
+                }
+                if (!in) continue;
+                for (i64 cs = lo[single]; cs <= hi[single]; ++cs) {
+                    i64 f[3];
+                    f[a] = ca;
+                    f[b] = cb;
+                    f[single] = cs;
+                    IVec3 c;
+                    c[axis[0]] = f[0] + base[0];
+                    c[axis[1]] = f[1] + base[1];
+                    c[axis[2]] = f[2] + base[2];
+                    emit(c[0], c[1], c[2]);
+                }
+            }
+        return;
+    }
     // Edge tests of the projections along w (coordinates u, v), u (v, w) and v (w, u).
     EdgeTest foot[3], alongU[3], alongV[3];
     for (int k = 0; k < 3; ++k) {
