@@ -16,7 +16,7 @@
 #include "commands.h"
 #include "frames.h"
 #include "json.h"
-#include "limits.h"
+#include "input_limits.h"
 
 namespace bvxtool {
 

@@ -10,7 +10,7 @@
 #include "args.h"
 #include "bench_measure.h"
 #include "builder_options.h"
-#include "limits.h"
+#include "input_limits.h"
 #include "bench_plot.h"
 #include "bench_rays.h"
 #include "commands.h"

@@ -6,7 +6,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "limits.h"
+#include "input_limits.h"
 
 namespace bvxtool {
 

@@ -12,7 +12,7 @@
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 #include <stb/stb_easy_font.h>
 
-#include "limits.h"
+#include "input_limits.h"
 #pragma GCC diagnostic pop
 
 namespace bvxtool {

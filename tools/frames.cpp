@@ -5,7 +5,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "args.h"
-#include "limits.h"
+#include "input_limits.h"
 
 namespace bvxtool {
 

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "limits.h"
+#include "input_limits.h"
 
 namespace bvxtool {
 

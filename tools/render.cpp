@@ -10,7 +10,7 @@
 #include <glm/geometric.hpp>
 #include <stb/stb_image_write.h>  // implementation in libstb
 
-#include "limits.h"
+#include "input_limits.h"
 
 namespace bvxtool {
 

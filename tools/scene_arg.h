@@ -6,7 +6,7 @@
 
 #include <brickvox/io.h>
 
-#include "limits.h"
+#include "input_limits.h"
 
 namespace bvxtool {
 

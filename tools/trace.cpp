@@ -20,7 +20,7 @@
 #include "scene_arg.h"
 #include "frames.h"
 #include "json.h"
-#include "limits.h"
+#include "input_limits.h"
 #include "ray_file.h"
 #include "render.h"
 

@@ -18,7 +18,7 @@
 #include "scene_arg.h"
 #include "frames.h"
 #include "json.h"
-#include "limits.h"
+#include "input_limits.h"
 #include "progress.h"
 
 namespace bvxtool {
