@@ -103,22 +103,56 @@ private:
     std::vector<std::uint64_t> mTable;
 };
 
-// Stable LSD radix sort of the blocks' entries (each block in triangle order, blocks in order) by
-// key, 11-bit digits, into `out`; histograms and scatters run per block in parallel.
-void sortByKey(std::vector<std::vector<Entry>>& blocks, std::uint32_t keyBits, unsigned threads, std::vector<Entry>& out,
-               std::vector<Entry>& tmp) {
+// Key spaces up to 2^18 (grids up to about 1024 sub-cells a side) take one counting sort; larger
+// ones an LSD radix sort of 11-bit digits.
+constexpr std::uint64_t kCountingSortKeys = std::uint64_t(1) << 18;
+
+// The blocks' entries (each block in triangle order, blocks in order) sorted by key, stably, into
+// `out`; counts and scatters run per part in parallel.
+void sortByKey(std::vector<std::vector<Entry>>& blocks, std::uint64_t keySpace, unsigned threads, std::vector<Entry>& out,
+               std::vector<Entry>& tmp, std::vector<std::uint32_t>& count) {
     constexpr std::uint32_t kDigitBits = 11, kDigits = 1u << kDigitBits;
     std::size_t n = 0;
     std::vector<std::size_t> begin(blocks.size() + 1, 0);
     for (std::size_t b = 0; b < blocks.size(); ++b) begin[b + 1] = n += blocks[b].size();
     out.resize(n);
+    std::uint32_t keyBits = 1;
+    while (keyBits < 32 && (std::uint64_t(1) << keyBits) < keySpace) ++keyBits;
+    if (keySpace <= kCountingSortKeys) {
+        // One counting sort straight from the blocks: per part (a run of blocks) a count per key,
+        // offsets key-major then part (stable), one scatter.
+        const std::size_t keys = std::size_t(keySpace);
+        const std::size_t parts = std::max<std::size_t>(1, std::min<std::size_t>(blocks.size(), threads));
+        count.assign(parts * keys, 0);
+        auto partBlocks = [&](std::size_t p) { return std::pair{blocks.size() * p / parts, blocks.size() * (p + 1) / parts}; };
+        detail::parallelBlocks(parts, parts, threads, [&](std::size_t, std::size_t, std::size_t p) {
+            std::uint32_t* c = &count[p * keys];
+            const auto [b0, b1] = partBlocks(p);
+            for (std::size_t b = b0; b < b1; ++b)
+                for (const Entry& e : blocks[b]) ++c[e.keyTri >> 32];
+        });
+        std::uint32_t sum = 0;
+        for (std::size_t k = 0; k < keys; ++k)
+            for (std::size_t p = 0; p < parts; ++p) {
+                const std::uint32_t c = count[p * keys + k];
+                count[p * keys + k] = sum;
+                sum += c;
+            }
+        detail::parallelBlocks(parts, parts, threads, [&](std::size_t, std::size_t, std::size_t p) {
+            std::uint32_t* c = &count[p * keys];
+            const auto [b0, b1] = partBlocks(p);
+            for (std::size_t b = b0; b < b1; ++b)
+                for (const Entry& e : blocks[b]) out[c[e.keyTri >> 32]++] = e;
+        });
+        return;
+    }
     tmp.resize(n);
     // Gather the blocks into `out` (in parallel), then sort out <-> tmp.
     detail::parallelBlocks(blocks.size(), blocks.size(), threads, [&](std::size_t, std::size_t, std::size_t b) {
         std::copy(blocks[b].begin(), blocks[b].end(), out.begin() + std::ptrdiff_t(begin[b]));
     });
     const std::size_t parts = std::max<std::size_t>(1, std::min<std::size_t>(n / 16384, 2 * std::size_t(threads)));
-    std::vector<std::uint32_t> count(parts * kDigits);
+    count.resize(parts * kDigits);
     for (std::uint32_t shift = 32; shift < 32 + keyBits; shift += kDigitBits) {
         std::fill(count.begin(), count.end(), 0);
         detail::parallelBlocks(n, parts, threads, [&](std::size_t lo, std::size_t hi, std::size_t p) {
@@ -179,9 +213,7 @@ Status stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned th
     for (const auto& v : out.blocks) entries += v.size();
     if (entries > 0xFFFFFFFFull)
         return Status(ErrorCode::OutOfMemory, "coarse stage: " + std::to_string(entries) + " cell entries exceed 2^32-1");
-    std::uint32_t keyBits = 1;
-    while (keyBits < 32 && (std::uint64_t(1) << keyBits) < layout::bvxKeySpace(grid.dims)) ++keyBits;
-    sortByKey(out.blocks, keyBits, threads, out.sorted, out.scratch);
+    sortByKey(out.blocks, layout::bvxKeySpace(grid.dims), threads, out.sorted, out.scratch, out.counts);
     out.outside = 0;
     for (auto o : outside) out.outside += o;
     return Status::ok();

@@ -44,6 +44,7 @@ struct CoarseEntries {
     std::vector<CoarseEntry> sorted;
     std::vector<std::vector<CoarseEntry>> blocks;  // scratch: per triangle block, in triangle order
     std::vector<CoarseEntry> scratch;              // scratch of the sort
+    std::vector<std::uint32_t> counts;             // scratch of the sort
     std::uint64_t outside = 0;                     // accepted triangles in no cell
 };
 
