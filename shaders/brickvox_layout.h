@@ -56,6 +56,9 @@ BVX_CONST uint BVX_MAX_SUBCELLS_INEXACT = 2048u;
 // by validateGrid and the grid pass).
 BVX_CONST uint BVX_TOP_MAX = 16384u;
 BVX_CONST uint BVX_MAX_TREE_LEVELS = 8u;
+// The tracers jump over an empty box of 4^k cells (a tree node or an empty top cell) at once for
+// k >= BVX_JUMP_MIN_LOG, and step through smaller ones cell by cell.
+BVX_CONST uint BVX_JUMP_MIN_LOG = 1u;
 struct TreeNode {
     uint maskLo;  // children 0..31
     uint maskHi;  // children 32..63

@@ -283,7 +283,7 @@ bool bvxEnterBlock(BvxTraceGrid g, ivec3 c, out int emptyLog) {
     uvec2 mask = uvec2(top.maskLo, top.maskHi);
     uint first = top.child;
     int k = int(bvxLevels);
-    if (mask == uvec2(0u) && k >= 2) {
+    if (mask == uvec2(0u) && k >= int(BVX_JUMP_MIN_LOG)) {
         bvxBlock = ivec3(-1);
         emptyLog = k;
         return false;
@@ -292,7 +292,7 @@ bool bvxEnterBlock(BvxTraceGrid g, ivec3 c, out int emptyLog) {
         int sh = 2 * (k - 1);
         uint digit = bvxSubIndex(uvec3((c >> sh) & 3));
         if (!bvxBit(mask, digit)) {
-            if (k - 1 >= 2) {
+            if (k - 1 >= int(BVX_JUMP_MIN_LOG)) {
                 bvxBlock = ivec3(-1);
                 emptyLog = k - 1;
                 return false;

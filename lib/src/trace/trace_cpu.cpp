@@ -107,8 +107,8 @@ inline std::uint64_t nodeMask(const TreeNode& n) {
 static_assert(offsetof(TreeNode, maskHi) == offsetof(TreeNode, maskLo) + 4);
 
 // The block (level-1 node) of a cell, as the walk caches it: its mask and first brick (mask 0:
-// no block there), or, when the empty box around the cell is larger than a block, emptyLog = log4
-// of that box's edge in cells (>= 2: the walk jumps over it).
+// no block there), or, when the cell lies in an empty box of at least 4^BVX_JUMP_MIN_LOG cells
+// (an empty tree node or top cell), emptyLog = log4 of that box's edge in cells (the walk jumps it).
 struct BlockLookup {
     std::uint64_t mask = 0;
     std::uint32_t child = 0;
@@ -125,7 +125,8 @@ struct BlockLookup {
     std::uint64_t mask = nodeMask(top);
     std::uint32_t first = top.child;
     int k = levels;
-    if (mask == 0 && k >= 2) {  // a whole empty top cell: a box of 4^L cells
+    constexpr int kJump = int(layout::BVX_JUMP_MIN_LOG);
+    if (mask == 0 && k >= kJump) {  // a whole empty top cell: a box of 4^L cells
         r.emptyLog = k;
         return r;
     }
@@ -133,8 +134,8 @@ struct BlockLookup {
         const int sh = 2 * (k - 1);
         const std::uint32_t digit = layout::bvxSubIndex(layout::uvec3(c[0] >> sh & 3, c[1] >> sh & 3, c[2] >> sh & 3));
         if (!(mask >> digit & 1)) {  // no node at level k - 1: an empty box of 4^(k-1) cells
-            if (k - 1 >= 2) r.emptyLog = k - 1;
-            return r;                // (an empty block: mask 0, stepped through cell by cell)
+            if (k - 1 >= kJump) r.emptyLog = k - 1;
+            return r;  // (a smaller empty box: mask 0, stepped through cell by cell)
         }
         const TreeNode& n = m.nodes[first + std::uint32_t(std::popcount(mask & ((std::uint64_t(1) << digit) - 1)))];
         mask = nodeMask(n);
@@ -207,6 +208,7 @@ private:
                 blockMask = nodeMask(n);
                 blockChild = n.child;
                 digit = layout::bvxSubIndex(layout::uvec3(c[0] & 3, c[1] & 3, c[2] & 3));
+                if (layout::BVX_JUMP_MIN_LOG <= 1 && blockMask == 0) emptyLog = 1;  // an empty block
             } else if (!inBlock) {
                 const BlockLookup l = lookupBlock(mMap, levels, topDims, c[0], c[1], c[2]);
                 emptyLog = l.emptyLog;
@@ -220,7 +222,7 @@ private:
                 const Outcome out = walkBrick(r, w, b, c, tCur, steps, res);
                 if (out != Outcome::Continue) return res;
             }
-            if (!Deep || emptyLog == 0) {  // one cell ahead
+            if (emptyLog == 0) {  // one cell ahead
                 const float tCellExit = min3(tMaxC);
                 if (tCellExit >= w.t1) return res;
                 const int a = argMin3(tMaxC);
@@ -250,7 +252,7 @@ private:
 private:
     enum class Outcome { Continue, Done };
 
-    // Past the empty box of 4^emptyLog >= 16 cells around c: out through its nearest exit face,
+    // Past the empty box of 4^emptyLog cells around c (emptyLog >= BVX_JUMP_MIN_LOG): out through its nearest exit face,
     // the other axes' cells at that t (within the box, never behind the current ones); not ok when
     // the ray leaves the grid or ends first. The state goes in and out by value (kept in registers).
     struct Jump {
@@ -288,7 +290,7 @@ private:
     }
 
     // Walks the sub-cells of brick b (coarse cell c) from tCur. Done: hit, capped or the ray ended.
-    Outcome walkBrick(const Ray& r, const Walk& w, std::uint32_t b, const int c[3], float tCur, std::uint32_t& steps,
+    [[gnu::always_inline]] Outcome walkBrick(const Ray& r, const Walk& w, std::uint32_t b, const int c[3], float tCur, std::uint32_t& steps,
                       RayResult& res) const {
         const std::uint64_t mask = mMap.brickMask[b];
         const std::uint32_t first = mMap.brickSubBegin[b];
