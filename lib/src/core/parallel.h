@@ -2,6 +2,7 @@
 #pragma once
 #include <algorithm>
 #include <cstddef>
+#include <exception>
 #include <thread>
 #include <vector>
 
@@ -32,11 +33,28 @@ void parallelBlocks(std::size_t count, std::size_t blocks, unsigned threads, Fn&
             fn(lo, hi, b);
         }
     };
-    // n - 1 new threads; the caller does its share instead of waiting.
+    // n - 1 new threads; the caller does its share instead of waiting. An exception (bad_alloc)
+    // in any share is rethrown here once all have stopped, not left to terminate the process.
+    std::vector<std::exception_ptr> failed(n);
+    auto guarded = [&](unsigned t) {
+        try {
+            work(t);
+        } catch (...) {
+            failed[t] = std::current_exception();
+        }
+    };
     std::vector<std::thread> pool;
-    for (unsigned t = 1; t < n; ++t) pool.emplace_back(work, t);
-    work(0);
+    unsigned started = 1;
+    try {  // a thread that cannot be created leaves its share to the caller
+        pool.reserve(n - 1);
+        for (; started < n; ++started) pool.emplace_back(guarded, started);
+    } catch (...) {
+    }
+    guarded(0);
+    for (unsigned t = started; t < n; ++t) guarded(t);
     for (auto& th : pool) th.join();
+    for (const auto& e : failed)
+        if (e) std::rethrow_exception(e);
 }
 
 }  // namespace bvx::detail

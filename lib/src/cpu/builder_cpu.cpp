@@ -1,5 +1,8 @@
 // The CPU reference backend behind the Builder interface.
 #include <chrono>
+#include <exception>
+#include <new>
+#include <string>
 
 #include "brickvox/builder.h"
 #include "core/grid_scan.h"
@@ -13,7 +16,23 @@ class CpuBuilder final : public Builder {
 public:
     explicit CpuBuilder(const BuilderDesc& d) : mThreads(detail::resolveThreads(d.threads)) {}
 
+    // A frame that runs out of host memory fails with OutOfMemory and leaves the previous result
+    // as it was (the frame is built into mNext); no exception leaves the library.
     Status build(std::span<const MeshView> meshes, const GridSpec& spec) override {
+        try {
+            return buildFrame(meshes, spec);
+        } catch (const std::bad_alloc&) {
+            return Status(ErrorCode::OutOfMemory, "CPU build: out of host memory for this frame; the previous result is kept");
+        } catch (const std::exception& e) {
+            return Status(ErrorCode::DeviceError, std::string("CPU build failed: ") + e.what() + "; the previous result is kept");
+        }
+    }
+    const Brickmap& result() const override { return mResult; }
+    const BuildStats& stats() const override { return mStats; }
+    Backend backend() const override { return Backend::Cpu; }
+
+private:
+    Status buildFrame(std::span<const MeshView> meshes, const GridSpec& spec) {
         using clock = std::chrono::steady_clock;
         const auto start = clock::now();
         auto t0 = start;
@@ -72,11 +91,7 @@ public:
         mStats = std::move(st);
         return Status::ok();
     }
-    const Brickmap& result() const override { return mResult; }
-    const BuildStats& stats() const override { return mStats; }
-    Backend backend() const override { return Backend::Cpu; }
 
-private:
     unsigned mThreads;
     Brickmap mResult, mNext;
     FrameTriangles mTris;
