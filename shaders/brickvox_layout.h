@@ -57,8 +57,10 @@ BVX_CONST uint BVX_MAX_SUBCELLS_INEXACT = 2048u;
 BVX_CONST uint BVX_TOP_MAX = 16384u;
 BVX_CONST uint BVX_MAX_TREE_LEVELS = 8u;
 // The tracers jump over an empty box of 4^k cells (a tree node or an empty top cell) at once for
-// k >= BVX_JUMP_MIN_LOG, and step through smaller ones cell by cell.
-BVX_CONST uint BVX_JUMP_MIN_LOG = 1u;
+// k >= BVX_JUMP_MIN_LOG, and step through smaller ones cell by cell. 2 (16^3 cells): jumping empty
+// 4^3 blocks as well was measured slower (the stadium at 256 and 2048: 0.87x and 0.90x; other
+// models unchanged), a jump costing more than the few cell steps it saves.
+BVX_CONST uint BVX_JUMP_MIN_LOG = 2u;
 struct TreeNode {
     uint maskLo;  // children 0..31
     uint maskHi;  // children 32..63

@@ -1,6 +1,7 @@
 // A minimal fork-join loop over index blocks; deterministic block boundaries.
 #pragma once
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <exception>
 #include <thread>
@@ -14,7 +15,8 @@ inline unsigned resolveThreads(unsigned requested) {
 }
 
 // Splits [0, count) into `blocks` contiguous ranges and runs fn(begin, end, block) for each,
-// on up to `threads` threads. Block b always covers the same range, whatever the thread count.
+// on up to `threads` threads. Block b always covers the same range, whatever the thread count;
+// which thread runs it is not fixed (fn must not depend on that).
 template <typename Fn>
 void parallelBlocks(std::size_t count, std::size_t blocks, unsigned threads, Fn&& fn) {
     blocks = std::max<std::size_t>(1, blocks);
@@ -27,8 +29,11 @@ void parallelBlocks(std::size_t count, std::size_t blocks, unsigned threads, Fn&
         return;
     }
     const unsigned n = unsigned(std::min<std::size_t>(threads, blocks));
-    auto work = [&](unsigned t) {
-        for (std::size_t b = t; b < blocks; b += n) {
+    // Blocks are taken in order by whichever thread is free (a descheduled thread does not hold
+    // back the others); each block's range, and so the result, is fixed.
+    std::atomic<std::size_t> next{0};
+    auto work = [&](unsigned) {
+        for (std::size_t b; (b = next.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
             auto [lo, hi] = range(b);
             fn(lo, hi, b);
         }
