@@ -57,11 +57,12 @@ private:
             grid = resolveFrameGrid(spec, bounds);
         }
         if (!grid) return grid.status();
-        // Built into mNext (last frame's result buffers, or empty), swapped in on success; the
+        // Built into mNext (the result before last, whose buffers are reused), swapped in on success; the
         // stages' buffers are kept, so a frame like the last one allocates nothing.
         Brickmap& map = mNext;
         map.grid = grid->grid;
         FrameTriangles& tris = mTris;
+        tris.records.swap(map.triangles);  // the records go into mNext's own buffer (swapped back below)
         if (Status s = stageSetup(meshes, *grid, mThreads, tris); !s) return s;
         lap("setup");
         CoarseEntries& entries = mEntries;
