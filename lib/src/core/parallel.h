@@ -38,8 +38,8 @@ void parallelBlocks(std::size_t count, std::size_t blocks, unsigned threads, Fn&
             fn(lo, hi, b);
         }
     };
-    // n - 1 new threads; the caller does its share instead of waiting. An exception (bad_alloc)
-    // in any share is rethrown here once all have stopped, not left to terminate the process.
+    // n - 1 new threads; the caller works too instead of waiting. An exception (bad_alloc) in any
+    // thread is rethrown here once all have stopped, not left to terminate the process.
     std::vector<std::exception_ptr> failed(n);
     auto guarded = [&](unsigned t) {
         try {
@@ -50,13 +50,12 @@ void parallelBlocks(std::size_t count, std::size_t blocks, unsigned threads, Fn&
     };
     std::vector<std::thread> pool;
     unsigned started = 1;
-    try {  // a thread that cannot be created leaves its share to the caller
+    try {  // a thread that cannot be created: the others take its blocks
         pool.reserve(n - 1);
         for (; started < n; ++started) pool.emplace_back(guarded, started);
     } catch (...) {
     }
     guarded(0);
-    for (unsigned t = started; t < n; ++t) guarded(t);
     for (auto& th : pool) th.join();
     for (const auto& e : failed)
         if (e) std::rethrow_exception(e);

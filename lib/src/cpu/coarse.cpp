@@ -26,7 +26,7 @@ using Entry = CoarseEntry;
 // cells the coarse raster accepts, and each mask is what the per-cell fine raster gives.
 class TriangleCells {
 public:
-    TriangleCells(const GridDesc& grid) : mDims(grid.dims), mLevels(layout::bvxTreeLevels(grid.dims)) {
+    explicit TriangleCells(const GridDesc& grid) : mDims(grid.dims), mLevels(layout::bvxTreeLevels(grid.dims)) {
         mSubHi = {i64(mDims.x) * 4 - 1, i64(mDims.y) * 4 - 1, i64(mDims.z) * 4 - 1};
         mTable.resize(kTableCells, 0);
     }
