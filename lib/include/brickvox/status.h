@@ -18,7 +18,7 @@ enum class ErrorCode {
 
 const char* toString(ErrorCode code);
 
-class Status {
+class [[nodiscard]] Status {
 public:
     Status() = default;
     Status(ErrorCode code, std::string message) : mCode(code), mMessage(std::move(message)) {}
@@ -35,7 +35,7 @@ private:
 
 // A value or the Status that explains why there is none.
 template <typename T>
-class Result {
+class [[nodiscard]] Result {
 public:
     Result(T value) : mData(std::move(value)) {}
     Result(Status error) : mData(std::move(error)) {}
