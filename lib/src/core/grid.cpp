@@ -42,10 +42,6 @@ void forEachFiniteTriangleIn(std::span<const MeshView> meshes, std::uint64_t lo,
         }
     }
 }
-template <typename F>
-void forEachFiniteTriangle(std::span<const MeshView> meshes, F&& f) {
-    forEachFiniteTriangleIn(meshes, 0, ~std::uint64_t(0), f);
-}
 }  // namespace
 
 namespace detail {
@@ -96,11 +92,7 @@ void scanFrame(std::span<const MeshView> meshes, unsigned threads, Bounds& bound
 
 Bounds computeBounds(std::span<const MeshView> meshes) {
     Bounds b;
-    forEachFiniteTriangle(meshes, [&](const glm::vec3& a, const glm::vec3& c, const glm::vec3& d) {
-        b.extend(a);
-        b.extend(c);
-        b.extend(d);
-    });
+    detail::scanFrame(meshes, 1, b, nullptr);
     return b;
 }
 
@@ -251,8 +243,9 @@ int EdgeHistogram::medianBin() const {
 }
 
 EdgeHistogram edgeHistogram(std::span<const MeshView> meshes) {
+    Bounds b;
     EdgeHistogram h;
-    forEachFiniteTriangle(meshes, [&](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) { h.add(a, b, c); });
+    detail::scanFrame(meshes, 1, b, &h);
     return h;
 }
 
@@ -329,12 +322,7 @@ Result<AutoGrid> autoGrid(const Bounds& b, const EdgeHistogram& edges, std::uint
 Result<AutoGrid> autoGrid(std::span<const MeshView> meshes, std::uint64_t budget) {
     Bounds b;
     EdgeHistogram h;
-    forEachFiniteTriangle(meshes, [&](const glm::vec3& p0, const glm::vec3& p1, const glm::vec3& p2) {
-        b.extend(p0);
-        b.extend(p1);
-        b.extend(p2);
-        h.add(p0, p1, p2);
-    });
+    detail::scanFrame(meshes, 1, b, &h);
     return autoGrid(b, h, budget);
 }
 

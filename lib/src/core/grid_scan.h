@@ -6,8 +6,9 @@
 
 namespace bvx::detail {
 
-// bounds = computeBounds(meshes) and, when `edges` is not null, *edges = edgeHistogram(meshes),
-// equal to them bit for bit (min/max and counts do not depend on the split), on `threads` threads.
+// The bounds of the frame's finite triangles and, when `edges` is not null, their edge histogram,
+// on `threads` threads; the result does not depend on the split (min/max and counts).
+// computeBounds, edgeHistogram and autoGrid(meshes, ...) are this pass on one thread.
 void scanFrame(std::span<const MeshView> meshes, unsigned threads, Bounds& bounds, EdgeHistogram* edges);
 
 }  // namespace bvx::detail
