@@ -62,6 +62,21 @@ TEST(NaiveVoxelizer, EqualsCpuBuildOnCesiumMan) {
     for (unsigned res : {64u, 160u}) expectEqual(soupOf(*s), bvx::GridSpec::fit(res), "CesiumMan at " + std::to_string(res));
 }
 
+// Triangles whose cell bounds hold more than 512 cells take the CPU coarse stage's cell-by-cell
+// path (coarse raster, then each cell's sub-cells) instead of its per-triangle mask table.
+TEST(NaiveVoxelizer, EqualsCpuBuildOnLargeTriangles) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    std::vector<glm::vec3> soup = {{0, 0, 0}, {1, 1, 1}, {1, 0, 0.5f}};  // spans the whole grid
+    for (int i = 0; i < 10; ++i)
+        for (int k = 0; k < 3; ++k) soup.push_back({u(rng), u(rng), u(rng)});
+    for (int i = 0; i < 40; ++i) {  // small ones beside them: the table path in the same build
+        const glm::vec3 a(u(rng), u(rng), u(rng));
+        soup.insert(soup.end(), {a, a + glm::vec3(0.01f, 0.0f, 0.005f), a + glm::vec3(0.0f, 0.012f, 0.003f)});
+    }
+    expectEqual(soup, bvx::GridSpec::fit(96), "large triangles at 96 (24^3 cells)");
+}
+
 // Random triangles of all sizes, slivers and degenerate ones (segments, points) included.
 TEST(NaiveVoxelizer, EqualsCpuBuildOnRandomSoup) {
     std::mt19937 rng(7);
