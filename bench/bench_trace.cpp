@@ -82,7 +82,7 @@ struct EmbreeScene {
         auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), n));
         for (std::size_t i = 0; i < n; ++i) {
             const TriRecord& t = map.triangles[i];
-            const glm::vec3 p[3] = {t.v0, t.v0 + t.e1, t.v0 + t.e2};
+            const glm::vec3 p[3] = {t.v0, t.v1, t.v2};
             for (int k = 0; k < 3; ++k)
                 for (int c = 0; c < 3; ++c) v[9 * i + 3 * k + c] = std::isfinite(p[k][c]) ? p[k][c] : 0.0f;
             idx[3 * i] = unsigned(3 * i), idx[3 * i + 1] = unsigned(3 * i + 1), idx[3 * i + 2] = unsigned(3 * i + 2);

@@ -75,13 +75,14 @@ struct GridDesc {
     uint pad;
 };
 
-// World-space triangle of this frame: v0, v1 = v0 + e1, v2 = v0 + e2.
+// World-space triangle of this frame: its three vertices as given (not v0 and edges: a vertex
+// shared by two triangles is then the same bits in both, which the watertight ray test needs).
 struct TriRecord {
     vec3 v0;
     uint meshId;
-    vec3 e1;
+    vec3 v1;
     uint primId;  // triangle index within its mesh
-    vec3 e2;
+    vec3 v2;
     uint instanceId;
 };
 
@@ -99,7 +100,7 @@ BVX_CONST uint BVX_CAPPED = 2u;   // traversal stopped at the step cap: neither 
 BVX_CONST uint BVX_INVALID = 4u;  // zero or non-finite direction / origin: reported as a miss
 
 // Result of one ray. tri indexes Brickmap::triangles (mesh / primitive / instance ids there);
-// (u, v) are barycentrics of v1 and v2; normal = normalize(e1 x e2), not flipped to face the ray.
+// (u, v) are barycentrics of v1 and v2; normal = normalize((v1 - v0) x (v2 - v0)), not flipped to face the ray.
 struct Hit {
     float t;
     uint tri;
@@ -172,7 +173,7 @@ inline std::uint64_t bvxKeySpace(uvec3 dims) {
 inline bool operator==(const TreeNode& a, const TreeNode& b) { return a.maskLo == b.maskLo && a.maskHi == b.maskHi && a.child == b.child; }
 static_assert(sizeof(TreeNode) == 12);
 static_assert(sizeof(GridDesc) == 32 && offsetof(GridDesc, cellSize) == 12 && offsetof(GridDesc, dims) == 16);
-static_assert(sizeof(TriRecord) == 48 && offsetof(TriRecord, e1) == 16 && offsetof(TriRecord, e2) == 32);
+static_assert(sizeof(TriRecord) == 48 && offsetof(TriRecord, v1) == 16 && offsetof(TriRecord, v2) == 32);
 static_assert(offsetof(TriRecord, meshId) == 12 && offsetof(TriRecord, primId) == 28 && offsetof(TriRecord, instanceId) == 44);
 static_assert(sizeof(Ray) == 32 && offsetof(Ray, dir) == 16 && offsetof(Ray, tmax) == 28);
 static_assert(sizeof(Hit) == 32 && offsetof(Hit, normal) == 16 && offsetof(Hit, flags) == 28);

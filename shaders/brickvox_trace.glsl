@@ -3,7 +3,7 @@
 // every formula in the same operation order, with `precise` (no contraction), so hits are bit for
 // bit the CPU's. Walk: 3D-DDA over coarse cells, looked up in the sparse tree (brickvox_layout.h:
 // TreeNode); an empty tree node is skipped whole (the walk leaves its box through the nearest exit
-// face); DDA over an occupied cell's brick's 4x4x4 sub-cells, skip unset mask bits, Möller–Trumbore on the sub-cell's triangles; a closest hit
+// face); DDA over an occupied cell's brick's 4x4x4 sub-cells, skip unset mask bits, the watertight triangle test on the sub-cell's triangles; a closest hit
 // is accepted only inside the current sub-cell's t-range +- eps, so the first accepted hit is the
 // closest (any hit: anywhere in [tmin, tmax]).
 //
@@ -139,33 +139,49 @@ float bvxMin3(vec3 t) { return min(t.x, min(t.y, t.z)); }
 
 bool bvxFinite3(vec3 v) { return !any(isnan(v)) && !any(isinf(v)); }
 
-// Möller–Trumbore, lib/src/trace/intersect.h intersectTriangle operation for operation.
-bool bvxIntersectTriangle(TriRecord tr, vec3 o, vec3 d, out float t, out float u, out float v) {
-    precise float px = d.y * tr.e2.z - d.z * tr.e2.y;
-    precise float py = d.z * tr.e2.x - d.x * tr.e2.z;
-    precise float pz = d.x * tr.e2.y - d.y * tr.e2.x;
-    precise float det = tr.e1.x * px + tr.e1.y * py + tr.e1.z * pz;
+// The watertight ray/triangle test (Woop, Benthin and Wald), lib/src/trace/intersect.h's
+// shearRay and intersectTriangle operation for operation. Per-ray shear, set by bvxShearRay.
+ivec3 bvxShearK;  // kx, ky, kz
+vec3 bvxShearO, bvxShearS;  // origin permuted (kx, ky, kz); (sx, sy, sz)
+
+void bvxShearRay(vec3 o, vec3 d) {
+    vec3 ad = abs(d);
+    int kz = ad.x >= ad.y && ad.x >= ad.z ? 0 : ad.y >= ad.z ? 1 : 2;
+    int kx = kz == 2 ? 0 : kz + 1;
+    int ky = kx == 2 ? 0 : kx + 1;
+    if (d[kz] < 0.0) {
+        int k = kx;
+        kx = ky;
+        ky = k;
+    }
+    bvxShearK = ivec3(kx, ky, kz);
+    bvxShearO = vec3(o[kx], o[ky], o[kz]);
+    precise float sx = d[kx] / d[kz];
+    precise float sy = d[ky] / d[kz];
+    precise float sz = 1.0 / d[kz];
+    bvxShearS = vec3(sx, sy, sz);
+}
+
+bool bvxIntersectTriangle(TriRecord tr, out float t, out float u, out float v) {
+    int kx = bvxShearK.x, ky = bvxShearK.y, kz = bvxShearK.z;
+    precise float az = tr.v0[kz] - bvxShearO.z, bz = tr.v1[kz] - bvxShearO.z, cz = tr.v2[kz] - bvxShearO.z;
+    precise float ax = (tr.v0[kx] - bvxShearO.x) - bvxShearS.x * az, ay = (tr.v0[ky] - bvxShearO.y) - bvxShearS.y * az;
+    precise float bx = (tr.v1[kx] - bvxShearO.x) - bvxShearS.x * bz, by = (tr.v1[ky] - bvxShearO.y) - bvxShearS.y * bz;
+    precise float cx = (tr.v2[kx] - bvxShearO.x) - bvxShearS.x * cz, cy = (tr.v2[ky] - bvxShearO.y) - bvxShearS.y * cz;
+    precise float eu = cx * by - cy * bx;
+    precise float ev = ax * cy - ay * cx;
+    precise float ew = bx * ay - by * ax;
     t = 0.0;
     u = 0.0;
     v = 0.0;
+    if ((eu < 0.0 || ev < 0.0 || ew < 0.0) && (eu > 0.0 || ev > 0.0 || ew > 0.0)) return false;
+    precise float det = eu + ev + ew;
     if (det == 0.0 || isnan(det)) return false;
-    precise float sx = o.x - tr.v0.x, sy = o.y - tr.v0.y, sz = o.z - tr.v0.z;
-    precise float uu = sx * px + sy * py + sz * pz;
-    precise float qx = sy * tr.e1.z - sz * tr.e1.y;
-    precise float qy = sz * tr.e1.x - sx * tr.e1.z;
-    precise float qz = sx * tr.e1.y - sy * tr.e1.x;
-    precise float vv = d.x * qx + d.y * qy + d.z * qz;
-    precise float uv = uu + vv;
-    if (det > 0.0) {
-        if (uu < 0.0 || vv < 0.0 || uv > det) return false;
-    } else {
-        if (uu > 0.0 || vv > 0.0 || uv < det) return false;
-    }
+    precise float tt = eu * (bvxShearS.z * az) + ev * (bvxShearS.z * bz) + ew * (bvxShearS.z * cz);
     precise float inv = 1.0 / det;
-    precise float tt = tr.e2.x * qx + tr.e2.y * qy + tr.e2.z * qz;
     t = tt * inv;
-    u = uu * inv;
-    v = vv * inv;
+    u = ev * inv;
+    v = ew * inv;
     return true;
 }
 
@@ -203,7 +219,7 @@ bool bvxTestSubCell(BvxTraceGrid g, Ray r, bool anyHit, uint sub, float lo, floa
         if (tri >= g.triangles) continue;
         bvxTraceCost.z++;
         float t, u, v;
-        if (!bvxIntersectTriangle(bvxTriangles[tri], r.origin, r.dir, t, u, v)) continue;
+        if (!bvxIntersectTriangle(bvxTriangles[tri], t, u, v)) continue;
         if (!(t >= r.tmin && t <= r.tmax)) continue;
         if (anyHit) {
             best = tri, bestT = t, bestU = u, bestV = v;
@@ -218,7 +234,7 @@ bool bvxTestSubCell(BvxTraceGrid g, Ray r, bool anyHit, uint sub, float lo, floa
     hit.tri = best;
     hit.u = bestU;
     hit.v = bestV;
-    vec3 n = cross(tr.e1, tr.e2);
+    vec3 n = cross(tr.v1 - tr.v0, tr.v2 - tr.v0);
     hit.normal = dot(n, n) > 0.0 ? normalize(n) : vec3(0.0);
     hit.flags = BVX_HIT;
     return true;
@@ -373,6 +389,7 @@ Hit bvxTraceRay(BvxTraceGrid g, Ray r, uint maxSteps, bool anyHit) {
     Hit hit = bvxMissHit(0u);
     if (outside || !(bvxT0 <= bvxT1)) return hit;
     bvxWeps = bvxTraceEpsilon(g, r);
+    bvxShearRay(r.origin, r.dir);
 
     ivec3 c;
     vec3 tMaxC;

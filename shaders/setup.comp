@@ -18,7 +18,7 @@ void main() {
     if (!finite) {  // rejected: canonical NaN record, listed nowhere (detail::rejectedRecord)
         const float nan = uintBitsToFloat(0x7fc00000u);
         TriRecord r;
-        r.v0 = r.e1 = r.e2 = vec3(nan);
+        r.v0 = r.v1 = r.v2 = vec3(nan);
         r.meshId = it.meshId;
         r.primId = it.primId;
         r.instanceId = it.instanceId;
@@ -34,8 +34,8 @@ void main() {
     }
     TriRecord r;
     r.v0 = it.p0;
-    r.e1 = it.p1 - it.p0;
-    r.e2 = it.p2 - it.p0;
+    r.v1 = it.p1;
+    r.v2 = it.p2;
     r.meshId = it.meshId;
     r.primId = it.primId;
     r.instanceId = it.instanceId;

@@ -62,6 +62,8 @@ set_tests_properties(Install.ConsumerFindsPackage PROPERTIES TIMEOUT 600)
 # Stage trace: CPU tracer vs brute force; Vulkan tracer vs CPU.
 brickvox_test(test_trace)
 brickvox_test(test_trace_vulkan)
+# Watertightness: rays from inside closed meshes never leak (both tracers and the oracle).
+brickvox_test(test_watertight)
 if(BRICKVOX_BUILD_TOOLS)
   # brickvox trace: every primary ray checked against brute force on the GPU tracer; --time is later work.
   add_test(NAME Cli.TraceCheckVulkan COMMAND $<TARGET_FILE:brickvox_cli> trace ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb

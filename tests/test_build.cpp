@@ -120,7 +120,7 @@ TEST(Build, ListsHoldExactlyTheOverlappedCells) {
     const auto sp = detail::snapParams(m.grid);
     for (size_t t = 0; t < m.triangles.size(); ++t) {
         const TriRecord& r = m.triangles[t];
-        glm::vec3 p[3] = {r.v0, r.v0 + r.e1, r.v0 + r.e2};
+        glm::vec3 p[3] = {r.v0, r.v1, r.v2};
         // v0 + e1 may round differently from the input vertex: use the input instead.
         p[1] = s.pos[3 * r.primId + 1];
         p[2] = s.pos[3 * r.primId + 2];

@@ -116,7 +116,7 @@ double exactDistance(const bvx::Brickmap& map, int i, int j, int k) {
     const dvec3 p = subCellCenter(map.grid, i, j, k);
     double d = 1e300;
     for (const bvx::TriRecord& t : map.triangles) {
-        const dvec3 a(t.v0), b = dvec3(t.v0) + dvec3(t.e1), c = dvec3(t.v0) + dvec3(t.e2);
+        const dvec3 a(t.v0), b(t.v1), c(t.v2);
         d = std::min(d, triangleDistance(p, a, b, c));
     }
     return d / (double(map.grid.cellSize) / 4.0);

@@ -1,4 +1,4 @@
-// Stage `trace` (CPU): the 3D-DDA tracer's closest and any hits equal a brute-force Möller–Trumbore
+// Stage `trace` (CPU): the 3D-DDA tracer's closest and any hits equal a brute-force watertight-test
 // loop over all triangles, on every model, two grids (fitted; explicit non-cubic on an exact binary
 // lattice) and random rays: outside and inside the grid, axis-parallel, parallel to faces, along
 // lattice lines through cell edges and corners, starting on cell faces, with tmin/tmax windows.

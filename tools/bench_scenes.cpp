@@ -91,7 +91,7 @@ void BenchScene::triangles(std::vector<glm::vec3>& soup) {
     soup.resize(3 * tris.size());
     for (std::size_t i = 0; i < tris.size(); ++i) {
         const bvx::TriRecord& t = tris[i];
-        const glm::vec3 p[3] = {t.v0, t.v0 + t.e1, t.v0 + t.e2};
+        const glm::vec3 p[3] = {t.v0, t.v1, t.v2};
         for (int k = 0; k < 3; ++k) {
             const bool finite = std::isfinite(p[k].x) && std::isfinite(p[k].y) && std::isfinite(p[k].z);
             soup[3 * i + k] = finite ? p[k] : glm::vec3(0.0f);

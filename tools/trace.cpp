@@ -315,7 +315,7 @@ int runTrace(int argc, char** argv) {
     bvx::Bounds bounds = bvx::computeBounds(views);
     if (animated)  // the deformed frame's own triangles
         for (const bvx::TriRecord& r : bld->result().triangles)
-            for (const glm::vec3& p : {r.v0, r.v0 + r.e1, r.v0 + r.e2})
+            for (const glm::vec3& p : {r.v0, r.v1, r.v2})
                 if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) bounds.extend(p);
     bvx::Camera camera = bvx::defaultCamera(bounds, float(width) / float(height));
     if (args.has("camera")) {

@@ -116,8 +116,8 @@ bvx::Brickmap scaledForVdb(const bvx::Brickmap& map) {
     m.grid.cellSize = std::ldexp(m.grid.cellSize, k);
     for (auto& t : m.triangles) {
         sc(t.v0);
-        sc(t.e1);
-        sc(t.e2);
+        sc(t.v1);
+        sc(t.v2);
     }
     return m;
 }

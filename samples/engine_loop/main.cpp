@@ -182,7 +182,7 @@ int main(int argc, char** argv) {
         if (src.meshes[m].name.find("knot") != std::string::npos) continue;
         auto h = scene.addMesh(src.meshes[m].positions, src.meshes[m].indices, src.meshes[m].name);
         if (!h) return fail(h.status());
-        scene.addInstance(*h, glm::mat4(1.0f));
+        if (auto i = scene.addInstance(*h, glm::mat4(1.0f)); !i) return fail(i.status());
     }
     // ... a crowd of skinned characters (glTF skin + animation) ...
     bvx::AnimatedModel character;
@@ -212,7 +212,7 @@ int main(int argc, char** argv) {
         auto h = scene.addSubdivMesh(*wave.surface, wave.cage.points, "pawn");
         if (!h) return fail(h.status());
         wave.mesh = *h;
-        scene.addInstance(wave.mesh, glm::translate(glm::mat4(1.0f), glm::vec3(-1.7f, 0.0f, 1.4f)));
+        if (auto i = scene.addInstance(wave.mesh, glm::translate(glm::mat4(1.0f), glm::vec3(-1.7f, 0.0f, 1.4f))); !i) return fail(i.status());
     }
     std::printf("%s on %s: %llu triangles, %zu animated characters%s\n", bvx::toString(opt.backend),
                 scene.builder().deviceName().c_str(), (unsigned long long)scene.triangleCount(), crowd.size(),
@@ -240,8 +240,8 @@ int main(int argc, char** argv) {
         for (int i = 0; i < int(crowd.size()); ++i) {
             bvx::evaluatePose(character, 0, t + 0.3 * i, bvx::TimeMode::Loop, pose);
             bvx::jointMatrices(character, character.primitives[0], pose, joints);
-            scene.setJointMatrices(crowd[i], joints);
-            scene.setTransform(crowd[i], placement(i, opt.instances, t));
+            if (bvx::Status s = scene.setJointMatrices(crowd[i], joints); !s) return fail(s);
+            if (bvx::Status s = scene.setTransform(crowd[i], placement(i, opt.instances, t)); !s) return fail(s);
         }
         if (wave.surface)
             if (bvx::Status s = wave.update(scene, t); !s) return fail(s);

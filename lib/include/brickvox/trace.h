@@ -64,7 +64,7 @@ void traceRays(const Brickmap& map, std::span<const Ray> rays, std::span<Hit> ou
 // within eps of each other may swap: a closest hit is exact to within 2 * eps in t.
 float traceEpsilon(const GridDesc& grid, const Ray& ray);
 
-// The oracle: Möller–Trumbore against every triangle of map.triangles (the tracer's own
+// The oracle: the watertight triangle test against every triangle of map.triangles (the tracer's own
 // intersection routine, so both agree bit for bit on each triangle), closest in [tmin, tmax], or
 // any with options.anyHit. Lowest triangle index wins exact ties. Same kInvalid rule as traceRays;
 // options.maxSteps is ignored. Multi-threaded, deterministic.

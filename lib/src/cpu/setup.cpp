@@ -33,7 +33,7 @@ Status checkMeshViews(std::span<const MeshView> meshes, std::uint64_t& total) {
 TriRecord rejectedRecord(const MeshView& m, std::size_t t) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     TriRecord r;
-    r.v0 = r.e1 = r.e2 = glm::vec3(nan);
+    r.v0 = r.v1 = r.v2 = glm::vec3(nan);
     r.meshId = m.meshId;
     r.primId = std::uint32_t(t);
     r.instanceId = m.instanceId;
@@ -83,8 +83,8 @@ Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& frame,
             }
             TriRecord& r = out.records[g];
             r.v0 = p[0];
-            r.e1 = p[1] - p[0];
-            r.e2 = p[2] - p[0];
+            r.v1 = p[1];
+            r.v2 = p[2];
             r.meshId = m.meshId;
             r.primId = std::uint32_t(t);
             r.instanceId = m.instanceId;

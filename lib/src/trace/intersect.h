@@ -1,7 +1,7 @@
-// Ray setup and the Möller–Trumbore test shared by the DDA tracer and the brute-force oracle.
-// shaders/brickvox_trace.glsl repeats these formulas operation for operation (scalar, no contraction:
-// this header is only included by files compiled with -ffp-contract=off), so CPU and GPU take
-// the same decisions on the same inputs.
+// Ray setup and the watertight ray/triangle test shared by the DDA tracer and the brute-force
+// oracle. shaders/brickvox_trace.glsl repeats these formulas operation for operation (scalar, no
+// contraction: this header is only included by files compiled with -ffp-contract=off), so CPU and
+// GPU take the same decisions on the same inputs.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -11,36 +11,60 @@
 
 namespace bvx::detail {
 
-// Möller–Trumbore against TriRecord (v0, e1, e2). The accept/reject decision uses products and
-// sums only (no division), so it is exact and identical wherever IEEE float without contraction
-// runs; the single division gives t, u, v. Degenerate triangles (det == 0) are never hit.
-// Returns true on a hit of the supporting triangle (any t); the caller checks t's range.
-inline bool intersectTriangle(const TriRecord& tr, const float o[3], const float d[3], float& t, float& u, float& v) {
-    const float e1x = tr.e1.x, e1y = tr.e1.y, e1z = tr.e1.z;
-    const float e2x = tr.e2.x, e2y = tr.e2.y, e2z = tr.e2.z;
-    // p = d x e2
-    const float px = d[1] * e2z - d[2] * e2y;
-    const float py = d[2] * e2x - d[0] * e2z;
-    const float pz = d[0] * e2y - d[1] * e2x;
-    const float det = e1x * px + e1y * py + e1z * pz;
-    if (det == 0.0f || !(det == det)) return false;
-    const float sx = o[0] - tr.v0.x, sy = o[1] - tr.v0.y, sz = o[2] - tr.v0.z;
-    const float uu = sx * px + sy * py + sz * pz;
-    // q = s x e1
-    const float qx = sy * e1z - sz * e1y;
-    const float qy = sz * e1x - sx * e1z;
-    const float qz = sx * e1y - sy * e1x;
-    const float vv = d[0] * qx + d[1] * qy + d[2] * qz;
-    if (det > 0.0f) {
-        if (uu < 0.0f || vv < 0.0f || uu + vv > det) return false;
-    } else {
-        if (uu > 0.0f || vv > 0.0f || uu + vv < det) return false;
+// Per-ray constants of the watertight test (Woop, Benthin and Wald, JCGT 2013): kz is the axis
+// of the largest |dir| (ties to the lower axis), kx and ky follow it cyclically (swapped when
+// dir[kz] < 0, which keeps the winding), and the shear (sx, sy) maps dir onto the kz axis.
+// o is the origin permuted (o[0] = origin[kx], ...). Precondition: !rayInvalid(ray).
+struct RayShear {
+    int kx, ky, kz;
+    float o[3];
+    float sx, sy, sz;
+};
+
+inline RayShear shearRay(const float o[3], const float d[3]) {
+    RayShear r;
+    const float ax = std::fabs(d[0]), ay = std::fabs(d[1]), az = std::fabs(d[2]);
+    r.kz = ax >= ay && ax >= az ? 0 : ay >= az ? 1 : 2;
+    r.kx = r.kz == 2 ? 0 : r.kz + 1;
+    r.ky = r.kx == 2 ? 0 : r.kx + 1;
+    if (d[r.kz] < 0.0f) {
+        const int k = r.kx;
+        r.kx = r.ky;
+        r.ky = k;
     }
+    r.o[0] = o[r.kx];
+    r.o[1] = o[r.ky];
+    r.o[2] = o[r.kz];
+    r.sx = d[r.kx] / d[r.kz];
+    r.sy = d[r.ky] / d[r.kz];
+    r.sz = 1.0f / d[r.kz];
+    return r;
+}
+
+// The watertight test against TriRecord (v0, v1, v2). Each vertex is moved to the ray's frame on
+// its own (a vertex shared by two triangles lands on the same bits in both), and each edge's
+// function is a difference of two rounded products: its sign is the exact sign or zero, and the
+// neighbour across the edge computes exactly its negation. Zero counts as inside, so a ray through
+// an edge or vertex hits at least one of the triangles there: no leaks on a closed mesh. The
+// decision uses no division; one division gives t and the barycentrics (u, v) of v1 and v2.
+// Degenerate or NaN triangles (det == 0 or NaN) are never hit. Returns true on a hit of the
+// supporting triangle (any t); the caller checks t's range.
+inline bool intersectTriangle(const TriRecord& tr, const RayShear& r, float& t, float& u, float& v) {
+    const float az = tr.v0[r.kz] - r.o[2], bz = tr.v1[r.kz] - r.o[2], cz = tr.v2[r.kz] - r.o[2];
+    const float ax = (tr.v0[r.kx] - r.o[0]) - r.sx * az, ay = (tr.v0[r.ky] - r.o[1]) - r.sy * az;
+    const float bx = (tr.v1[r.kx] - r.o[0]) - r.sx * bz, by = (tr.v1[r.ky] - r.o[1]) - r.sy * bz;
+    const float cx = (tr.v2[r.kx] - r.o[0]) - r.sx * cz, cy = (tr.v2[r.ky] - r.o[1]) - r.sy * cz;
+    const float eu = cx * by - cy * bx;  // edge v1 v2: the weight of v0
+    const float ev = ax * cy - ay * cx;  // edge v2 v0: the weight of v1
+    const float ew = bx * ay - by * ax;  // edge v0 v1: the weight of v2
+    if ((eu < 0.0f || ev < 0.0f || ew < 0.0f) && (eu > 0.0f || ev > 0.0f || ew > 0.0f)) return false;
+    const float det = eu + ev + ew;
+    if (det == 0.0f || !(det == det)) return false;
+    const float tt = eu * (r.sz * az) + ev * (r.sz * bz) + ew * (r.sz * cz);
     const float inv = 1.0f / det;
-    const float tt = e2x * qx + e2y * qy + e2z * qz;
     t = tt * inv;
-    u = uu * inv;
-    v = vv * inv;
+    u = ev * inv;
+    v = ew * inv;
     return true;
 }
 
@@ -55,11 +79,14 @@ inline bool rayInvalid(const Ray& r) {
     return true;
 }
 
-// Geometric normal normalize(e1 x e2) (not flipped), in double for a stable length.
+// Geometric normal normalize((v1 - v0) x (v2 - v0)) (not flipped), in double: exact edges and a
+// stable length.
 inline glm::vec3 triangleNormal(const TriRecord& tr) {
-    const double x = double(tr.e1.y) * tr.e2.z - double(tr.e1.z) * tr.e2.y;
-    const double y = double(tr.e1.z) * tr.e2.x - double(tr.e1.x) * tr.e2.z;
-    const double z = double(tr.e1.x) * tr.e2.y - double(tr.e1.y) * tr.e2.x;
+    const double e1x = double(tr.v1.x) - tr.v0.x, e1y = double(tr.v1.y) - tr.v0.y, e1z = double(tr.v1.z) - tr.v0.z;
+    const double e2x = double(tr.v2.x) - tr.v0.x, e2y = double(tr.v2.y) - tr.v0.y, e2z = double(tr.v2.z) - tr.v0.z;
+    const double x = e1y * e2z - e1z * e2y;
+    const double y = e1z * e2x - e1x * e2z;
+    const double z = e1x * e2y - e1y * e2x;
     const double l = std::sqrt(x * x + y * y + z * z);
     if (!(l > 0.0)) return glm::vec3(0.0f);
     return glm::vec3(float(x / l), float(y / l), float(z / l));

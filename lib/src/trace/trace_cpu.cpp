@@ -39,6 +39,7 @@ struct Walk {
     int fineDims[3];
     float t0, t1;  // the part of [tmin, tmax] inside the grid box
     float eps;
+    detail::RayShear shear;  // of the triangle test
 
     // t at which the ray crosses fine lattice plane j (0..4*dims) of axis a.
     float crossT(int a, int j) const { return (float(j) * h - o[a]) * inv[a]; }
@@ -91,6 +92,8 @@ bool setupWalk(const GridDesc& g, const Ray& r, Walk& w) {
         }
     }
     w.eps = traceEpsilon(g, r);
+    const float o[3] = {r.origin.x, r.origin.y, r.origin.z}, d[3] = {r.dir.x, r.dir.y, r.dir.z};
+    w.shear = detail::shearRay(o, d);
     return w.t0 <= w.t1;
 }
 
@@ -313,7 +316,7 @@ private:
             if (mask >> s & 1u) {
                 // Occupied sub-cell `first + rank`: the rank of s among the brick's set mask bits.
                 const std::uint32_t i = first + std::uint32_t(std::popcount(mask & ((std::uint64_t(1) << s) - 1)));
-                if (testSubCell(r, i, tSub - w.eps, tSubExit + w.eps, res)) return Outcome::Done;
+                if (testSubCell(r, w, i, tSub - w.eps, tSubExit + w.eps, res)) return Outcome::Done;
             }
             if (tSubExit >= w.t1) return Outcome::Done;
             const int a = argMin3(tMaxF);
@@ -327,16 +330,16 @@ private:
 
     // Tests the triangles of occupied sub-cell `i` (brickSubBegin numbering); true when a hit was
     // accepted (written to res).
-    bool testSubCell(const Ray& r, std::uint32_t i, float lo, float hi, RayResult& res) const {
+    bool testSubCell(const Ray& r, const Walk& w, std::uint32_t i, float lo, float hi, RayResult& res) const {
         const std::uint32_t begin = mMap.subTriBegin[i], end = mMap.subTriBegin[i + 1];
-        const float o[3] = {r.origin.x, r.origin.y, r.origin.z}, d[3] = {r.dir.x, r.dir.y, r.dir.z};
+        const detail::RayShear& sh = w.shear;
         float bestT = kInf, bestU = 0, bestV = 0;
         std::uint32_t best = kNoTriangle;
         for (std::uint32_t i = begin; i < end; ++i) {
             const std::uint32_t tri = mMap.brickTris[i];
             ++res.cost.triangleTests;
             float t, u, v;
-            if (!intersectTriangle(mMap.triangles[tri], o, d, t, u, v)) continue;
+            if (!intersectTriangle(mMap.triangles[tri], sh, t, u, v)) continue;
             if (!(t >= r.tmin && t <= r.tmax)) continue;
             if (mOpt.anyHit) {
                 best = tri, bestT = t, bestU = u, bestV = v;
@@ -430,9 +433,10 @@ void traceRaysBruteForce(const Brickmap& map, std::span<const Ray> rays, std::sp
             Hit h = detail::missHit(detail::rayInvalid(r) ? kInvalid : 0);
             if (h.flags == 0) {
                 const float o[3] = {r.origin.x, r.origin.y, r.origin.z}, d[3] = {r.dir.x, r.dir.y, r.dir.z};
+                const detail::RayShear sh = detail::shearRay(o, d);
                 for (std::uint32_t k = 0; k < map.triangles.size(); ++k) {
                     float t, u, v;
-                    if (!detail::intersectTriangle(map.triangles[k], o, d, t, u, v)) continue;
+                    if (!detail::intersectTriangle(map.triangles[k], sh, t, u, v)) continue;
                     if (!(t >= r.tmin && t <= r.tmax) || !(t < h.t)) continue;
                     h.t = t, h.tri = k, h.u = u, h.v = v, h.flags = kHit;
                     if (options.anyHit) break;

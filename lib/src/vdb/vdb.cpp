@@ -119,10 +119,9 @@ void buildMesh(const Brickmap& map, double margin, std::vector<openvdb::Vec3s>& 
     for (const TriRecord& t : map.triangles) {
         D3 v[3];
         for (int i = 0; i < 3; ++i) {
-            const double v0 = double(t.v0[i]);
-            v[0][i] = v0 - org[i];
-            v[1][i] = v0 + double(t.e1[i]) - org[i];
-            v[2][i] = v0 + double(t.e2[i]) - org[i];
+            v[0][i] = double(t.v0[i]) - org[i];
+            v[1][i] = double(t.v1[i]) - org[i];
+            v[2][i] = double(t.v2[i]) - org[i];
         }
         bool finite = true, inside = true, outside = false;
         for (int i = 0; i < 3; ++i) {

@@ -259,8 +259,8 @@ private:
         return detail::forEachTriangle(meshes, [&](const glm::vec3 p[3], const MeshView& m, std::size_t t, bool) {
             TriRecord r;  // same 48-byte shape as InTri: p0, meshId, p1, primId, p2, instanceId
             r.v0 = p[0];
-            r.e1 = p[1];
-            r.e2 = p[2];
+            r.v1 = p[1];
+            r.v2 = p[2];
             r.meshId = m.meshId;
             r.primId = std::uint32_t(t);
             r.instanceId = m.instanceId;

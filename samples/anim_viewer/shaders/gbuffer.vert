@@ -17,8 +17,8 @@ layout(location = 2) flat out uint outTri;
 void main() {
     uint tri = uint(gl_VertexIndex) / 3u, corner = uint(gl_VertexIndex) % 3u;
     TriRecord t = triangles[tri];
-    vec3 p = t.v0 + (corner == 1u ? t.e1 : corner == 2u ? t.e2 : vec3(0.0));
-    vec3 n = cross(t.e1, t.e2);
+    vec3 p = corner == 1u ? t.v1 : corner == 2u ? t.v2 : t.v0;
+    vec3 n = cross(t.v1 - t.v0, t.v2 - t.v0);
     bool bad = any(isnan(p)) || any(isinf(p)) || !(dot(n, n) > 0.0);
     outPos = p;
     outNormal = bad ? vec3(0.0, 1.0, 0.0) : normalize(n);
