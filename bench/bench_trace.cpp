@@ -210,7 +210,7 @@ int main(int argc, char** argv) {
     const Bounds bounds = computeBounds(views);
     const std::vector<Ray> primary = generatePrimaryRays(defaultCamera(bounds, float(w) / float(h)), w, h);
     std::vector<Hit> ph(primary.size());
-    traceRays(map, primary, ph, {});
+    (void)traceRays(map, primary, ph, {});  // hits sized to the rays: cannot fail
     const glm::vec3 ext = map.grid.cellSize * glm::vec3(map.grid.dims);
     RaySet sets[3] = {{"primary", primary, false}, {"shadow", {}, true}, {"ao", {}, true}};
     bvxtool::secondaryRays(primary, ph, 1e-4f * glm::length(ext), 0.1f * glm::length(bounds.hi - bounds.lo), unsigned(*ao), sets[1].rays,
@@ -226,7 +226,7 @@ int main(int argc, char** argv) {
         o.anyHit = s.anyHit;
         o.threads = threads;
         TraceStats st;
-        traceRays(map, s.rays, cpu, o, &st);  // warm-up, and the cost statistics
+        (void)traceRays(map, s.rays, cpu, o, &st);  // warm-up, and the cost statistics (sized to the rays: cannot fail)
         const double n = double(std::max<std::size_t>(s.rays.size(), 1));
         row.meanCells = double(st.cellsVisited) / n, row.meanSubCells = double(st.subCellsVisited) / n, row.meanTests = double(st.triangleTests) / n;
         row.cpuMs = row.vkMs = row.vkGpuMs = row.embreeMs = 1e300;
@@ -234,7 +234,7 @@ int main(int argc, char** argv) {
         if (vkT) (void)vkT->trace(s.rays, gpu, o);
         for (unsigned r = 0; r < *repeat; ++r) {
             auto t0 = Clock::now();
-            traceRays(map, s.rays, cpu, o);
+            (void)traceRays(map, s.rays, cpu, o);
             row.cpuMs = std::min(row.cpuMs, msSince(t0));
             t0 = Clock::now();
             embree.trace(s.rays, emb, s.anyHit, threads);

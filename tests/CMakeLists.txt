@@ -64,6 +64,8 @@ brickvox_test(test_trace)
 brickvox_test(test_trace_vulkan)
 # Watertightness: rays from inside closed meshes never leak (both tracers and the oracle).
 brickvox_test(test_watertight)
+# Garbage geometry and rays, the ray-buffer preconditions (both backends).
+brickvox_test(test_garbage)
 if(BRICKVOX_BUILD_TOOLS)
   # brickvox trace: every primary ray checked against brute force on the GPU tracer; --time is later work.
   add_test(NAME Cli.TraceCheckVulkan COMMAND $<TARGET_FILE:brickvox_cli> trace ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb

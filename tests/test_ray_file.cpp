@@ -56,7 +56,7 @@ TEST(RayFile, HitsOfTracedRaysRoundTrip) {
     std::vector<bvx::Ray> rays = bvx::generatePrimaryRays(bvx::defaultCamera(bvx::computeBounds(views), 1.0f), 32, 32);
     rays.push_back({{NAN, 0, 0}, 0, {0, 0, 1}, INFINITY});
     std::vector<bvx::Hit> hits(rays.size());
-    bvx::traceRays((*b)->result(), rays, hits, {});
+    EXPECT_TRUE(bvx::traceRays((*b)->result(), rays, hits, {}).isOk());
     const std::string p = tmpPath("hits.bin");
     ASSERT_TRUE(bvxtool::writeHitFile(p, hits));
     EXPECT_EQ(bytesOf(p).size(), 16u + 20u * hits.size());

@@ -97,8 +97,8 @@ TEST(Stadium, SparseBrickmapOfASmallObjectInALargeSquare) {
         rays.push_back(Ray{origin, 0.0f, target - origin, 2.0f});
     }
     std::vector<Hit> hits(rays.size()), ref(rays.size());
-    traceRays(map, rays, hits, {});
-    traceRaysBruteForce(map, rays, ref, {});
+    EXPECT_TRUE(traceRays(map, rays, hits, {}).isOk());
+    EXPECT_TRUE(traceRaysBruteForce(map, rays, ref, {}).isOk());
     std::size_t hit = 0, mismatches = 0;
     for (std::size_t i = 0; i < rays.size(); ++i) {
         hit += (ref[i].flags & kHit) ? 1 : 0;
@@ -133,7 +133,7 @@ TEST(Stadium, VulkanEqualsCpu) {
     }
     std::vector<Hit> hg(rays.size()), hc(rays.size());
     ASSERT_TRUE((*tracer)->trace(rays, hg, {}).isOk());
-    traceRays(ref, rays, hc, {});
+    EXPECT_TRUE(traceRays(ref, rays, hc, {}).isOk());
     for (std::size_t i = 0; i < rays.size(); ++i) {
         EXPECT_EQ(hg[i].flags, hc[i].flags) << i;
         EXPECT_EQ(hg[i].tri, hc[i].tri) << i;

@@ -33,12 +33,12 @@ Brickmap buildCpu(std::span<const MeshView> views, const GridSpec& spec) {
 // Traces `rays` (closest and any) and compares with the oracle; returns the number of rays compared.
 std::size_t expectAgree(const Brickmap& map, const std::vector<Ray>& rays, const std::string& what) {
     std::vector<Hit> bf(rays.size()), hit(rays.size()), any(rays.size());
-    traceRaysBruteForce(map, rays, bf, {});
+    EXPECT_TRUE(traceRaysBruteForce(map, rays, bf, {}).isOk());
     TraceStats st;
-    traceRays(map, rays, hit, {}, &st);
+    EXPECT_TRUE(traceRays(map, rays, hit, {}, &st).isOk());
     TraceOptions anyOpt;
     anyOpt.anyHit = true;
-    traceRays(map, rays, any, anyOpt);
+    EXPECT_TRUE(traceRays(map, rays, any, anyOpt).isOk());
     const auto closest = compareHits(map.grid, rays, hit, bf, false);
     const auto anyHit = compareHits(map.grid, rays, any, bf, true);
     EXPECT_EQ(closest.mismatches, 0u) << what << " closest: " << closest.first;
@@ -129,8 +129,8 @@ TEST(Trace, InvalidRays) {
     };
     std::vector<Hit> hits(rays.size()), bf(rays.size());
     TraceStats st;
-    traceRays(map, rays, hits, {}, &st);
-    traceRaysBruteForce(map, rays, bf, {});
+    EXPECT_TRUE(traceRays(map, rays, hits, {}, &st).isOk());
+    EXPECT_TRUE(traceRaysBruteForce(map, rays, bf, {}).isOk());
     for (std::size_t i = 0; i + 1 < rays.size(); ++i) {
         EXPECT_EQ(hits[i].flags, kInvalid) << "ray " << i;
         EXPECT_EQ(bf[i].flags, kInvalid) << "ray " << i;
@@ -151,7 +151,7 @@ TEST(Trace, EmptyMapsAndRaysThatNeverEnter) {
     std::vector<Hit> hits(rays.size());
     for (const Brickmap* m : {&empty, &none}) {
         TraceStats st;
-        traceRays(*m, rays, hits, {}, &st);
+        EXPECT_TRUE(traceRays(*m, rays, hits, {}, &st).isOk());
         EXPECT_EQ(st.hits, 0u);
         EXPECT_EQ(st.capped, 0u);
         for (const Hit& h : hits) EXPECT_EQ(h.flags, 0u);
@@ -172,7 +172,7 @@ TEST(Trace, EmptyMapsAndRaysThatNeverEnter) {
     };
     std::vector<Hit> ah(away.size());
     std::vector<RayCost> cost(away.size());
-    traceRays(map, away, ah, {}, nullptr, cost);
+    EXPECT_TRUE(traceRays(map, away, ah, {}, nullptr, cost).isOk());
     for (std::size_t i = 0; i < away.size(); ++i) {
         EXPECT_EQ(ah[i].flags, 0u) << "ray " << i;
         EXPECT_EQ(cost[i].cells, 0u) << "ray " << i << " entered the grid";
@@ -212,10 +212,10 @@ TEST(Trace, StepCapIsCountedNotAMiss) {
     const auto rays = testRays(map.grid, computeBounds(views), 2000, 5);
     std::vector<Hit> full(rays.size()), capped(rays.size());
     TraceStats fs, cs;
-    traceRays(map, rays, full, {}, &fs);
+    EXPECT_TRUE(traceRays(map, rays, full, {}, &fs).isOk());
     TraceOptions one;
     one.maxSteps = 1;
-    traceRays(map, rays, capped, one, &cs);
+    EXPECT_TRUE(traceRays(map, rays, capped, one, &cs).isOk());
     std::uint64_t n = 0;
     for (std::size_t i = 0; i < rays.size(); ++i) {
         n += capped[i].flags == kCapped;
@@ -232,7 +232,7 @@ TEST(Trace, StepCapIsCountedNotAMiss) {
     big.maxSteps = 100000;
     std::vector<Hit> again(rays.size());
     TraceStats bs;
-    traceRays(map, rays, again, big, &bs);
+    EXPECT_TRUE(traceRays(map, rays, again, big, &bs).isOk());
     EXPECT_EQ(0, std::memcmp(again.data(), full.data(), full.size() * sizeof(Hit)));
     EXPECT_EQ(bs.capped, 0u);
     // A moderate cap: capped rays are exactly those whose uncapped walk is longer.
@@ -240,8 +240,8 @@ TEST(Trace, StepCapIsCountedNotAMiss) {
     mid.maxSteps = 20;
     std::vector<Hit> mh(rays.size());
     std::vector<RayCost> fc(rays.size());
-    traceRays(map, rays, full, {}, nullptr, fc);
-    traceRays(map, rays, mh, mid);
+    EXPECT_TRUE(traceRays(map, rays, full, {}, nullptr, fc).isOk());
+    EXPECT_TRUE(traceRays(map, rays, mh, mid).isOk());
     for (std::size_t i = 0; i < rays.size(); ++i) {
         const std::uint32_t cost = fc[i].cells + fc[i].subCells;
         if (cost <= 20) {
@@ -262,8 +262,8 @@ TEST(Trace, DeterministicAcrossThreadCounts) {
     TraceOptions o1, o4;
     o1.threads = 1;
     o4.threads = 4;
-    traceRays(map, rays, a, o1, &sa);
-    traceRays(map, rays, b, o4, &sb);
+    EXPECT_TRUE(traceRays(map, rays, a, o1, &sa).isOk());
+    EXPECT_TRUE(traceRays(map, rays, b, o4, &sb).isOk());
     EXPECT_EQ(0, std::memcmp(a.data(), b.data(), a.size() * sizeof(Hit)));
     EXPECT_EQ(sa.cellsVisited, sb.cellsVisited);
     EXPECT_EQ(sa.subCellsVisited, sb.subCellsVisited);
@@ -304,16 +304,16 @@ TEST(Trace, ClippedGridFindsWhatIsInside) {
         wide.tmin = float(t0 - eps), wide.tmax = float(t1 + eps);
         narrow.tmin = float(t0 + eps), narrow.tmax = float(t1 - eps);
         std::vector<Hit> hw(1), hn(1);
-        traceRaysBruteForce(map, std::span(&wide, 1), hw, {});
-        traceRaysBruteForce(map, std::span(&narrow, 1), hn, {});
+        EXPECT_TRUE(traceRaysBruteForce(map, std::span(&wide, 1), hw, {}).isOk());
+        EXPECT_TRUE(traceRaysBruteForce(map, std::span(&narrow, 1), hn, {}).isOk());
         if ((hw[0].flags & kHit) != (hn[0].flags & kHit) || (hw[0].flags & hn[0].flags & kHit && hw[0].tri != hn[0].tri)) continue;
         clipped.push_back(in);
         kept.push_back(r);
     }
     ASSERT_GT(kept.size(), 2000u);
     std::vector<Hit> hit(kept.size()), bf(kept.size());
-    traceRays(map, kept, hit, {});
-    traceRaysBruteForce(map, clipped, bf, {});
+    EXPECT_TRUE(traceRays(map, kept, hit, {}).isOk());
+    EXPECT_TRUE(traceRaysBruteForce(map, clipped, bf, {}).isOk());
     const auto c = compareHits(g, kept, hit, bf, false);
     EXPECT_EQ(c.mismatches, 0u) << c.first;
     EXPECT_GT(c.hits, 200u);

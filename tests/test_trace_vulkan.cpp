@@ -50,7 +50,7 @@ protected:
         TraceStats gs, cs;
         Status s = sTracer->trace(rays, gpu, o, &gs, gc);
         ASSERT_TRUE(s.isOk()) << what << ": " << s.message();
-        traceRays(map, rays, cpu, o, &cs, cc);
+        EXPECT_TRUE(traceRays(map, rays, cpu, o, &cs, cc).isOk());
         std::size_t bad = 0, costDiff = 0;
         for (std::size_t i = 0; i < rays.size(); ++i) {
             const Hit &g = gpu[i], &c = cpu[i];

@@ -237,11 +237,11 @@ TEST(Watertight, CpuTracerNoLeaks) {
         for (const GridSpec& spec : gridsFor(c.mesh)) {
             ASSERT_TRUE((*b)->build({&v, 1}, spec).isOk()) << c.name;
             std::vector<Hit> hits(c.rays.size());
-            traceRays((*b)->result(), c.rays, hits, {});
+            EXPECT_TRUE(traceRays((*b)->result(), c.rays, hits, {}).isOk());
             total += leaks(c.rays, hits, c.name + " (CPU tracer, " + (spec.fitted ? "fitted" : "binary") + " grid)");
             TraceOptions any;
             any.anyHit = true;
-            traceRays((*b)->result(), c.rays, hits, any);
+            EXPECT_TRUE(traceRays((*b)->result(), c.rays, hits, any).isOk());
             total += leaks(c.rays, hits, c.name + " (CPU tracer, any hit)");
             traced += 2 * c.rays.size();
         }
@@ -261,7 +261,7 @@ TEST(Watertight, BruteForceNoLeaks) {
         std::vector<Ray> sample;
         for (std::size_t i = 0; i < c.rays.size(); i += stride) sample.push_back(c.rays[i]);
         std::vector<Hit> hits(sample.size());
-        traceRaysBruteForce((*b)->result(), sample, hits, {});
+        EXPECT_TRUE(traceRaysBruteForce((*b)->result(), sample, hits, {}).isOk());
         total += leaks(sample, hits, c.name + " (brute force)");
     }
     EXPECT_EQ(total, 0u);

@@ -122,7 +122,7 @@ RaySets makeRays(const bvx::Brickmap& map, const std::vector<glm::vec3>& vertice
     std::vector<bvx::Hit> hits(r.primary.size());
     bvx::TraceOptions o;
     o.threads = threads;
-    bvx::traceRays(map, r.primary, hits, o);
+    (void)bvx::traceRays(map, r.primary, hits, o);  // hits sized to the rays: cannot fail
     const glm::vec3 ext = map.grid.cellSize * glm::vec3(map.grid.dims);
     secondaryRays(r.primary, hits, 1e-4f * glm::length(ext), 0.1f * glm::length(bounds.hi - bounds.lo), ao, r.shadow, r.ao);
     return r;
@@ -146,7 +146,7 @@ TraceTimes measureTrace(const bvx::Brickmap& map, const LastFrame& last, const s
         }
         return median(ms);
     };
-    t.brickvox = timeIt([&] { bvx::traceRays(map, rays, bvxHits, o); });
+    t.brickvox = timeIt([&] { (void)bvx::traceRays(map, rays, bvxHits, o); });  // sized to the rays: cannot fail
     if (last.low) {
         t.embree = timeIt([&] { last.low->trace(rays, emb, anyHit, threads); });
         if (packetWidth) {

@@ -151,7 +151,7 @@ int replayRays(const Args& args, const std::vector<bvx::Ray>& rays, const TraceF
         std::vector<bvx::Hit> bf(rays.size());
         bvx::TraceOptions bo = opt;
         bo.threads = threads;
-        bvx::traceRaysBruteForce(*map, rays, bf, bo);
+        if (bvx::Status s = bvx::traceRaysBruteForce(*map, rays, bf, bo); !s) return fail("brute-force check failed: " + s.message());
         if (!opt.anyHit) {
             mismatches = countMismatches(map->grid, rays, hits, bf, first);
         } else {
@@ -306,8 +306,7 @@ int runTrace(int argc, char** argv) {
         if (vkTracer) return vkTracer->trace(r, h, o, st, c);
         bvx::TraceOptions oo = o;
         oo.threads = nThreads;
-        bvx::traceRays(*map, r, h, oo, st, c);
-        return bvx::Status::ok();
+        return bvx::traceRays(*map, r, h, oo, st, c);
     };
 
     if (rayFile) return replayRays(args, fileRays, trace, map, nThreads, frames ? frames->description() : scene.source, backend, *bld);
@@ -360,7 +359,7 @@ int runTrace(int argc, char** argv) {
         std::vector<bvx::Hit> bf(rays.size());
         bvx::TraceOptions bo;
         bo.threads = nThreads;
-        bvx::traceRaysBruteForce(*map, rays, bf, bo);
+        if (bvx::Status s = bvx::traceRaysBruteForce(*map, rays, bf, bo); !s) return fail("brute-force check failed: " + s.message());
         checkMs = since(t0);
         mismatches = countMismatches(g, rays, hits, bf, firstMismatch);
     }

@@ -55,11 +55,11 @@ CheckResult checkFrame(const FrameReadback& gpu, const bvx::Brickmap& cpu, const
     opt.anyHit = true;
     opt.maxSteps = push.maxSteps;
     std::vector<bvx::Hit> hits(shadowRays.size());
-    bvx::traceRays(cpu, shadowRays, hits, opt);
+    (void)bvx::traceRays(cpu, shadowRays, hits, opt);  // hits sized to the rays: cannot fail
     r.shadowRays = hits.size();
     for (std::size_t i = 0; i < hits.size(); ++i) r.shadowEqual += decision(hits[i]) == shadowGpu[i];
     hits.resize(aoRays.size());
-    bvx::traceRays(cpu, aoRays, hits, opt);
+    (void)bvx::traceRays(cpu, aoRays, hits, opt);
     r.aoRays = hits.size();
     for (std::size_t i = 0; i < hits.size(); ++i) r.aoEqual += decision(hits[i]) == aoGpu[i];
     return r;

@@ -1,5 +1,6 @@
 // Errors as values: no exception crosses the public API.
 #pragma once
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <variant>
@@ -18,19 +19,25 @@ enum class ErrorCode {
 
 const char* toString(ErrorCode code);
 
+// Thread-safety: a value type (copies are independent).
 class [[nodiscard]] Status {
 public:
     Status() = default;
-    Status(ErrorCode code, std::string message) : mCode(code), mMessage(std::move(message)) {}
+    Status(ErrorCode code, std::string message, std::int32_t vkResult = 0)
+        : mCode(code), mMessage(std::move(message)), mVkResult(vkResult) {}
     static Status ok() { return {}; }
     bool isOk() const { return mCode == ErrorCode::Ok; }
     explicit operator bool() const { return isOk(); }
     ErrorCode code() const { return mCode; }
     const std::string& message() const { return mMessage; }
+    // The VkResult of the failed Vulkan call behind this error (e.g. -2 for
+    // VK_ERROR_OUT_OF_DEVICE_MEMORY, -4 for VK_ERROR_DEVICE_LOST); 0 when no Vulkan call failed.
+    std::int32_t vkResult() const { return mVkResult; }
 
 private:
     ErrorCode mCode = ErrorCode::Ok;
     std::string mMessage;
+    std::int32_t mVkResult = 0;
 };
 
 // A value or the Status that explains why there is none.

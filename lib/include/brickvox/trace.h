@@ -50,10 +50,11 @@ struct RayCost {
 // overflows on every axis), or whose tmin/tmax is NaN gets flags = kInvalid (a miss). A ray that
 // reaches options.maxSteps gets kCapped, never a silent miss. Hits beyond the grid are not found:
 // triangles are listed only where they lie inside the grid.
-// Preconditions: `map` is a complete build result; out.size() >= rays.size() (only the first
-// min(sizes) rays are traced). Deterministic: hits and stats do not depend on options.threads.
-// `costs`, when not empty, receives the per-ray cost (its size must be >= rays.size()).
-void traceRays(const Brickmap& map, std::span<const Ray> rays, std::span<Hit> out, const TraceOptions& options,
+// Preconditions, checked (InvalidArgument, nothing written): out.size() >= rays.size(); `costs`
+// empty or costs.size() >= rays.size(). Not checked: `map` is a complete build result.
+// Deterministic: hits and stats do not depend on options.threads. `costs`, when not empty,
+// receives the per-ray cost. Thread-safe: concurrent calls on one map are fine (it is only read).
+Status traceRays(const Brickmap& map, std::span<const Ray> rays, std::span<Hit> out, const TraceOptions& options,
                TraceStats* stats = nullptr, std::span<RayCost> costs = {});
 
 // The acceptance epsilon, in units of t, for `ray` on `grid`: a hit is accepted in a sub-cell whose
@@ -67,8 +68,8 @@ float traceEpsilon(const GridDesc& grid, const Ray& ray);
 // The oracle: the watertight triangle test against every triangle of map.triangles (the tracer's own
 // intersection routine, so both agree bit for bit on each triangle), closest in [tmin, tmax], or
 // any with options.anyHit. Lowest triangle index wins exact ties. Same kInvalid rule as traceRays;
-// options.maxSteps is ignored. Multi-threaded, deterministic.
-void traceRaysBruteForce(const Brickmap& map, std::span<const Ray> rays, std::span<Hit> out, const TraceOptions& options);
+// options.maxSteps is ignored. Multi-threaded, deterministic. Same checked preconditions as traceRays.
+Status traceRaysBruteForce(const Brickmap& map, std::span<const Ray> rays, std::span<Hit> out, const TraceOptions& options);
 
 // Sums the per-ray flags of `hits` (rays, hits, capped, invalid) and `costs` (if not empty) into `stats`.
 void accumulateTraceStats(std::span<const Hit> hits, std::span<const RayCost> costs, TraceStats& stats);

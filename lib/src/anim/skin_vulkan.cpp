@@ -132,14 +132,14 @@ Status Skinner::init(std::span<const glm::vec3> bind, std::span<const glm::uvec4
     VkResult r = vkCreateDescriptorPool(c.device(), &dpci, nullptr, &mPool);
     if (r != VK_SUCCESS) {
         mPool = VK_NULL_HANDLE;
-        return Status(ErrorCode::DeviceError, "Skinner: vkCreateDescriptorPool failed: " + resultString(r));
+        return vkStatus(r, "Skinner: vkCreateDescriptorPool failed");
     }
     auto dsai = vkStruct<VkDescriptorSetAllocateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO);
     dsai.descriptorPool = mPool;
     dsai.descriptorSetCount = 1;
     dsai.pSetLayouts = &mPipeline.setLayout;
     r = vkAllocateDescriptorSets(c.device(), &dsai, &mSet);
-    if (r != VK_SUCCESS) return Status(ErrorCode::DeviceError, "Skinner: vkAllocateDescriptorSets failed: " + resultString(r));
+    if (r != VK_SUCCESS) return vkStatus(r, "Skinner: vkAllocateDescriptorSets failed");
     writeDescriptors();
     return Status::ok();
 }

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 
@@ -161,7 +162,12 @@ Result<GridDesc> fitGrid(const Bounds& b, std::uint32_t resolution) {
     }
     const glm::vec3 lo = b.lo, hi = b.hi, ext = hi - lo;
     float e = std::max({ext.x, ext.y, ext.z});
-    if (!std::isfinite(e)) return Status(ErrorCode::InvalidArgument, "scene bounds are not finite");
+    if (!std::isfinite(e)) {
+        char msg[160];
+        std::snprintf(msg, sizeof msg, "scene bounds are too large for a fitted grid: their extent overflows float (coordinates from %g to %g)",
+                      double(std::min({lo.x, lo.y, lo.z})), double(std::max({hi.x, hi.y, hi.z})));
+        return Status(ErrorCode::InvalidArgument, msg);
+    }
     if (!(e > 1e-30f)) e = std::max(1e-3f, std::max(std::fabs(lo.x), std::max(std::fabs(lo.y), std::fabs(lo.z)))) * 1e-3f;
     // resolution sub-cells cover the extent plus half a sub-cell of padding on each side.
     const float h = e / float(resolution - 1);

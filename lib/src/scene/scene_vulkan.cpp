@@ -280,7 +280,7 @@ private:
         pi.pPoolSizes = &ps;
         VkDescriptorPool pool;
         if (VkResult r = vkCreateDescriptorPool(mCtx->device(), &pi, nullptr, &pool); r != VK_SUCCESS)
-            return Status(ErrorCode::DeviceError, "vkCreateDescriptorPool: " + vk::resultString(r));
+            return vk::vkStatus(r, "vkCreateDescriptorPool");
         // The previous pool is idle (every build waits) and is freed with its sets.
         for (VkDescriptorPool p : mPools) vkDestroyDescriptorPool(mCtx->device(), p, nullptr);
         mPools = {pool};
@@ -293,7 +293,7 @@ private:
             ai.descriptorSetCount = 1;
             ai.pSetLayouts = &p.setLayout;
             if (VkResult r = vkAllocateDescriptorSets(mCtx->device(), &ai, &set); r != VK_SUCCESS)
-                return Status(ErrorCode::DeviceError, "vkAllocateDescriptorSets: " + vk::resultString(r));
+                return vk::vkStatus(r, "vkAllocateDescriptorSets");
             std::uint32_t b = 0;
             for (const vk::Buffer* buf : bufs) {
                 infos.push_back({buf->buffer, 0, VK_WHOLE_SIZE});

@@ -67,14 +67,14 @@ Result<std::unique_ptr<SubdivEvaluator>> SubdivEvaluator::create(std::shared_ptr
     pci.pPoolSizes = &size;
     if (VkResult r = vkCreateDescriptorPool(dev, &pci, nullptr, &ev->mPool); r != VK_SUCCESS) {
         ev->mPool = VK_NULL_HANDLE;
-        return deviceError("vkCreateDescriptorPool: " + resultString(r));
+        return vkStatus(r, "subdivision (Vulkan): vkCreateDescriptorPool");
     }
     auto ai = vkStruct<VkDescriptorSetAllocateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO);
     ai.descriptorPool = ev->mPool;
     ai.descriptorSetCount = 1;
     ai.pSetLayouts = &ev->mPipeline.setLayout;
     if (VkResult r = vkAllocateDescriptorSets(dev, &ai, &ev->mSet); r != VK_SUCCESS)
-        return deviceError("vkAllocateDescriptorSets: " + resultString(r));
+        return vkStatus(r, "subdivision (Vulkan): vkAllocateDescriptorSets");
     const Buffer* bufs[kBindings] = {&ev->mCage, &ev->mSizes, &ev->mOffsets, &ev->mIndices, &ev->mWeights, &ev->mRefined};
     VkDescriptorBufferInfo infos[kBindings];
     VkWriteDescriptorSet writes[kBindings];

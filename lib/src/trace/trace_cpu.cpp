@@ -383,6 +383,15 @@ void forRayBlocks(std::size_t n, unsigned threads, Fn&& fn) {
     for (auto& th : pool) th.join();
 }
 
+Status checkRayBuffers(const char* fn, std::size_t rays, std::size_t out, std::size_t costs) {
+    if (out < rays)
+        return Status(ErrorCode::InvalidArgument, std::string(fn) + ": out holds " + std::to_string(out) + " hits for " + std::to_string(rays) + " rays");
+    if (costs != 0 && costs < rays)
+        return Status(ErrorCode::InvalidArgument,
+                      std::string(fn) + ": costs holds " + std::to_string(costs) + " records for " + std::to_string(rays) + " rays");
+    return Status::ok();
+}
+
 }  // namespace
 
 float traceEpsilon(const GridDesc& g, const Ray& r) {
@@ -393,10 +402,11 @@ float traceEpsilon(const GridDesc& g, const Ray& r) {
     return pos / maxAbs(r.dir);
 }
 
-void traceRays(const Brickmap& map, std::span<const Ray> rays, std::span<Hit> out, const TraceOptions& options,
-               TraceStats* stats, std::span<RayCost> costs) {
-    const std::size_t n = std::min(rays.size(), out.size());
-    const bool keepCosts = costs.size() >= n;
+Status traceRays(const Brickmap& map, std::span<const Ray> rays, std::span<Hit> out, const TraceOptions& options,
+                 TraceStats* stats, std::span<RayCost> costs) {
+    if (Status s = checkRayBuffers("traceRays", rays.size(), out.size(), costs.size()); !s) return s;
+    const std::size_t n = rays.size();
+    const bool keepCosts = !costs.empty();
     std::vector<RayCost> local;
     if (!keepCosts && stats) local.resize(n);
     std::span<RayCost> cost = keepCosts ? costs : std::span<RayCost>(local);
@@ -409,6 +419,7 @@ void traceRays(const Brickmap& map, std::span<const Ray> rays, std::span<Hit> ou
         }
     });
     if (stats) accumulateTraceStats(out.first(n), cost, *stats);
+    return Status::ok();
 }
 
 void accumulateTraceStats(std::span<const Hit> hits, std::span<const RayCost> costs, TraceStats& s) {
@@ -425,8 +436,9 @@ void accumulateTraceStats(std::span<const Hit> hits, std::span<const RayCost> co
     }
 }
 
-void traceRaysBruteForce(const Brickmap& map, std::span<const Ray> rays, std::span<Hit> out, const TraceOptions& options) {
-    const std::size_t n = std::min(rays.size(), out.size());
+Status traceRaysBruteForce(const Brickmap& map, std::span<const Ray> rays, std::span<Hit> out, const TraceOptions& options) {
+    if (Status s = checkRayBuffers("traceRaysBruteForce", rays.size(), out.size(), 0); !s) return s;
+    const std::size_t n = rays.size();
     forRayBlocks(n, options.threads, [&](std::size_t lo, std::size_t hi) {
         for (std::size_t i = lo; i < hi; ++i) {
             const Ray& r = rays[i];
@@ -446,6 +458,7 @@ void traceRaysBruteForce(const Brickmap& map, std::span<const Ray> rays, std::sp
             out[i] = h;
         }
     });
+    return Status::ok();
 }
 
 }  // namespace bvx

@@ -75,7 +75,7 @@ struct VulkanTracer::Impl {
         pi.poolSizeCount = 1;
         pi.pPoolSizes = &ps;
         if (VkResult r = vkCreateDescriptorPool(dev, &pi, nullptr, &pool); r != VK_SUCCESS)
-            return device("vkCreateDescriptorPool: " + vk::resultString(r));
+            return vk::vkStatus(r, "VulkanTracer: vkCreateDescriptorPool");
         VkDescriptorSetLayout layouts[kRingSets + 1];
         std::fill(std::begin(layouts), std::end(layouts), pipeline.setLayout);
         VkDescriptorSet sets[kRingSets + 1];
@@ -85,7 +85,7 @@ struct VulkanTracer::Impl {
         ai.descriptorSetCount = kRingSets + 1;
         ai.pSetLayouts = layouts;
         if (VkResult r = vkAllocateDescriptorSets(dev, &ai, sets); r != VK_SUCCESS)
-            return device("vkAllocateDescriptorSets: " + vk::resultString(r));
+            return vk::vkStatus(r, "VulkanTracer: vkAllocateDescriptorSets");
         std::copy(sets, sets + kRingSets, ring);
         hostSet = sets[kRingSets];
         auto d = vk::createBuffer(*ctx, 16, vk::MemoryKind::Device);

@@ -73,7 +73,7 @@ public:
         pi.poolSizeCount = 1;
         pi.pPoolSizes = &ps;
         if (VkResult r = vkCreateDescriptorPool(mCtx->device(), &pi, nullptr, &mPool); r != VK_SUCCESS)
-            return Status(ErrorCode::DeviceError, "vkCreateDescriptorPool: " + resultString(r));
+            return vkStatus(r, "vkCreateDescriptorPool");
         std::uint32_t families = 0;
         vkGetPhysicalDeviceQueueFamilyProperties(mCtx->physicalDevice(), &families, nullptr);
         std::vector<VkQueueFamilyProperties> fp(families);

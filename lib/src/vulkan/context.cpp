@@ -26,9 +26,7 @@ constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
 
 Status deviceError(std::string msg) { return Status(ErrorCode::DeviceError, std::move(msg)); }
 
-Status vkError(const char* what, VkResult r) {
-    return deviceError(std::string(what) + " failed: " + resultString(r));
-}
+Status vkError(const char* what, VkResult r) { return vkStatus(r, std::string(what) + " failed"); }
 
 std::string lower(std::string_view s) {
     std::string out(s);
@@ -189,6 +187,11 @@ Result<int> selectDevice(const std::vector<Candidate>& all, const VulkanDeviceDe
 }
 
 }  // namespace
+
+Status vkStatus(VkResult r, const std::string& message) {
+    const bool oom = r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY;
+    return Status(oom ? ErrorCode::OutOfMemory : ErrorCode::DeviceError, message + ": " + resultString(r), std::int32_t(r));
+}
 
 std::string resultString(VkResult r) {
     switch (r) {
@@ -437,7 +440,7 @@ Result<std::shared_ptr<Context>> Context::create(const VulkanDeviceDesc& desc) {
     r = vkCreateDevice(ctx->mPhysical, &dci, nullptr, &ctx->mDevice);
     if (r != VK_SUCCESS) {
         ctx->mDevice = VK_NULL_HANDLE;
-        return deviceError(std::string("vkCreateDevice failed on ") + chosen.props.deviceName + ": " + resultString(r));
+        return vkStatus(r, std::string("vkCreateDevice failed on ") + chosen.props.deviceName);
     }
     vkGetDeviceQueue(ctx->mDevice, ctx->mQueueFamily, 0, &ctx->mQueue);
     return ctx;
@@ -487,11 +490,7 @@ Result<Buffer> createBuffer(const Context& ctx, VkDeviceSize size, MemoryKind ki
                 extraUsage;
     bci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
     VkResult r = vkCreateBuffer(ctx.device(), &bci, nullptr, &b.buffer);
-    if (r != VK_SUCCESS) {
-        ErrorCode code = (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY) ? ErrorCode::OutOfMemory
-                                                                                                   : ErrorCode::DeviceError;
-        return Status(code, std::string("vkCreateBuffer (") + std::to_string(size) + " bytes) failed: " + resultString(r));
-    }
+    if (r != VK_SUCCESS) return vkStatus(r, std::string("vkCreateBuffer (") + std::to_string(size) + " bytes) failed");
 
     VkMemoryRequirements req{};
     vkGetBufferMemoryRequirements(ctx.device(), b.buffer, &req);
@@ -530,10 +529,7 @@ Result<Buffer> createBuffer(const Context& ctx, VkDeviceSize size, MemoryKind ki
     r = vkAllocateMemory(ctx.device(), &mai, nullptr, &b.memory);
     if (r != VK_SUCCESS) {
         vkDestroyBuffer(ctx.device(), b.buffer, nullptr);
-        ErrorCode code = (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY) ? ErrorCode::OutOfMemory
-                                                                                                   : ErrorCode::DeviceError;
-        return Status(code, std::string("vkAllocateMemory (") + kindName + ", " + std::to_string(req.size) +
-                                " bytes) failed: " + resultString(r));
+        return vkStatus(r, std::string("vkAllocateMemory (") + kindName + ", " + std::to_string(req.size) + " bytes) failed");
     }
     r = vkBindBufferMemory(ctx.device(), b.buffer, b.memory, 0);
     if (r == VK_SUCCESS && kind == MemoryKind::HostVisible) {
@@ -575,7 +571,7 @@ Result<Pipeline> createPipeline(const Context& ctx, std::span<const std::uint32_
     smci.pCode = spirv.data();
     VkShaderModule module = VK_NULL_HANDLE;
     VkResult r = vkCreateShaderModule(dev, &smci, nullptr, &module);
-    if (r != VK_SUCCESS) return deviceError("vkCreateShaderModule (" + label + ") failed: " + resultString(r));
+    if (r != VK_SUCCESS) return vkStatus(r, "vkCreateShaderModule (" + label + ") failed");
 
     std::vector<VkDescriptorSetLayoutBinding> lb(bindings);
     for (std::uint32_t i = 0; i < bindings; ++i) {
@@ -614,7 +610,7 @@ Result<Pipeline> createPipeline(const Context& ctx, std::span<const std::uint32_
     vkDestroyShaderModule(dev, module, nullptr);
     if (r != VK_SUCCESS) {
         destroyPipeline(ctx, p);
-        return deviceError("creating compute pipeline " + label + " failed: " + resultString(r));
+        return vkStatus(r, "creating compute pipeline " + label + " failed");
     }
     return p;
 }
@@ -701,8 +697,10 @@ Status Submitter::submitAndWait() {
     }
     r = vkWaitForFences(dev, 1, &mFence, VK_TRUE, kFenceTimeoutNs);
     if (r == VK_TIMEOUT)
-        return deviceError("Vulkan submission timeout: the GPU did not finish within " +
-                           std::to_string(kFenceTimeoutNs / 1000000000ull) + " s on " + mCtx->deviceName());
+        return Status(ErrorCode::DeviceError,
+                      "Vulkan submission timeout: the GPU did not finish within " + std::to_string(kFenceTimeoutNs / 1000000000ull) +
+                          " s on " + mCtx->deviceName() + " (vkWaitForFences: VK_TIMEOUT)",
+                      std::int32_t(VK_TIMEOUT));
     if (r != VK_SUCCESS) return vkError("vkWaitForFences", r);
     return Status::ok();
 }

@@ -17,6 +17,10 @@ namespace bvx::vk {
 
 std::string resultString(VkResult r);
 
+// A failed Vulkan call as a Status carrying r (Status::vkResult): OutOfMemory for the out-of-memory
+// results, else DeviceError; the message is `message` + ": " + the result's name.
+Status vkStatus(VkResult r, const std::string& message);
+
 class Context {
 public:
     // Creates (or adopts, for an external device) the device. Requires Vulkan 1.2 and shaderInt64.

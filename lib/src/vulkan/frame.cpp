@@ -109,7 +109,7 @@ Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescrip
         ai.pSetLayouts = layouts;
         VkDescriptorSet sets[1 + kScanSets];
         if (VkResult r = vkAllocateDescriptorSets(ctx.device(), &ai, sets); r != VK_SUCCESS)
-            return Status(ErrorCode::DeviceError, "vkAllocateDescriptorSets: " + resultString(r));
+            return vkStatus(r, "vkAllocateDescriptorSets");
         frameSet = sets[0];
         for (std::uint32_t i = 0; i < kScanSets; ++i) scanSets[i] = sets[i + 1];
     }
@@ -177,7 +177,7 @@ Status FrameResources::ensureGatherSets(const Context& ctx, const Pipelines& pl,
     pi.pPoolSizes = &ps;
     if (VkResult r = vkCreateDescriptorPool(ctx.device(), &pi, nullptr, &gatherPool); r != VK_SUCCESS) {
         gatherPool = VK_NULL_HANDLE;
-        return Status(ErrorCode::DeviceError, "vkCreateDescriptorPool: " + resultString(r));
+        return vkStatus(r, "vkCreateDescriptorPool");
     }
     std::vector<VkDescriptorSetLayout> layouts(n, pl.gather.setLayout);
     VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
@@ -187,7 +187,7 @@ Status FrameResources::ensureGatherSets(const Context& ctx, const Pipelines& pl,
     gatherSets.resize(n);
     if (VkResult r = vkAllocateDescriptorSets(ctx.device(), &ai, gatherSets.data()); r != VK_SUCCESS) {
         gatherSets.clear();
-        return Status(ErrorCode::DeviceError, "vkAllocateDescriptorSets: " + resultString(r));
+        return vkStatus(r, "vkAllocateDescriptorSets");
     }
     return Status::ok();
 }

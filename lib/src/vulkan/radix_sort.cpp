@@ -143,7 +143,7 @@ Status RadixSorter::bind(const Context& ctx, const RadixSortPipelines& pipelines
         VkResult r = vkCreateDescriptorPool(dev, &dpci, nullptr, &mPool);
         if (r != VK_SUCCESS) {
             mPool = VK_NULL_HANDLE;
-            return fail(Status(ErrorCode::DeviceError, "radix sort: vkCreateDescriptorPool failed: " + resultString(r)));
+            return fail(vkStatus(r, "radix sort: vkCreateDescriptorPool failed"));
         }
         // Every radix pipeline has an identically defined set layout: the sets bind to all of them.
         VkDescriptorSetLayout layouts[2] = {pipelines.hist.setLayout, pipelines.hist.setLayout};
@@ -156,7 +156,7 @@ Status RadixSorter::bind(const Context& ctx, const RadixSortPipelines& pipelines
         if (r != VK_SUCCESS) {
             vkDestroyDescriptorPool(dev, mPool, nullptr);
             mPool = VK_NULL_HANDLE;
-            return fail(Status(ErrorCode::DeviceError, "radix sort: vkAllocateDescriptorSets failed: " + resultString(r)));
+            return fail(vkStatus(r, "radix sort: vkAllocateDescriptorSets failed"));
         }
         rewrite = true;
     }
