@@ -66,6 +66,12 @@ brickvox_test(test_trace_vulkan)
 brickvox_test(test_watertight)
 # Garbage geometry and rays, the ray-buffer preconditions (both backends).
 brickvox_test(test_garbage)
+# Allocation failure injected at every point of a build (host and Vulkan), nothing leaked.
+brickvox_test(test_alloc_failure)
+target_link_libraries(test_alloc_failure PRIVATE ${CMAKE_DL_LIBS})
+# Soak: 10,000 animated CPU frames, 600 Vulkan frames, 10,000 builder cycles; memory stays flat.
+brickvox_test(test_soak)
+target_link_libraries(test_soak PRIVATE ${CMAKE_DL_LIBS})
 if(BRICKVOX_BUILD_TOOLS)
   # brickvox trace: every primary ray checked against brute force on the GPU tracer; --time is later work.
   add_test(NAME Cli.TraceCheckVulkan COMMAND $<TARGET_FILE:brickvox_cli> trace ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb

@@ -33,6 +33,8 @@ public:
     // The VkResult of the failed Vulkan call behind this error (e.g. -2 for
     // VK_ERROR_OUT_OF_DEVICE_MEMORY, -4 for VK_ERROR_DEVICE_LOST); 0 when no Vulkan call failed.
     std::int32_t vkResult() const { return mVkResult; }
+    // The same error with `context` in front of its message (code and VkResult kept).
+    Status prefixed(const std::string& context) const { return Status(mCode, context + mMessage, mVkResult); }
 
 private:
     ErrorCode mCode = ErrorCode::Ok;

@@ -4,6 +4,7 @@
 #include "brickvox/builder.h"
 #include "brickvox/mesh.h"
 #include "brickvox/status.h"
+#include "core/guard.h"
 
 namespace bvx {
 
@@ -90,8 +91,10 @@ Result<std::unique_ptr<Builder>> createVulkanBuilder(const BuilderDesc& d);
 }
 
 Result<std::unique_ptr<Builder>> Builder::create(const BuilderDesc& desc) {
-    if (desc.backend == Backend::Cpu) return cpu::createCpuBuilder(desc);
-    return vk::createVulkanBuilder(desc);
+    return detail::guarded("Builder::create", "", [&]() -> Result<std::unique_ptr<Builder>> {
+        if (desc.backend == Backend::Cpu) return cpu::createCpuBuilder(desc);
+        return vk::createVulkanBuilder(desc);
+    });
 }
 
 }  // namespace bvx

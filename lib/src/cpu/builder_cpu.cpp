@@ -6,6 +6,7 @@
 
 #include "brickvox/builder.h"
 #include "core/grid_scan.h"
+#include "core/guard.h"
 #include "core/parallel.h"
 #include "cpu/stages.h"
 
@@ -19,13 +20,7 @@ public:
     // A frame that runs out of host memory fails with OutOfMemory and leaves the previous result
     // as it was (the frame is built into mNext); no exception leaves the library.
     Status build(std::span<const MeshView> meshes, const GridSpec& spec) override {
-        try {
-            return buildFrame(meshes, spec);
-        } catch (const std::bad_alloc&) {
-            return Status(ErrorCode::OutOfMemory, "CPU build: out of host memory for this frame; the previous result is kept");
-        } catch (const std::exception& e) {
-            return Status(ErrorCode::DeviceError, std::string("CPU build failed: ") + e.what() + "; the previous result is kept");
-        }
+        return detail::guarded("CPU build", "; the previous result is kept", [&] { return buildFrame(meshes, spec); });
     }
     const Brickmap& result() const override { return mResult; }
     const BuildStats& stats() const override { return mStats; }

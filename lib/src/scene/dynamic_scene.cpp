@@ -72,7 +72,7 @@ public:
 
     Result<MeshHandle> addSubdivMesh(const SubdivSurface& surface, std::span<const glm::vec3> cagePoints, std::string name) override {
         std::vector<glm::vec3> refined;
-        if (Status s = surface.refineCpu(cagePoints, refined); !s) return Status(s.code(), "addSubdivMesh '" + name + "': " + s.message());
+        if (Status s = surface.refineCpu(cagePoints, refined); !s) return s.prefixed("addSubdivMesh '" + name + "': ");
         auto m = makeMesh(refined, surface.triangles(), std::move(name), "addSubdivMesh");
         if (!m) return m.status();
         m->subdiv = std::make_shared<const SubdivSurface>(surface);

@@ -161,7 +161,7 @@ std::string describe(const std::exception& e) {
 
 Status exportVdb(const Brickmap& map, const std::string& path, const VdbExportOptions& opts) {
     if (path.empty()) return Status(ErrorCode::InvalidArgument, "exportVdb: empty path");
-    if (Status s = checkMap(map); !s) return Status(s.code(), path + ": " + s.message());
+    if (Status s = checkMap(map); !s) return s.prefixed(path + ": ");
     const std::string tmp = path + ".tmp";
     std::error_code ec;
     try {

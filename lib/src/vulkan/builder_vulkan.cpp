@@ -10,6 +10,7 @@
 #include "brickvox/builder.h"
 #include "brickvox/vulkan_frame.h"
 #include "core/gather.h"
+#include "core/guard.h"
 #include "vulkan/builder_device.h"
 #include "vulkan/context.h"
 #include "vulkan/frame.h"
@@ -98,6 +99,9 @@ public:
 
     // ---- build(): record into the builder's own command buffer, submit, wait.
     Status build(std::span<const MeshView> meshes, const GridSpec& spec) override {
+        return detail::guarded("Vulkan build", "; the previous result is kept", [&] { return buildChecked(meshes, spec); });
+    }
+    Status buildChecked(std::span<const MeshView> meshes, const GridSpec& spec) {
         const auto start = std::chrono::steady_clock::now();
         if (Status s = checkSpec(spec); !s) return s;
         std::uint64_t total = 0;
@@ -112,6 +116,10 @@ public:
     // Device-side input written by `pre` into `external` (DynamicScene), built and waited for.
     Status buildExternal(std::uint32_t triCount, VkBuffer external, const std::function<void(VkCommandBuffer)>& pre,
                          const GridSpec& spec) {
+        return detail::guarded("Vulkan build", "; the previous result is kept", [&] { return buildExternalChecked(triCount, external, pre, spec); });
+    }
+    Status buildExternalChecked(std::uint32_t triCount, VkBuffer external, const std::function<void(VkCommandBuffer)>& pre,
+                                const GridSpec& spec) {
         const auto start = std::chrono::steady_clock::now();
         if (Status s = checkSpec(spec); !s) return s;
         FrameInput in;
@@ -123,6 +131,9 @@ public:
 
     // ---- the record path
     Result<VulkanRecordedFrame> record(VkCommandBuffer cmd, FrameInput in, const GridSpec& spec, std::span<const MeshView>* host) {
+        return detail::guarded("recordBuild", "", [&] { return recordChecked(cmd, in, spec, host); });
+    }
+    Result<VulkanRecordedFrame> recordChecked(VkCommandBuffer cmd, FrameInput in, const GridSpec& spec, std::span<const MeshView>* host) {
         const auto start = std::chrono::steady_clock::now();
         if (cmd == VK_NULL_HANDLE) return Status(ErrorCode::InvalidArgument, "recordBuild: no command buffer");
         if (Status s = checkSpec(spec); !s) return s;

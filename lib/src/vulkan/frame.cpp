@@ -68,7 +68,9 @@ Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescrip
     s.subCap = std::max(s.subCap, capacity.subCap);
     s.clipCap = std::max(s.clipCap, capacity.clipCap);
     s.nodeCap = std::max(s.nodeCap, capacity.nodeCap);
-    bool dirty = frameSet == VK_NULL_HANDLE;
+    // Stale descriptors outlive a failed call: a buffer replaced before a later step failed (out of
+    // memory, a throw) is written into the sets by the next call that gets through.
+    if (frameSet == VK_NULL_HANDLE) descriptorsStale = true;
     for (std::uint32_t b = 0; b < BVX_FRAME_BINDINGS; ++b) {
         const VkDeviceSize need = std::max<VkDeviceSize>(16, bindingBytes(b, s)) + kGuardBytes;
         if (need > maxRange)
@@ -76,21 +78,21 @@ Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescrip
                                                       " bytes, more than this device's maxStorageBufferRange (" +
                                                       std::to_string(maxRange) + "); use a coarser grid or fewer triangles");
         if (buffers[b].buffer && buffers[b].size >= need) continue;
+        descriptorsStale = true;
+        guardsPending = true;
         destroyBuffer(ctx, buffers[b]);
         auto r = createBuffer(ctx, need, MemoryKind::Device, b == BVX_B_INFO ? VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT : 0);
-        if (!r) return Status(r.status().code(), std::string("Vulkan buffer '") + kBindingNames[b] + "': " + r.status().message());
+        if (!r) return r.status().prefixed(std::string("Vulkan buffer '") + kBindingNames[b] + "': ");
         buffers[b] = *r;
-        dirty = true;
-        guardsPending = true;
     }
     const VkDeviceSize chunks =
         (std::max({s.brickCap * kBrickCells + 1, s.triangles + 1, s.cellCap + 1}) + kScanChunk - 1) / kScanChunk;
     if (!partials.buffer || partials.size < chunks * 4) {
+        descriptorsStale = true;
         destroyBuffer(ctx, partials);
         auto r = createBuffer(ctx, std::max<VkDeviceSize>(16, chunks * 4), MemoryKind::Device);
         if (!r) return r.status();
         partials = *r;
-        dirty = true;
     }
     if (!readback.buffer) {
         auto r = createBuffer(ctx, sizeof(FrameInfo), MemoryKind::HostVisible);
@@ -98,7 +100,7 @@ Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescrip
         readback = *r;
     }
     capacity = s;
-    if (!dirty) return Status::ok();
+    if (!descriptorsStale) return Status::ok();
 
     if (frameSet == VK_NULL_HANDLE) {
         VkDescriptorSetLayout layouts[1 + kScanSets] = {pl.setup.setLayout};
@@ -145,6 +147,7 @@ Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescrip
                                   B[BVX_B_BRICK_TRIS].buffer, info, offsetof(FrameInfo, subCellEntries), s.subCap);
         !st)
         return st;
+    descriptorsStale = false;
     return Status::ok();
 }
 

@@ -62,6 +62,7 @@ public:
     FrameSizes capacity;  // what the buffers hold now
     VkBuffer boundInput = VK_NULL_HANDLE;
     bool guardsPending = false;  // guard bands to fill at the next recorded frame
+    bool descriptorsStale = true;  // the sets do not hold the current buffers yet
     VkDescriptorPool gatherPool = VK_NULL_HANDLE;
     std::vector<VkDescriptorSet> gatherSets;
 
