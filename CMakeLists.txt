@@ -22,6 +22,10 @@ if(BRICKVOX_X86_64_V2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$
   add_compile_options(-march=x86-64-v2)
 endif()
 
+# Sanitizer builds: ASan+UBSan or TSan over everything (cmake/brickvoxSanitizers.cmake, .ci/run).
+set(BRICKVOX_SANITIZE "" CACHE STRING "Build with -fsanitize=LIST: address,undefined | thread (empty: none)")
+include(cmake/brickvoxSanitizers.cmake)
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 

@@ -61,6 +61,10 @@ include(${PROJECT_SOURCE_DIR}/cmake/brickvoxOpenSubdiv.cmake)
 target_link_libraries(brickvox PRIVATE OpenSubdiv::osdCPU)
 install(FILES ${PROJECT_SOURCE_DIR}/cmake/brickvoxOpenSubdiv.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brickvox)
 set_target_properties(brickvox PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME brickvox)
+if(BRICKVOX_SANITIZE)
+  # A sanitized static brickvox needs the sanitizer runtime wherever it is linked (the installed package too).
+  target_link_options(brickvox INTERFACE -fsanitize=${BRICKVOX_SANITIZE})
+endif()
 set(BRICKVOX_EXPORTED brickvox)
 
 if(BRICKVOX_WITH_OPENVDB)

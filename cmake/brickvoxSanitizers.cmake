@@ -1,0 +1,38 @@
+# BRICKVOX_SANITIZE (issue 12): the whole tree (library, tools, samples, tests) built with
+# -fsanitize=<list>, "address,undefined" or "thread" (g++ 12; ASan and TSan do not combine).
+# Every ctest run of the build gets the runtime options and our suppressions from
+# cmake/sanitizers/ through <build>/sanitizer_env.cmake, which ctest reads before any test.
+if(NOT BRICKVOX_SANITIZE)
+  return()
+endif()
+if(BRICKVOX_SANITIZE MATCHES "address|leak" AND BRICKVOX_SANITIZE MATCHES "thread")
+  message(FATAL_ERROR "BRICKVOX_SANITIZE=${BRICKVOX_SANITIZE}: ThreadSanitizer does not combine with address/leak")
+endif()
+set(brickvox_sanitize_flags -fsanitize=${BRICKVOX_SANITIZE} -fno-omit-frame-pointer)
+if(BRICKVOX_SANITIZE MATCHES "undefined")
+  # A UB report fails the test (exit code) instead of printing and going on.
+  list(APPEND brickvox_sanitize_flags -fno-sanitize-recover=undefined)
+endif()
+add_compile_options(${brickvox_sanitize_flags})
+add_link_options(-fsanitize=${BRICKVOX_SANITIZE})
+message(STATUS "brickvox: sanitizers ${BRICKVOX_SANITIZE}")
+
+set(supp ${PROJECT_SOURCE_DIR}/cmake/sanitizers)
+# Options: halt and exit non-zero on the first report; detect_leaks on for ASan (default on Linux,
+# stated); abort_on_error off so ctest sees the report and an exit code, not a core dump.
+set(asan_opts "detect_leaks=1:abort_on_error=0:halt_on_error=1:detect_stack_use_after_return=1:strict_string_checks=1:check_initialization_order=1:suppressions=${supp}/asan.supp")
+set(lsan_opts "suppressions=${supp}/lsan.supp:print_suppressions=0")
+set(ubsan_opts "print_stacktrace=1:halt_on_error=1:suppressions=${supp}/ubsan.supp")
+set(tsan_opts "halt_on_error=1:second_deadlock_stack=1:suppressions=${supp}/tsan.supp")
+# ctest evaluates this file in its own process before running the tests; set(ENV) there is
+# inherited by every test, gtest-discovered or not (gtest_discover_tests's PROPERTIES cannot
+# carry a list of ENVIRONMENT entries). Options already in the caller's environment come last,
+# so they win.
+file(WRITE ${PROJECT_BINARY_DIR}/sanitizer_env.cmake
+"# Written by cmake/brickvoxSanitizers.cmake (BRICKVOX_SANITIZE=${BRICKVOX_SANITIZE}).
+set(ENV{ASAN_OPTIONS} \"${asan_opts}:\$ENV{ASAN_OPTIONS}\")
+set(ENV{LSAN_OPTIONS} \"${lsan_opts}:\$ENV{LSAN_OPTIONS}\")
+set(ENV{UBSAN_OPTIONS} \"${ubsan_opts}:\$ENV{UBSAN_OPTIONS}\")
+set(ENV{TSAN_OPTIONS} \"${tsan_opts}:\$ENV{TSAN_OPTIONS}\")
+")
+set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY TEST_INCLUDE_FILES ${PROJECT_BINARY_DIR}/sanitizer_env.cmake)
