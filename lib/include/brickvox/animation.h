@@ -81,6 +81,8 @@ struct Animation {
     double duration = 0.0;              // largest key time; the timeline starts at 0
 };
 
+// Thread safety: plain data; the functions of this header only read their const inputs (the loader
+// keeps no global state), so threads may share one model, each evaluating into its own Pose.
 struct AnimatedModel {
     std::string source;
     std::vector<AnimNode> nodes;

@@ -12,6 +12,8 @@ namespace bvx {
 // All lists are sorted by triangle index, so a build is deterministic. Memory follows the occupied
 // cells, not the grid's box: the top level is a sparse tree over the coarse cells (brickvox_layout.h:
 // TreeNode, bvxTreeLevels, bvxCellKey), and every per-cell array exists for occupied cells only.
+// Thread safety: plain data whose const members only read: any number of threads may read (and
+// trace) one Brickmap while none modifies it.
 struct Brickmap {
     GridDesc grid{};
     std::vector<TreeNode> topNodes;           // per top cell (bvxTopDims): its level-L node (mask 0: empty)

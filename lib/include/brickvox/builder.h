@@ -17,6 +17,7 @@ namespace bvx {
 enum class Backend { Cpu, Vulkan };
 const char* toString(Backend b);
 
+// Plain data (as are the other structs of these headers: share them read-only, or copy).
 struct BuilderDesc {
     Backend backend = Backend::Cpu;
     unsigned threads = 0;  // CPU backend worker threads; 0 = hardware concurrency
@@ -41,6 +42,10 @@ struct BuilderDesc {
 // Builds one brickmap per frame.
 // Usage: auto b = Builder::create(desc); per frame: b->build(meshes, spec); b->result().
 // A failed build returns its Status and leaves the previous result intact.
+// Thread safety: one thread at a time per Builder, const members included (a Vulkan result()
+// downloads on its first call); the CPU backend's worker threads are internal. Distinct Builders
+// may run concurrently (Vulkan ones sharing an external VkQueue not: its access is externally
+// synchronized).
 class Builder {
 public:
     static Result<std::unique_ptr<Builder>> create(const BuilderDesc& desc = {});

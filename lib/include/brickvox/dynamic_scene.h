@@ -23,6 +23,8 @@ using InstanceHandle = std::uint32_t;
 // moved, then build(spec) and read result() / vulkanBuffers() / stats() of builder().
 // TriRecord ids: meshId = the MeshHandle, instanceId = the InstanceHandle, primId = the triangle
 // within the mesh. Triangles are numbered instance by instance, in the order instances were added.
+// Thread safety: one thread at a time per DynamicScene and its builder(); distinct scenes may run
+// concurrently (as distinct Builders).
 class DynamicScene {
 public:
     static Result<std::unique_ptr<DynamicScene>> create(const BuilderDesc& desc = {});

@@ -86,6 +86,7 @@ Result<FrameGrid> anchorGrid(const Bounds& bounds, float cellSize, const glm::ve
 // lengths (dx*dx + dy*dy) + dz*dz in fp32 without contraction, binned by their binary exponent
 // (the float's biased exponent, 0..255): each triangle's shortest edge in `shortest` (the size
 // rule) and its longest in `longest` (the memory estimate). The GPU's bounds pass makes the same.
+// Thread safety: plain data (add() writes); the grid functions of this header keep no state.
 struct EdgeHistogram {
     std::array<std::uint32_t, 256> shortest{}, longest{};
     std::uint64_t total = 0;

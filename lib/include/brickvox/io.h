@@ -12,6 +12,8 @@ namespace bvx {
 // world transform, at the bind pose; other modes are skipped with a warning naming them.
 // OBJ: polygons fan-triangulated, negative indices, OpenSubdiv `t` tags ignored.
 // Errors name the file and the element.
+// Thread safety: the loaders and scene makers of this header keep no global state: they may run
+// on several threads at once.
 Result<Scene> loadScene(const std::string& path);
 Result<Scene> loadGltf(const std::string& path);
 Result<Scene> loadObj(const std::string& path);

@@ -16,6 +16,7 @@ enum class IndexType : std::uint8_t { None, U16, U32 };
 // starting with 3 floats (x,y,z). With IndexType::None, triangle t uses vertices 3t..3t+2;
 // otherwise `indices` holds `triangleCount` triples of `indexType`, `indexStride` bytes between
 // triangles (0 = tightly packed). Memory must stay valid during the build call only.
+// Thread safety: builds only read through it: builds on several threads may share one view.
 struct MeshView {
     const void* positions = nullptr;
     std::size_t positionStride = 3 * sizeof(float);
@@ -38,6 +39,7 @@ struct Mesh {
 };
 
 // A set of meshes, e.g. one loaded file or the built-in procedural scene.
+// Thread safety (Mesh, Scene): plain data; concurrent reads are safe.
 struct Scene {
     std::string source;  // file path, or "builtin:<name>"
     std::vector<Mesh> meshes;

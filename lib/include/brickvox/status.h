@@ -18,6 +18,8 @@ enum class ErrorCode {
 
 const char* toString(ErrorCode code);
 
+// Thread safety (Status and Result): values, like std::string: concurrent reads of one object
+// are safe; a write needs exclusive access.
 class [[nodiscard]] Status {
 public:
     Status() = default;

@@ -62,6 +62,8 @@ std::optional<SubdivScheme> subdivSchemeFromFileName(const std::string& path);
 // A cage refined uniformly to `level`: the stencil table (each refined point a weighted sum of
 // cage points, OpenSubdiv Far::StencilTable factorized to the cage) and the triangles of the
 // refined surface (quads split into 2 triangles with the quad's winding).
+// Thread safety: immutable once created: any number of threads may call its const members (and
+// build from it) at once; create() and loadSubdivObj() may run on several threads at once.
 class SubdivSurface {
 public:
     static constexpr int kMinLevel = 1, kMaxLevel = 4;
@@ -71,8 +73,9 @@ public:
     // an edge shared by more than two faces, or used twice in one direction (inconsistent
     // winding); a vertex where separate fans of faces meet; Loop with a non-triangle; a crease
     // that is not a cage edge; negative or non-finite sharpness; non-finite points. No repairs.
-    // OpenSubdiv's own errors/warnings during the call are routed into the Status (this replaces
-    // Far's process-wide error and warning callbacks while it runs).
+    // OpenSubdiv's own errors/warnings during the call are routed into the Status (the first call
+    // installs brickvox's handlers as Far's process-wide error and warning callbacks, once;
+    // outside create() they print to stderr as Far's defaults do).
     static Result<SubdivSurface> create(const SubdivCage& cage, int level);
 
     // The CPU oracle: refined[i] = sum_j weight_ij * cagePoints[index_ij].

@@ -53,6 +53,8 @@ struct RayCost {
 // Preconditions: `map` is a complete build result; out.size() >= rays.size() (only the first
 // min(sizes) rays are traced). Deterministic: hits and stats do not depend on options.threads.
 // `costs`, when not empty, receives the per-ray cost (its size must be >= rays.size()).
+// Thread safety: reads `map` and `rays` only and keeps no state: several threads may trace one map
+// at once, each call with its own worker threads (options.threads); likewise traceRaysBruteForce.
 void traceRays(const Brickmap& map, std::span<const Ray> rays, std::span<Hit> out, const TraceOptions& options,
                TraceStats* stats = nullptr, std::span<RayCost> costs = {});
 

@@ -15,6 +15,8 @@
 
 namespace bvx {
 
+// Thread safety: one thread at a time per tracer, and not while its builder builds (they share the
+// builder's VkQueue); tracers of distinct builders may run concurrently.
 class VulkanTracer {
 public:
     // Creates a tracer on the device and queue of `builder`, which must have Backend::Vulkan and

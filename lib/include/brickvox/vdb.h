@@ -9,6 +9,8 @@
 
 namespace bvx {
 
+// Thread safety: exportVdb and validateOccupancy may run on several threads at once (they only read
+// `map`; OpenVDB's initialize() is thread-safe, its tools use TBB's shared pool).
 struct VdbExportOptions {
     bool coarseCells = false;  // also write a BoolGrid "cells" at coarse resolution
 };

@@ -21,6 +21,8 @@ using VulkanMessageCallback = std::function<void(VulkanMessageSeverity, const ch
 // External device: set `instance`, `physicalDevice`, `device`, `queueFamily` and `queue`; brickvox
 // uses them and never destroys them. The device must be Vulkan 1.2 with the features shaderInt64
 // and scalarBlockLayout enabled, and `queueFamily` must support compute.
+// Thread safety: onMessage is called on whichever thread is in a Vulkan call of the builder's
+// device (with distinct builders, possibly at once): a callback shared by them must be thread-safe.
 struct VulkanDeviceDesc {
     int deviceIndex = -1;
     std::string deviceName;

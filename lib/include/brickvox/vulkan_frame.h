@@ -70,6 +70,8 @@ struct VulkanRecordedFrame {
     VulkanBufferRange frameInfo;
 };
 
+// Thread safety: recordBuild() is a build of `builder` (one thread at a time per builder) and a
+// write to `cmd` (externally synchronized, as Vulkan requires of command buffers).
 // Records a build of `meshes` (device buffers) into `cmd`. The builder must be Backend::Vulkan.
 // `cmd` must be in the recording state, outside a render pass. After it, builder.vulkanBuffers()
 // names this frame's buffers at their capacity (the exact counts are in frameInfo), and
