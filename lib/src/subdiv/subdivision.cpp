@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <string>
 #include <unordered_map>
@@ -50,8 +51,13 @@ void onOsdWarning(const char* msg) {
 struct OsdCapture {
     std::string messages;
     OsdCapture() {
-        Far::SetErrorCallback(&onOsdError);
-        Far::SetWarningCallback(&onOsdWarning);
+        // Once per process: Far's setters write a global unguarded ("not thread-safe"), and
+        // create() may run on several threads at once; the callbacks route per thread anyway.
+        static std::once_flag installed;
+        std::call_once(installed, [] {
+            Far::SetErrorCallback(&onOsdError);
+            Far::SetWarningCallback(&onOsdWarning);
+        });
         tOsdMessages = &messages;
     }
     ~OsdCapture() { tOsdMessages = nullptr; }
