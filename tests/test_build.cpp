@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 #include <set>
+#include <thread>
 
 #include "soup.h"
 #include "brickvox/builder.h"
@@ -156,6 +157,29 @@ TEST(Build, DeterministicAcrossRunsAndThreadCounts) {
     ASSERT_TRUE(two->build({&v, 1}, GridSpec::fit(128)).isOk());
     EXPECT_TRUE(sameMap(one->result(), two->result()));
     EXPECT_GT(one->stats().bricks, 100u);
+}
+
+// The headers' thread-safety contract: distinct builders may run on distinct threads at once,
+// each with its own worker threads, and read the same input meshes (run under TSan too).
+TEST(Build, DistinctBuildersOnDistinctThreads) {
+    Soup s = randomSoup(3, 2000);
+    const MeshView v = s.view();
+    auto reference = cpuBuilder(1);
+    ASSERT_TRUE(reference->build({&v, 1}, GridSpec::fit(96)).isOk());
+    constexpr int kThreads = 3;
+    std::vector<std::unique_ptr<Builder>> builders;
+    for (int t = 0; t < kThreads; ++t) builders.push_back(cpuBuilder(2));
+    std::vector<Status> status(kThreads);
+    std::vector<std::thread> pool;
+    for (int t = 0; t < kThreads; ++t)
+        pool.emplace_back([&, t] {
+            for (int frame = 0; frame < 2 && status[t].isOk(); ++frame) status[t] = builders[t]->build({&v, 1}, GridSpec::fit(96));
+        });
+    for (auto& th : pool) th.join();
+    for (int t = 0; t < kThreads; ++t) {
+        ASSERT_TRUE(status[t].isOk()) << t << ": " << status[t].message();
+        EXPECT_TRUE(sameMap(reference->result(), builders[t]->result())) << t;
+    }
 }
 
 TEST(Build, ZeroTrianglesIsAValidEmptyResult) {

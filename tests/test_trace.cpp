@@ -9,6 +9,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <thread>
 
 #include "assets.h"
 #include "brickvox/builder.h"
@@ -269,6 +270,35 @@ TEST(Trace, DeterministicAcrossThreadCounts) {
     EXPECT_EQ(sa.subCellsVisited, sb.subCellsVisited);
     EXPECT_EQ(sa.triangleTests, sb.triangleTests);
     EXPECT_EQ(sa.hits, sb.hits);
+}
+
+// traceRays only reads the map: several threads may trace one map at once, each with its own
+// worker threads, and get what one thread gets (run under TSan too).
+TEST(Trace, ConcurrentCallersShareOneMap) {
+    const Scene scene = builtinScene();
+    const auto views = scene.views();
+    const Brickmap map = buildCpu(views, GridSpec::fit(96));
+    const auto rays = testRays(map.grid, computeBounds(views), 3000, 11);
+    // Callers 0 and 1 trace closest hits, caller 2 any hits; each against one thread alone.
+    constexpr int kCallers = 3;
+    auto options = [](int c, unsigned threads) {
+        TraceOptions o;
+        o.threads = threads;
+        o.anyHit = c == 2;
+        return o;
+    };
+    std::vector<std::vector<Hit>> expected(kCallers, std::vector<Hit>(rays.size()));
+    for (int c = 0; c < kCallers; ++c) traceRays(map, rays, expected[c], options(c, 1));
+    std::vector<std::vector<Hit>> got(kCallers, std::vector<Hit>(rays.size()));
+    std::vector<TraceStats> stats(kCallers);
+    std::vector<std::thread> pool;
+    for (int c = 0; c < kCallers; ++c) pool.emplace_back([&, c] { traceRays(map, rays, got[c], options(c, 2), &stats[c]); });
+    for (auto& th : pool) th.join();
+    for (int c = 0; c < kCallers; ++c) {
+        EXPECT_EQ(0, std::memcmp(expected[c].data(), got[c].data(), rays.size() * sizeof(Hit))) << c;
+        EXPECT_EQ(stats[c].rays, rays.size());
+    }
+    EXPECT_GT(stats[0].hits, rays.size() / 20);
 }
 
 TEST(Trace, ClippedGridFindsWhatIsInside) {
