@@ -13,8 +13,11 @@ fi
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 cc -O2 -shared -fPIC -o "$out/vkcount.so" "$shim" -ldl
+# A sanitizer build (BRICKVOX_SANITIZE) links the ASan/TSan runtime dynamically, and it must come
+# first among the loaded libraries: preload it ahead of the shim.
+runtime=$(ldd "$engine" | awk '/lib[at]san\.so/ {print $3; exit}')
 for n in 4 12; do
-    VKCOUNT_OUT="$out/$n.json" LD_PRELOAD="$out/vkcount.so" "$engine" --backend vulkan --frames "$n" --instances 3 \
+    VKCOUNT_OUT="$out/$n.json" LD_PRELOAD="${runtime:+$runtime:}$out/vkcount.so" "$engine" --backend vulkan --frames "$n" --instances 3 \
         --resolution 96 --assets "$assets" > "$out/$n.log"
 done
 get() { sed -n "s/.*\"$2\": \([0-9]*\).*/\1/p" "$out/$1.json" | head -1; }
