@@ -13,27 +13,36 @@ namespace bvxtest {
 
 using D3 = std::array<double, 3>;
 
+// Fixed storage, no allocation: the suites call this per triangle and cell, tens of millions of
+// times, which under ASan's allocator dominated the whole suite. Each plane at most doubles the
+// vertex count (one kept vertex and one crossing per edge), so 3 * 2^6 always suffices.
 inline bool clipOverlaps(const D3 tri[3], const D3& lo, const D3& hi) {
-    std::vector<D3> poly(tri, tri + 3), out;
+    constexpr std::size_t kMaxVertices = 3 << 6;
+    std::array<D3, kMaxVertices> bufA, bufB;
+    D3* poly = bufA.data();
+    D3* out = bufB.data();
+    std::size_t n = 3;
+    std::copy(tri, tri + 3, poly);
     for (int axis = 0; axis < 3; ++axis) {
         for (int side = 0; side < 2; ++side) {
             const double plane = side ? hi[axis] : lo[axis];
             const double sign = side ? 1.0 : -1.0;
-            out.clear();
-            for (size_t i = 0; i < poly.size(); ++i) {
+            std::size_t m = 0;
+            for (std::size_t i = 0; i < n; ++i) {
                 const D3& a = poly[i];
-                const D3& b = poly[(i + 1) % poly.size()];
+                const D3& b = poly[(i + 1) % n];
                 double da = sign * (a[axis] - plane), db = sign * (b[axis] - plane);
-                if (da <= 0) out.push_back(a);
+                if (da <= 0) out[m++] = a;
                 if ((da <= 0) != (db <= 0)) {
                     double t = da / (da - db);
                     D3 x;
                     for (int j = 0; j < 3; ++j) x[j] = a[j] + t * (b[j] - a[j]);
-                    out.push_back(x);
+                    out[m++] = x;
                 }
             }
-            poly.swap(out);
-            if (poly.empty()) return false;
+            std::swap(poly, out);
+            n = m;
+            if (n == 0) return false;
         }
     }
     return true;
