@@ -3,6 +3,14 @@
 #include <cstdio>
 #include <cstring>
 
+#if defined(__SANITIZE_ADDRESS__)
+#include <dlfcn.h>
+#include <link.h>
+
+#include <string>
+#include <vector>
+#endif
+
 namespace viewer {
 
 bvx::Status vkError(const char* what, VkResult r) {
@@ -18,6 +26,24 @@ VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT 
         std::fprintf(stderr, "[validation] %s\n", data->pMessage);
     }
     return VK_FALSE;
+}
+
+// ASan builds: keeps the Vulkan ICDs and layers loaded after vkDestroyInstance, so that
+// LeakSanitizer still sees their globals and can name their frames at exit (as the library's
+// pinVulkanModules in lib/src/vulkan/context.cpp).
+void pinVulkanModules() {
+#if defined(__SANITIZE_ADDRESS__)
+    std::vector<std::string> names;
+    dl_iterate_phdr(
+        [](dl_phdr_info* info, std::size_t, void* out) {
+            const char* name = info->dlpi_name;
+            if (name && (std::strstr(name, "/libvulkan_") || std::strstr(name, "/libVkLayer_")))
+                static_cast<std::vector<std::string>*>(out)->push_back(name);
+            return 0;
+        },
+        &names);
+    for (const auto& n : names) (void)dlopen(n.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);  // after the walk: no dlopen under its lock
+#endif
 }
 
 bool hasLayer(const char* name) {
@@ -77,6 +103,7 @@ bvx::Status Gpu::create(const GpuDesc& desc) {
     ici.enabledExtensionCount = std::uint32_t(exts.size());
     ici.ppEnabledExtensionNames = exts.data();
     if (VkResult r = vkCreateInstance(&ici, nullptr, &instance); r != VK_SUCCESS) return vkError("vkCreateInstance", r);
+    pinVulkanModules();
     if (desc.validation) {
         auto fn = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(vkGetInstanceProcAddr(instance, "vkCreateDebugUtilsMessengerEXT"));
         if (!fn || fn(instance, &mci, nullptr, &mMessenger) != VK_SUCCESS)

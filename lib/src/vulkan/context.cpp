@@ -8,6 +8,11 @@
 #include <cstring>
 #include <string_view>
 
+#if defined(__SANITIZE_ADDRESS__)
+#include <dlfcn.h>
+#include <link.h>
+#endif
+
 namespace bvx::vk {
 
 namespace {
@@ -186,6 +191,26 @@ Result<int> selectDevice(const std::vector<Candidate>& all, const VulkanDeviceDe
     int best = preferred(all, idx);
     if (best < 0) return deviceError("no Vulkan 1.2 device with shaderInt64 found (" + describe(all) + ")");
     return best;
+}
+
+// ASan builds (BRICKVOX_SANITIZE): LeakSanitizer runs at exit, after vkDestroyInstance unloaded the
+// ICDs and layers; what their globals still pointed to then looks leaked, and their frames print
+// as "<unknown module>", which no suppression can name. Pinned (RTLD_NODELETE) they stay loaded:
+// their globals stay roots, and their own leaks keep their names (cmake/sanitizers/lsan.supp).
+// A no-op in other builds.
+void pinVulkanModules() {
+#if defined(__SANITIZE_ADDRESS__)
+    std::vector<std::string> names;
+    dl_iterate_phdr(
+        [](dl_phdr_info* info, std::size_t, void* out) {
+            const char* name = info->dlpi_name;
+            if (name && (std::strstr(name, "/libvulkan_") || std::strstr(name, "/libVkLayer_")))
+                static_cast<std::vector<std::string>*>(out)->push_back(name);
+            return 0;
+        },
+        &names);
+    for (const auto& n : names) (void)dlopen(n.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);  // after the walk: no dlopen under its lock
+#endif
 }
 
 }  // namespace
@@ -380,6 +405,7 @@ Result<std::shared_ptr<Context>> Context::create(const VulkanDeviceDesc& desc) {
                                "vkCreateInstance returned VK_ERROR_INCOMPATIBLE_DRIVER)");
         return vkError("vkCreateInstance", r);
     }
+    pinVulkanModules();
 
     if (debugUtils) {
         auto createMessenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
