@@ -19,7 +19,8 @@ enum class ErrorCode {
 
 const char* toString(ErrorCode code);
 
-// Thread-safety: a value type (copies are independent).
+// Thread safety (Status and Result): values, like std::string: concurrent reads of one object
+// are safe; a write needs exclusive access.
 class [[nodiscard]] Status {
 public:
     Status() = default;

@@ -53,7 +53,9 @@ struct RayCost {
 // Preconditions, checked (InvalidArgument, nothing written): out.size() >= rays.size(); `costs`
 // empty or costs.size() >= rays.size(). Not checked: `map` is a complete build result.
 // Deterministic: hits and stats do not depend on options.threads. `costs`, when not empty,
-// receives the per-ray cost. Thread-safe: concurrent calls on one map are fine (it is only read).
+// receives the per-ray cost.
+// Thread safety: reads `map` and `rays` only and keeps no state: several threads may trace one map
+// at once, each call with its own worker threads (options.threads); likewise traceRaysBruteForce.
 Status traceRays(const Brickmap& map, std::span<const Ray> rays, std::span<Hit> out, const TraceOptions& options,
                TraceStats* stats = nullptr, std::span<RayCost> costs = {});
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <string>
 #include <unordered_map>
@@ -50,8 +51,13 @@ void onOsdWarning(const char* msg) {
 struct OsdCapture {
     std::string messages;
     OsdCapture() {
-        Far::SetErrorCallback(&onOsdError);
-        Far::SetWarningCallback(&onOsdWarning);
+        // Once per process: Far's setters write a global unguarded ("not thread-safe"), and
+        // create() may run on several threads at once; the callbacks route per thread anyway.
+        static std::once_flag installed;
+        std::call_once(installed, [] {
+            Far::SetErrorCallback(&onOsdError);
+            Far::SetWarningCallback(&onOsdWarning);
+        });
         tOsdMessages = &messages;
     }
     ~OsdCapture() { tOsdMessages = nullptr; }
@@ -217,14 +223,18 @@ Result<SubdivSurface> SubdivSurface::create(const SubdivCage& cage, int level) {
 
         refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(level));
 
-        Far::StencilTableFactory::Options so;
-        so.interpolationMode = Far::StencilTableFactory::INTERPOLATE_VERTEX;
+        // The templates, not Far::StencilTableFactory: that wrapper static_casts the
+        // StencilTableReal<float> it gets to its StencilTable subclass, which the object is not
+        // (undefined behaviour, UBSan's vptr check).
+        using StencilFactory = Far::StencilTableFactoryReal<float>;
+        StencilFactory::Options so;
+        so.interpolationMode = StencilFactory::INTERPOLATE_VERTEX;
         so.generateOffsets = true;
         so.generateControlVerts = false;
         so.generateIntermediateLevels = false;  // only the last level, ...
         so.factorizeIntermediateLevels = true;  // ... each stencil over cage points
         so.maxLevel = unsigned(level);
-        std::unique_ptr<const Far::StencilTable> table(Far::StencilTableFactory::Create(*refiner, so));
+        std::unique_ptr<const Far::StencilTableReal<float>> table(StencilFactory::Create(*refiner, so));
         const Far::TopologyLevel& last = refiner->GetLevel(level);
         if (!table || table->GetNumStencils() != last.GetNumVertices())
             return failed("stencil table does not cover the refined vertices");
