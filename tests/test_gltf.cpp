@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -275,6 +276,42 @@ TEST(Gltf, SkipsLinesWithWarning) {
     EXPECT_NE(w.find("'wire'"), std::string::npos) << w;
     EXPECT_NE(w.find("primitive 0"), std::string::npos) << w;
     EXPECT_NE(w.find("mode 1"), std::string::npos) << w;
+}
+
+// loadGltfFromMemory (the fuzz target's entry point) loads what loadGltf loads, and never reads
+// an external URI: a .bin beside the file, which loadGltf reads, is refused (as is the current
+// directory, tinygltf's fallback).
+TEST(Gltf, FromMemoryRefusesExternalUris) {
+    GltfBuilder g;
+    int pos = g.positions(kTriangle);
+    const std::string meshes = "{\"primitives\":[{\"attributes\":{\"POSITION\":" + std::to_string(pos) + "}}]}";
+    const std::string embedded = g.json(meshes, "{\"mesh\":0}", "{\"nodes\":[0]}");
+    auto bytes = [](const std::string& s) {
+        return std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(s.data()), s.size());
+    };
+    auto mem = bvx::loadGltfFromMemory(bytes(embedded), "mem.gltf");
+    ASSERT_TRUE(mem) << mem.status().message();
+    ASSERT_EQ(mem->meshes.size(), 1u);
+    EXPECT_EQ(mem->meshes[0].triangleCount(), 1u);
+    EXPECT_EQ(mem->source, "mem.gltf");
+
+    TempDir dir;
+    dir.write("tri.bin", g.bin);
+    std::string external = embedded;
+    const std::string dataUri = "data:application/octet-stream;base64," + base64(g.bin);
+    external.replace(external.find(dataUri), dataUri.size(), "tri.bin");
+    auto file = bvx::loadGltf(dir.write("tri.gltf", external));
+    ASSERT_TRUE(file) << file.status().message();
+    EXPECT_EQ(file->triangleCount(), 1u);
+    auto refused = bvx::loadGltfFromMemory(bytes(external), "mem.gltf");
+    ASSERT_FALSE(refused);
+    EXPECT_EQ(refused.status().code(), bvx::ErrorCode::ParseError);
+    EXPECT_EQ(refused.status().message().rfind("mem.gltf: ", 0), 0u) << refused.status().message();
+    EXPECT_NE(refused.status().message().find("tri.bin"), std::string::npos) << refused.status().message();
+
+    auto empty = bvx::loadGltfFromMemory({}, "empty.glb");
+    ASSERT_FALSE(empty);
+    EXPECT_EQ(empty.status().message().rfind("empty.glb: ", 0), 0u) << empty.status().message();
 }
 
 TEST(Gltf, MissingFileIsIoError) {

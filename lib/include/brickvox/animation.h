@@ -113,6 +113,8 @@ struct AnimatedModel {
 // strictly increasing or not finite; an output type that does not fit the channel's path;
 // inverseBindMatrices with fewer elements than joints; cycles in the node hierarchy.
 Result<AnimatedModel> loadAnimatedGltf(const std::string& path);
+// The same for glTF JSON or GLB bytes in memory (`name` in messages); external URIs are refused.
+Result<AnimatedModel> loadAnimatedGltfFromMemory(std::span<const std::uint8_t> bytes, const std::string& name);
 
 enum class TimeMode : std::uint8_t {
     Loop,   // time wraps into [0, duration): t - duration * floor(t / duration)

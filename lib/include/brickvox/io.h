@@ -1,5 +1,7 @@
 // Loading scenes: glTF 2.0, OBJ, and the built-in procedural scene.
 #pragma once
+#include <cstdint>
+#include <span>
 #include <string>
 
 #include "brickvox/mesh.h"
@@ -15,6 +17,9 @@ namespace bvx {
 Result<Scene> loadScene(const std::string& path);
 Result<Scene> loadGltf(const std::string& path);
 Result<Scene> loadObj(const std::string& path);
+// loadGltf of glTF JSON or GLB bytes held in memory; `name` stands for the path in messages.
+// External URIs (buffers, images) are refused, never read: only data: URIs and the GLB BIN chunk.
+Result<Scene> loadGltfFromMemory(std::span<const std::uint8_t> bytes, const std::string& name);
 
 // The built-in procedural scene (no files needed): a ground plane, a torus knot and spheres.
 Scene builtinScene();

@@ -318,31 +318,45 @@ private:
     AnimatedModel& mOut;
 };
 
-Result<AnimatedModel> loadImpl(const std::string& path) {
+template <typename Parse>
+Result<AnimatedModel> loadImpl(const std::string& name, Parse parse) {
     AnimatedModel model;
-    model.source = path;
+    model.source = name;
     tinygltf::Model m;
-    if (Status s = gltf::parseFile(path, m, model.warnings); !s) return s;
-    AnimLoader(m, path, model).run();
+    if (Status s = parse(m, model.warnings); !s) return s;
+    AnimLoader(m, name, model).run();
     return model;
+}
+
+template <typename Parse>
+Result<AnimatedModel> loadGuarded(const std::string& name, Parse parse) {
+    try {
+        return loadImpl(name, parse);
+    } catch (const gltf::LoadError& e) {
+        return Status(ErrorCode::ParseError, name + ": " + e.message);
+    } catch (const UnsupportedError& e) {
+        return Status(ErrorCode::Unsupported, name + ": " + e.message);
+    } catch (const std::bad_alloc&) {
+        return Status(ErrorCode::OutOfMemory, name + ": out of memory while loading");
+    } catch (const std::exception& e) {
+        return Status(ErrorCode::ParseError, name + ": " + e.what());
+    } catch (...) {
+        return Status(ErrorCode::ParseError, name + ": unknown error while loading");
+    }
 }
 
 }  // namespace
 
 Result<AnimatedModel> loadAnimatedGltf(const std::string& path) {
-    try {
-        return loadImpl(path);
-    } catch (const gltf::LoadError& e) {
-        return Status(ErrorCode::ParseError, path + ": " + e.message);
-    } catch (const UnsupportedError& e) {
-        return Status(ErrorCode::Unsupported, path + ": " + e.message);
-    } catch (const std::bad_alloc&) {
-        return Status(ErrorCode::OutOfMemory, path + ": out of memory while loading");
-    } catch (const std::exception& e) {
-        return Status(ErrorCode::ParseError, path + ": " + e.what());
-    } catch (...) {
-        return Status(ErrorCode::ParseError, path + ": unknown error while loading");
-    }
+    return loadGuarded(path, [&](tinygltf::Model& m, std::vector<std::string>& w) {
+        return gltf::parseFile(path, m, w);
+    });
+}
+
+Result<AnimatedModel> loadAnimatedGltfFromMemory(std::span<const std::uint8_t> bytes, const std::string& name) {
+    return loadGuarded(name, [&](tinygltf::Model& m, std::vector<std::string>& w) {
+        return gltf::parseBytes(bytes, name, std::nullopt, m, w);
+    });
 }
 
 }  // namespace bvx

@@ -88,29 +88,44 @@ private:
     Scene& mScene;
 };
 
-Result<Scene> loadGltfImpl(const std::string& path) {
+// `parse` fills the model (from a file or from memory); `name` prefixes every message.
+template <typename Parse>
+Result<Scene> loadGltfImpl(const std::string& name, Parse parse) {
     Scene scene;
-    scene.source = path;
+    scene.source = name;
     tinygltf::Model model;
-    if (Status s = gltf::parseFile(path, model, scene.warnings); !s) return s;
-    Flattener(model, path, scene).run();
+    if (Status s = parse(model, scene.warnings); !s) return s;
+    Flattener(model, name, scene).run();
     return scene;
+}
+
+template <typename Parse>
+Result<Scene> loadGltfGuarded(const std::string& name, Parse parse) {
+    try {
+        return loadGltfImpl(name, parse);
+    } catch (const gltf::LoadError& e) {
+        return Status(ErrorCode::ParseError, name + ": " + e.message);
+    } catch (const std::bad_alloc&) {
+        return Status(ErrorCode::OutOfMemory, name + ": out of memory while loading");
+    } catch (const std::exception& e) {
+        return Status(ErrorCode::ParseError, name + ": " + e.what());
+    } catch (...) {
+        return Status(ErrorCode::ParseError, name + ": unknown error while loading");
+    }
 }
 
 }  // namespace
 
 Result<Scene> loadGltf(const std::string& path) {
-    try {
-        return loadGltfImpl(path);
-    } catch (const gltf::LoadError& e) {
-        return Status(ErrorCode::ParseError, path + ": " + e.message);
-    } catch (const std::bad_alloc&) {
-        return Status(ErrorCode::OutOfMemory, path + ": out of memory while loading");
-    } catch (const std::exception& e) {
-        return Status(ErrorCode::ParseError, path + ": " + e.what());
-    } catch (...) {
-        return Status(ErrorCode::ParseError, path + ": unknown error while loading");
-    }
+    return loadGltfGuarded(path, [&](tinygltf::Model& m, std::vector<std::string>& w) {
+        return gltf::parseFile(path, m, w);
+    });
+}
+
+Result<Scene> loadGltfFromMemory(std::span<const std::uint8_t> bytes, const std::string& name) {
+    return loadGltfGuarded(name, [&](tinygltf::Model& m, std::vector<std::string>& w) {
+        return gltf::parseBytes(bytes, name, std::nullopt, m, w);
+    });
 }
 
 }  // namespace bvx

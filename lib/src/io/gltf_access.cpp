@@ -379,6 +379,46 @@ std::string oneLine(std::string s) {
     return s;
 }
 
+namespace {
+
+// File callbacks for bytes from memory: every external URI is "not found", nothing is opened.
+bool noFileExists(const std::string&, void*) { return false; }
+std::string noExpand(const std::string& p, void*) { return p; }
+bool noRead(std::vector<unsigned char>*, std::string* err, const std::string& p, void*) {
+    if (err) *err = "external file '" + p + "' is not read when loading from memory";
+    return false;
+}
+bool noWrite(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    if (err) *err = "writing is not supported";
+    return false;
+}
+
+}  // namespace
+
+Status parseBytes(std::span<const unsigned char> bytes, const std::string& name,
+                  const std::optional<std::string>& baseDir, tinygltf::Model& model,
+                  std::vector<std::string>& warnings) {
+    if (bytes.size() > std::numeric_limits<unsigned int>::max())
+        return Status(ErrorCode::Unsupported, name + ": larger than 4 GiB");
+    tinygltf::TinyGLTF loader;
+    loader.SetImageLoader(&ignoreImage, nullptr);
+    if (!baseDir) loader.SetFsCallbacks({&noFileExists, &noExpand, &noRead, &noWrite, nullptr});
+    std::string err, warn;
+    // Sniff the GLB magic rather than trusting the extension.
+    bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+    const std::string dir = baseDir.value_or("");
+    bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), dir)
+                     : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
+                                                  unsigned(bytes.size()), dir);
+    if (!ok) {
+        std::string why = oneLine(err.empty() ? warn : err);
+        return Status(ErrorCode::ParseError, name + ": " + (why.empty() ? "tinygltf could not parse the file" : why));
+    }
+    if (!warn.empty()) warnings.push_back(name + ": tinygltf: " + oneLine(warn));
+    if (!err.empty()) warnings.push_back(name + ": tinygltf: " + oneLine(err));
+    return Status::ok();
+}
+
 Status parseFile(const std::string& path, tinygltf::Model& model, std::vector<std::string>& warnings) {
     namespace fs = std::filesystem;
     std::error_code ec;
@@ -388,25 +428,7 @@ Status parseFile(const std::string& path, tinygltf::Model& model, std::vector<st
     if (!in) return Status(ErrorCode::IoError, path + ": cannot open for reading");
     std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (in.bad()) return Status(ErrorCode::IoError, path + ": read failed");
-    if (bytes.size() > std::numeric_limits<unsigned int>::max())
-        return Status(ErrorCode::Unsupported, path + ": larger than 4 GiB");
-
-    tinygltf::TinyGLTF loader;
-    loader.SetImageLoader(&ignoreImage, nullptr);
-    std::string err, warn;
-    std::string baseDir = fs::path(path).parent_path().string();
-    // Sniff the GLB magic rather than trusting the extension.
-    bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
-    bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), baseDir)
-                     : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
-                                                  unsigned(bytes.size()), baseDir);
-    if (!ok) {
-        std::string why = oneLine(err.empty() ? warn : err);
-        return Status(ErrorCode::ParseError, path + ": " + (why.empty() ? "tinygltf could not parse the file" : why));
-    }
-    if (!warn.empty()) warnings.push_back(path + ": tinygltf: " + oneLine(warn));
-    if (!err.empty()) warnings.push_back(path + ": tinygltf: " + oneLine(err));
-    return Status::ok();
+    return parseBytes(bytes, path, fs::path(path).parent_path().string(), model, warnings);
 }
 
 }  // namespace bvx::gltf

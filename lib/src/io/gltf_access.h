@@ -4,6 +4,8 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -29,6 +31,12 @@ int componentCount(int type);  // SCALAR 1 ... MAT4 16; 0 if unknown
 // Reads `path` (GLB sniffed by its magic) into `model`; IoError / ParseError name the file.
 // tinygltf's own warnings go to `warnings`, prefixed with the path. Images are not decoded.
 Status parseFile(const std::string& path, tinygltf::Model& model, std::vector<std::string>& warnings);
+// Parses glTF JSON or GLB `bytes`; messages name `name`. External URIs (buffers, images) resolve
+// against `baseDir`; without one they are refused (only data: URIs and the GLB BIN chunk are read),
+// so bytes from memory cannot make the loader read arbitrary files.
+Status parseBytes(std::span<const unsigned char> bytes, const std::string& name,
+                  const std::optional<std::string>& baseDir, tinygltf::Model& model,
+                  std::vector<std::string>& warnings);
 
 const tinygltf::Accessor& accessorAt(const tinygltf::Model& m, int index, const std::string& what);
 
