@@ -217,14 +217,18 @@ Result<SubdivSurface> SubdivSurface::create(const SubdivCage& cage, int level) {
 
         refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(level));
 
-        Far::StencilTableFactory::Options so;
-        so.interpolationMode = Far::StencilTableFactory::INTERPOLATE_VERTEX;
+        // The float factory itself, not its Far::StencilTableFactory wrapper: that one downcasts the
+        // StencilTableReal<float> it creates to StencilTable, an object it is not (undefined
+        // behaviour, reported by UBSan's vptr check on every cage).
+        using StencilFactory = Far::StencilTableFactoryReal<float>;
+        StencilFactory::Options so;
+        so.interpolationMode = StencilFactory::INTERPOLATE_VERTEX;
         so.generateOffsets = true;
         so.generateControlVerts = false;
         so.generateIntermediateLevels = false;  // only the last level, ...
         so.factorizeIntermediateLevels = true;  // ... each stencil over cage points
         so.maxLevel = unsigned(level);
-        std::unique_ptr<const Far::StencilTable> table(Far::StencilTableFactory::Create(*refiner, so));
+        std::unique_ptr<const Far::StencilTableReal<float>> table(StencilFactory::Create(*refiner, so));
         const Far::TopologyLevel& last = refiner->GetLevel(level);
         if (!table || table->GetNumStencils() != last.GetNumVertices())
             return failed("stencil table does not cover the refined vertices");
