@@ -148,7 +148,7 @@ bool bvxIntersectTriangle(TriRecord tr, vec3 o, vec3 d, out float t, out float u
     t = 0.0;
     u = 0.0;
     v = 0.0;
-    if (det == 0.0 || isnan(det)) return false;
+    if (det == 0.0 || isnan(det) || isinf(det)) return false;  // overflow: no decision in float
     precise float sx = o.x - tr.v0.x, sy = o.y - tr.v0.y, sz = o.z - tr.v0.z;
     precise float uu = sx * px + sy * py + sz * pz;
     precise float qx = sy * tr.e1.z - sz * tr.e1.y;
@@ -156,17 +156,18 @@ bool bvxIntersectTriangle(TriRecord tr, vec3 o, vec3 d, out float t, out float u
     precise float qz = sx * tr.e1.y - sy * tr.e1.x;
     precise float vv = d.x * qx + d.y * qy + d.z * qz;
     precise float uv = uu + vv;
+    // Written to fail on NaN (an overflowed product), as in intersect.h.
     if (det > 0.0) {
-        if (uu < 0.0 || vv < 0.0 || uv > det) return false;
+        if (!(uu >= 0.0 && vv >= 0.0 && uv <= det)) return false;
     } else {
-        if (uu > 0.0 || vv > 0.0 || uv < det) return false;
+        if (!(uu <= 0.0 && vv <= 0.0 && uv >= det)) return false;
     }
     precise float inv = 1.0 / det;
     precise float tt = tr.e2.x * qx + tr.e2.y * qy + tr.e2.z * qz;
     t = tt * inv;
     u = uu * inv;
     v = vv * inv;
-    return true;
+    return !isnan(t) && !isinf(t);
 }
 
 // Acceptance epsilon of the ray (in t): the CPU tracer's traceEpsilon.

@@ -14,6 +14,7 @@
 #include "brickvox/builder.h"
 #include "brickvox/io.h"
 #include "brickvox/trace.h"
+#include "trace/intersect.h"
 #include "trace_rays.h"
 
 using namespace bvx;
@@ -141,6 +142,42 @@ TEST(Trace, InvalidRays) {
     EXPECT_EQ(st.invalid, rays.size() - 1);
     EXPECT_EQ(st.hits, 1u);
     EXPECT_EQ(st.rays, rays.size());
+}
+
+// Found by fuzz/fuzz_trace.cpp: a direction of -FLT_MAX overflowed Möller–Trumbore's det to
+// infinity, 1/det was 0 and the oracle accepted t = 0 on a triangle the ray misses (its origin is
+// beside the triangle). A test that overflows float is a miss, for tracer and oracle alike;
+// huge directions whose products stay finite still hit.
+TEST(Trace, OverflowingTriangleTestsAreMisses) {
+    Mesh m;
+    m.positions = {{1, -1, -1}, {1, 1, -1}, {1, 1, 1}};
+    m.indices = {0, 1, 2};
+    const MeshView view = m.view();
+    const Brickmap map = buildCpu({&view, 1}, GridSpec::fit(16));
+    const float big = std::numeric_limits<float>::max();
+    std::vector<Ray> rays = {
+        {{0x1.e30eb8p+1f, 0x1.76ffb8p+0f, -0x1.bp-1f}, 0, {-big, -0x1.d03e0cp-2f, 0x1.c8p-2f}, 0x1p-38f},  // the fuzz case
+        {{3, 0.5f, -0.5f}, 0, {-1e30f, 0, 0}, INFINITY},  // det 4e30: a hit at t = 2e-30
+    };
+    std::vector<Hit> hits(rays.size()), bf(rays.size());
+    traceRays(map, rays, hits, {});
+    traceRaysBruteForce(map, rays, bf, {});
+    EXPECT_EQ(bf[0].flags, 0u) << "oracle t " << bf[0].t;
+    EXPECT_EQ(hits[0].flags, 0u) << "tracer t " << hits[0].t;
+    for (const Hit* h : {&hits[1], &bf[1]}) {
+        EXPECT_EQ(h->flags, kHit);
+        EXPECT_NEAR(h->t, 2e-30f, 1e-36f);
+    }
+
+    // The same triangle test directly: an origin whose offset from v0 overflows (s = inf) makes
+    // the barycentrics NaN, which must not pass the range checks.
+    TriRecord tr{};
+    tr.v0 = {-big, 0, 0};
+    tr.e1 = {0, 1, 0};
+    tr.e2 = {0, 0, 1};
+    const float o[3] = {big, 0.25f, 0.25f}, d[3] = {-1, 0, 0};
+    float t = 0, u = 0, v = 0;
+    EXPECT_FALSE(detail::intersectTriangle(tr, o, d, t, u, v)) << "t " << t << " u " << u << " v " << v;
 }
 
 TEST(Trace, EmptyMapsAndRaysThatNeverEnter) {

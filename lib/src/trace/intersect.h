@@ -13,8 +13,11 @@ namespace bvx::detail {
 
 // Möller–Trumbore against TriRecord (v0, e1, e2). The accept/reject decision uses products and
 // sums only (no division), so it is exact and identical wherever IEEE float without contraction
-// runs; the single division gives t, u, v. Degenerate triangles (det == 0) are never hit.
-// Returns true on a hit of the supporting triangle (any t); the caller checks t's range.
+// runs; the single division gives t, u, v. Degenerate triangles (det == 0) are never hit, and
+// neither is a triangle whose test overflows float (a huge direction or origin): an infinite det
+// would make 1/det zero and accept t = 0, a NaN barycentric slips past `<` comparisons, so the
+// tests are written to fail on NaN and det and t must be finite.
+// Returns true on a hit of the supporting triangle (any finite t); the caller checks t's range.
 inline bool intersectTriangle(const TriRecord& tr, const float o[3], const float d[3], float& t, float& u, float& v) {
     const float e1x = tr.e1.x, e1y = tr.e1.y, e1z = tr.e1.z;
     const float e2x = tr.e2.x, e2y = tr.e2.y, e2z = tr.e2.z;
@@ -23,7 +26,7 @@ inline bool intersectTriangle(const TriRecord& tr, const float o[3], const float
     const float py = d[2] * e2x - d[0] * e2z;
     const float pz = d[0] * e2y - d[1] * e2x;
     const float det = e1x * px + e1y * py + e1z * pz;
-    if (det == 0.0f || !(det == det)) return false;
+    if (det == 0.0f || !std::isfinite(det)) return false;
     const float sx = o[0] - tr.v0.x, sy = o[1] - tr.v0.y, sz = o[2] - tr.v0.z;
     const float uu = sx * px + sy * py + sz * pz;
     // q = s x e1
@@ -32,16 +35,16 @@ inline bool intersectTriangle(const TriRecord& tr, const float o[3], const float
     const float qz = sx * e1y - sy * e1x;
     const float vv = d[0] * qx + d[1] * qy + d[2] * qz;
     if (det > 0.0f) {
-        if (uu < 0.0f || vv < 0.0f || uu + vv > det) return false;
+        if (!(uu >= 0.0f && vv >= 0.0f && uu + vv <= det)) return false;
     } else {
-        if (uu > 0.0f || vv > 0.0f || uu + vv < det) return false;
+        if (!(uu <= 0.0f && vv <= 0.0f && uu + vv >= det)) return false;
     }
     const float inv = 1.0f / det;
     const float tt = e2x * qx + e2y * qy + e2z * qz;
     t = tt * inv;
     u = uu * inv;
     v = vv * inv;
-    return true;
+    return std::isfinite(t);  // also false when 1/det overflowed (u, v would be NaN or infinite)
 }
 
 inline bool finite3(const glm::vec3& a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
