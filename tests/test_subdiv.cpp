@@ -136,6 +136,10 @@ TEST(SubdivObj, BadTagsNameFileAndLine) {
         {"t crease 2/1/0 0 1", "needs 3 arguments, has 2"},
         {"t crease 2/1/0 0 1 2.0 9", "needs 3 arguments, has 4"},
         {"t crease 2/1 0 1 2.0", "not nInts/nFloats/nStrings"},
+        // Found by fuzz/fuzz_subdiv_obj.cpp: the counts' sum overflowed (UB), and could wrap to the
+        // argument count (then the arguments were read past the line's end).
+        {"t crease 9223372036854775807/9223372036854775807/0 0 1", "needs more than 2 arguments, has 2"},
+        {"t crease 9223372036854775807/9223372036854775807/3 0 1 2", "needs more than 3 arguments, has 3"},
         {"t crease 2/1/0 0 x 2.0", "cannot parse tag integer 'x'"},
         {"t crease 3/1/0 0 1 2 2.0", "vertex pairs"},
         {"t crease 2/1/0 0 1 -1", "negative sharpness"},

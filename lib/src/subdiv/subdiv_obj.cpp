@@ -55,10 +55,16 @@ Tag parseTag(const std::vector<std::string_view>& w) {
         if (counts[i] < 0) throw LineError{"tag '" + std::string(t.name) + "': negative count in '" + std::string(w[2]) + "'"};
         c = slash < c.size() ? c.substr(slash + 1) : std::string_view();
     }
-    const long long expected = 3 + counts[0] + counts[1] + counts[2];
-    if ((long long)w.size() != expected)
+    // Each count is checked against the line first, so that the sum cannot overflow (counts come
+    // from the file: 9223372036854775807/1/0 overflowed `3 + counts...`).
+    const unsigned long long args = w.size() - 3;
+    const bool fits = (unsigned long long)counts[0] <= args && (unsigned long long)counts[1] <= args &&
+                      (unsigned long long)counts[2] <= args;
+    const unsigned long long needed = fits ? (unsigned long long)(counts[0] + counts[1] + counts[2]) : 0;
+    if (!fits || needed != args)
         throw LineError{"tag '" + std::string(t.name) + "' " + std::string(w[2]) + " needs " +
-                        std::to_string(expected - 3) + " arguments, has " + std::to_string(w.size() - 3)};
+                        (fits ? std::to_string(needed) : "more than " + std::to_string(args)) + " arguments, has " +
+                        std::to_string(args)};
     std::size_t k = 3;
     for (long long i = 0; i < counts[0]; ++i) t.ints.push_back(parseInt(w[k++], "tag integer"));
     for (long long i = 0; i < counts[1]; ++i) t.floats.push_back(w[k++]);
