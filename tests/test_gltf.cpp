@@ -314,6 +314,27 @@ TEST(Gltf, FromMemoryRefusesExternalUris) {
     EXPECT_EQ(empty.status().message().rfind("empty.glb: ", 0), 0u) << empty.status().message();
 }
 
+// Found by fuzz/fuzz_gltf.cpp: an accessor without a bufferView (implicit zeros) and a count of
+// 4e9 made a 200-byte file allocate 48 GB. Such counts are bounded (2^24); smaller ones still load.
+TEST(Gltf, ImplicitZeroAccessorsAreBounded) {
+    auto file = [](std::size_t count) {
+        return std::string("{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],") +
+               "\"nodes\":[{\"mesh\":0}],\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}]," +
+               "\"accessors\":[{\"componentType\":5126,\"count\":" + std::to_string(count) + ",\"type\":\"VEC3\"}]}";
+    };
+    auto load = [](const std::string& s) {
+        return bvx::loadGltfFromMemory({reinterpret_cast<const std::uint8_t*>(s.data()), s.size()}, "zeros.gltf");
+    };
+    auto huge = load(file(4000000000u));
+    ASSERT_FALSE(huge);
+    EXPECT_EQ(huge.status().code(), bvx::ErrorCode::ParseError);
+    EXPECT_NE(huge.status().message().find("POSITION accessor 0: 4000000000 elements without a bufferView"),
+              std::string::npos) << huge.status().message();
+    auto small = load(file(6));
+    ASSERT_TRUE(small) << small.status().message();
+    EXPECT_EQ(small->triangleCount(), 2u);  // degenerate (all zeros) but loaded
+}
+
 TEST(Gltf, MissingFileIsIoError) {
     std::string path = (fs::temp_directory_path() / "brickvox_no_such_dir" / "missing.glb").string();
     auto r = bvx::loadGltf(path);

@@ -86,6 +86,17 @@ Bytes viewBytes(const tinygltf::Model& m, int bv, std::size_t offset, std::size_
     return {buf.data() + view.byteOffset + offset, s};
 }
 
+// An accessor without a bufferView is zeros (then sparse substitutes): nothing in the file backs
+// its count, so a 200-byte file could ask for 4e9 elements. Real files use it for sparse morph
+// data; 2^24 elements is far beyond those and keeps the zeros under 1 GiB (a MAT4 is 64 bytes).
+constexpr std::size_t kMaxImplicitElements = std::size_t(1) << 24;
+
+void checkImplicitCount(const tinygltf::Accessor& a, const std::string& what) {
+    if (a.bufferView < 0 && a.count > kMaxImplicitElements)
+        fail(what + ": " + str(a.count) + " elements without a bufferView (implicit zeros) exceed the limit of " +
+             str(kMaxImplicitElements));
+}
+
 // Sparse accessors overwrite some elements of the (possibly all-zero) base data.
 template <typename Put>
 void applySparse(const tinygltf::Model& m, const tinygltf::Accessor& a, std::size_t elemSize, const std::string& what,
@@ -197,6 +208,7 @@ std::vector<glm::vec3> readPositions(const tinygltf::Model& m, int index, const 
              std::to_string(a.componentType) + ")");
     if (a.count > std::numeric_limits<std::uint32_t>::max()) fail(what + ": too many vertices");
     if (a.bufferView >= 0) viewBytes(m, a.bufferView, a.byteOffset, a.count, 12, 0, what);  // before allocating
+    checkImplicitCount(a, what);
     std::vector<glm::vec3> out(a.count, glm::vec3(0.0f));  // no bufferView: zeros (then sparse)
     forEachElement(m, a, 12, what, [&](std::size_t i, const unsigned char* p) { std::memcpy(&out[i], p, 12); });
     return out;
@@ -210,6 +222,7 @@ std::vector<std::uint32_t> readIndices(const tinygltf::Model& m, int index, cons
         fail(what + ": indices must be unsigned byte/short/int SCALAR (is " + typeName(a.type) +
              ", componentType " + std::to_string(a.componentType) + ")");
     if (a.bufferView >= 0) viewBytes(m, a.bufferView, a.byteOffset, a.count, isz, 0, what);
+    checkImplicitCount(a, what);
     std::vector<std::uint32_t> out(a.count, 0u);
     forEachElement(m, a, isz, what, [&](std::size_t i, const unsigned char* p) { out[i] = readIndex(p, isz); });
     return out;
@@ -228,6 +241,7 @@ std::vector<float> readFloats(const tinygltf::Model& m, int index, int type, boo
              (a.normalized ? ", normalized" : "") + ")");
     const std::size_t cs = componentSize(a.componentType), elem = cs * std::size_t(n);
     if (a.bufferView >= 0) viewBytes(m, a.bufferView, a.byteOffset, a.count, elem, 0, w);  // before allocating
+    checkImplicitCount(a, w);
     std::vector<float> out(a.count * std::size_t(n), 0.0f);
     forEachElement(m, a, elem, w, [&](std::size_t i, const unsigned char* p) {
         for (int c = 0; c < n; ++c) {
@@ -247,6 +261,7 @@ std::vector<glm::uvec4> readJoints(const tinygltf::Model& m, int index, const st
         fail(w + ": must be unsigned byte/short VEC4 (is " + typeName(a.type) + ", componentType " +
              std::to_string(a.componentType) + ")");
     if (a.bufferView >= 0) viewBytes(m, a.bufferView, a.byteOffset, a.count, 4 * cs, 0, w);
+    checkImplicitCount(a, w);
     std::vector<glm::uvec4> out(a.count, glm::uvec4(0u));
     forEachElement(m, a, 4 * cs, w, [&](std::size_t i, const unsigned char* p) {
         for (int c = 0; c < 4; ++c) out[i][c] = readIndex(p + cs * std::size_t(c), cs);
