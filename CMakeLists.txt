@@ -6,6 +6,7 @@ option(BRICKVOX_BUILD_TOOLS "Build the brickvox command-line tool" ON)
 option(BRICKVOX_BUILD_SAMPLES "Build the samples" ON)
 option(BRICKVOX_WITH_OPENVDB "Build brickvox::vdb (OpenVDB export and validation)" ON)
 option(BRICKVOX_BUILD_BENCH "Build bench/ (tracer vs Embree 3; skipped without Embree)" ON)
+option(BRICKVOX_BUILD_FUZZ "Build fuzz/ (libFuzzer targets; clang only, ASan + UBSan on every target)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -20,6 +21,16 @@ option(BRICKVOX_X86_64_V2 "Compile for x86-64-v2 on x86-64" ON)
 if(BRICKVOX_X86_64_V2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$"
    AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options(-march=x86-64-v2)
+endif()
+
+# Fuzzing instruments the library too: coverage feedback and sanitizers must see the loaders and
+# the builder, not just the harnesses. Use a build directory of its own (fuzz/run.sh does).
+if(BRICKVOX_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BRICKVOX_BUILD_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 include(GNUInstallDirs)
@@ -48,4 +59,7 @@ if(BRICKVOX_BUILD_BENCH)
 endif()
 if(BRICKVOX_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(BRICKVOX_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

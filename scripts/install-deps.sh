@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages brickvox builds, tests and runs with (idempotent; needs root or sudo).
+# clang + libclang-rt-14-dev (libFuzzer and the sanitizer runtimes; only a Recommends of clang) build fuzz/.
 set -euo pipefail
 pkgs=(
   build-essential cmake pkg-config git ca-certificates
@@ -9,6 +10,7 @@ pkgs=(
   libglm-dev libtinygltf-dev libopenvdb-dev libboost-iostreams-dev zlib1g-dev libosd-dev
   libstb-dev libembree-dev libglfw3-dev
   xvfb xauth imagemagick
+  clang libclang-rt-14-dev
 )
 SUDO=""
 if [ "$(id -u)" != 0 ]; then SUDO=sudo; fi
