@@ -47,7 +47,9 @@ struct RayCost {
 // sub-cell that has one is the answer (exact, because the brickmap is conservative).
 // anyHit: the first hit with tmin <= t <= tmax ends the ray (not necessarily the closest).
 // A ray whose origin or direction is non-finite, whose direction is zero (or so small that 1/d
-// overflows on every axis), or whose tmin/tmax is NaN gets flags = kInvalid (a miss). A ray that
+// overflows on every axis), or whose tmin/tmax is NaN gets flags = kInvalid (a miss). A triangle
+// whose test overflows float for a ray (a huge direction or origin: an infinite determinant or
+// distance) is not hit by it, in the tracer and the oracle alike. A ray that
 // reaches options.maxSteps gets kCapped, never a silent miss. Hits beyond the grid are not found:
 // triangles are listed only where they lie inside the grid.
 // Preconditions: `map` is a complete build result; out.size() >= rays.size() (only the first
