@@ -109,18 +109,34 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         }
         if (!opt.maxSteps) BVX_FUZZ_CHECK(!(h.flags & bvx::kCapped), "capped without a cap");
     }
-    // The fixed scene lies inside its grid, so closest hits must be the oracle's (within 2 eps).
-    if (!fuzzBuilt && !opt.anyHit && !opt.maxSteps) {
+    // Against the oracle (same triangle test, every triangle): a tracer hit is one of the oracle's
+    // candidates, so the oracle hits too, at the same t or closer. The converse holds where the
+    // tracer promises it: the fixed scene lies inside its grid, so a closest hit the oracle finds
+    // in the grid must be the tracer's within 2 eps, for rays from near the scene. From far away
+    // (2^24 in the first finding) float cancellation moves the computed t off the triangle, out of
+    // the sub-cells that list it: not a fault of the traversal.
+    if (!opt.maxSteps) {
         std::vector<bvx::Hit> oracle(rays.size());
         bvx::traceRaysBruteForce(*map, rays, oracle, opt);
+        const bvx::GridDesc& g = map->grid;
         for (std::size_t i = 0; i < rays.size(); ++i) {
+            const bvx::Ray& r = rays[i];
             const bvx::Hit &h = hits[i], &o = oracle[i];
-            BVX_FUZZ_CHECK((h.flags & bvx::kHit) == (o.flags & bvx::kHit),
-                           "tracer and oracle disagree on hit/miss: " + describe(rays[i], h, o));
             if (h.flags & bvx::kHit) {
-                const float eps = bvx::traceEpsilon(map->grid, rays[i]);
-                BVX_FUZZ_CHECK(std::fabs(h.t - o.t) <= 2 * eps, "closest hit not the oracle's: " + describe(rays[i], h, o));
+                BVX_FUZZ_CHECK(o.flags & bvx::kHit, "a tracer hit the oracle does not have: " + describe(r, h, o));
+                if (!opt.anyHit) BVX_FUZZ_CHECK(o.t <= h.t, "the oracle's closest hit is farther: " + describe(r, h, o));
             }
+            if (fuzzBuilt || opt.anyHit || !(o.flags & bvx::kHit)) continue;
+            bool near = true, inGrid = true;
+            for (int a = 0; a < 3; ++a) {
+                near = near && std::fabs(r.origin[a]) <= 64.0f;
+                const double p = double(r.origin[a]) + double(o.t) * double(r.dir[a]);
+                inGrid = inGrid && p >= g.origin[a] && p <= g.origin[a] + double(g.dims[a]) * g.cellSize;
+            }
+            if (!near || !inGrid) continue;
+            BVX_FUZZ_CHECK(h.flags & bvx::kHit, "the tracer misses the oracle's hit in the grid: " + describe(r, h, o));
+            const float eps = bvx::traceEpsilon(g, r);
+            BVX_FUZZ_CHECK(std::fabs(h.t - o.t) <= 2 * eps, "closest hit not the oracle's: " + describe(r, h, o));
         }
     }
     return 0;

@@ -29,7 +29,9 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
     -DBRICKVOX_BUILD_SAMPLES=OFF -DBRICKVOX_BUILD_BENCH=OFF -DBRICKVOX_WITH_OPENVDB=OFF \
     > "$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 1; }
 fi
-nice -n 19 cmake --build "$build" --target "fuzz_$target" -j"$jobs" > "$build/fuzz_$target.build.log" 2>&1 ||
+# Locked: two runs started together must not build the same tree at once.
+flock "$build/.build.lock" nice -n 19 cmake --build "$build" --target "fuzz_$target" -j"$jobs" \
+  > "$build/fuzz_$target.build.log" 2>&1 ||
   { tail -50 "$build/fuzz_$target.build.log"; exit 1; }
 [ -d "$build/seeds" ] || bash fuzz/seeds.sh "$build"
 
