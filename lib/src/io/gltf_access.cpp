@@ -88,7 +88,7 @@ Bytes viewBytes(const tinygltf::Model& m, int bv, std::size_t offset, std::size_
 
 // An accessor without a bufferView is zeros (then sparse substitutes): nothing in the file backs
 // its count, so a 200-byte file could ask for 4e9 elements. Real files use it for sparse morph
-// data; 2^24 elements is far beyond those and keeps the zeros under 1 GiB (a MAT4 is 64 bytes).
+// data; 2^24 elements is far beyond those and keeps the zeros within 1 GiB (a MAT4 is 64 bytes).
 constexpr std::size_t kMaxImplicitElements = std::size_t(1) << 24;
 
 void checkImplicitCount(const tinygltf::Accessor& a, const std::string& what) {
