@@ -176,13 +176,13 @@ bool bvxIntersectTriangle(TriRecord tr, out float t, out float u, out float v) {
     v = 0.0;
     if ((eu < 0.0 || ev < 0.0 || ew < 0.0) && (eu > 0.0 || ev > 0.0 || ew > 0.0)) return false;
     precise float det = eu + ev + ew;
-    if (det == 0.0 || isnan(det)) return false;
+    if (det == 0.0 || isnan(det) || isinf(det)) return false;  // overflow: no decision in float
     precise float tt = eu * (bvxShearS.z * az) + ev * (bvxShearS.z * bz) + ew * (bvxShearS.z * cz);
     precise float inv = 1.0 / det;
     t = tt * inv;
     u = ev * inv;
     v = ew * inv;
-    return true;
+    return !isnan(t) && !isinf(t);
 }
 
 // Acceptance epsilon of the ray (in t): the CPU tracer's traceEpsilon.

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -275,6 +276,63 @@ TEST(Gltf, SkipsLinesWithWarning) {
     EXPECT_NE(w.find("'wire'"), std::string::npos) << w;
     EXPECT_NE(w.find("primitive 0"), std::string::npos) << w;
     EXPECT_NE(w.find("mode 1"), std::string::npos) << w;
+}
+
+// loadGltfFromMemory (the fuzz target's entry point) loads what loadGltf loads, and never reads
+// an external URI: a .bin beside the file, which loadGltf reads, is refused (as is the current
+// directory, tinygltf's fallback).
+TEST(Gltf, FromMemoryRefusesExternalUris) {
+    GltfBuilder g;
+    int pos = g.positions(kTriangle);
+    const std::string meshes = "{\"primitives\":[{\"attributes\":{\"POSITION\":" + std::to_string(pos) + "}}]}";
+    const std::string embedded = g.json(meshes, "{\"mesh\":0}", "{\"nodes\":[0]}");
+    auto bytes = [](const std::string& s) {
+        return std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(s.data()), s.size());
+    };
+    auto mem = bvx::loadGltfFromMemory(bytes(embedded), "mem.gltf");
+    ASSERT_TRUE(mem) << mem.status().message();
+    ASSERT_EQ(mem->meshes.size(), 1u);
+    EXPECT_EQ(mem->meshes[0].triangleCount(), 1u);
+    EXPECT_EQ(mem->source, "mem.gltf");
+
+    TempDir dir;
+    dir.write("tri.bin", g.bin);
+    std::string external = embedded;
+    const std::string dataUri = "data:application/octet-stream;base64," + base64(g.bin);
+    external.replace(external.find(dataUri), dataUri.size(), "tri.bin");
+    auto file = bvx::loadGltf(dir.write("tri.gltf", external));
+    ASSERT_TRUE(file) << file.status().message();
+    EXPECT_EQ(file->triangleCount(), 1u);
+    auto refused = bvx::loadGltfFromMemory(bytes(external), "mem.gltf");
+    ASSERT_FALSE(refused);
+    EXPECT_EQ(refused.status().code(), bvx::ErrorCode::ParseError);
+    EXPECT_EQ(refused.status().message().rfind("mem.gltf: ", 0), 0u) << refused.status().message();
+    EXPECT_NE(refused.status().message().find("tri.bin"), std::string::npos) << refused.status().message();
+
+    auto empty = bvx::loadGltfFromMemory({}, "empty.glb");
+    ASSERT_FALSE(empty);
+    EXPECT_EQ(empty.status().message().rfind("empty.glb: ", 0), 0u) << empty.status().message();
+}
+
+// Found by fuzz/fuzz_gltf.cpp: an accessor without a bufferView (implicit zeros) and a count of
+// 4e9 made a 200-byte file allocate 48 GB. Such counts are bounded (2^24); smaller ones still load.
+TEST(Gltf, ImplicitZeroAccessorsAreBounded) {
+    auto file = [](std::size_t count) {
+        return std::string("{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],") +
+               "\"nodes\":[{\"mesh\":0}],\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}]," +
+               "\"accessors\":[{\"componentType\":5126,\"count\":" + std::to_string(count) + ",\"type\":\"VEC3\"}]}";
+    };
+    auto load = [](const std::string& s) {
+        return bvx::loadGltfFromMemory({reinterpret_cast<const std::uint8_t*>(s.data()), s.size()}, "zeros.gltf");
+    };
+    auto huge = load(file(4000000000u));
+    ASSERT_FALSE(huge);
+    EXPECT_EQ(huge.status().code(), bvx::ErrorCode::ParseError);
+    EXPECT_NE(huge.status().message().find("POSITION accessor 0: 4000000000 elements without a bufferView"),
+              std::string::npos) << huge.status().message();
+    auto small = load(file(6));
+    ASSERT_TRUE(small) << small.status().message();
+    EXPECT_EQ(small->triangleCount(), 2u);  // degenerate (all zeros) but loaded
 }
 
 TEST(Gltf, MissingFileIsIoError) {

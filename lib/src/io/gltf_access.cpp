@@ -86,6 +86,17 @@ Bytes viewBytes(const tinygltf::Model& m, int bv, std::size_t offset, std::size_
     return {buf.data() + view.byteOffset + offset, s};
 }
 
+// An accessor without a bufferView is zeros (then sparse substitutes): nothing in the file backs
+// its count, so a 200-byte file could ask for 4e9 elements. Real files use it for sparse morph
+// data; 2^24 elements is far beyond those and keeps the zeros within 1 GiB (a MAT4 is 64 bytes).
+constexpr std::size_t kMaxImplicitElements = std::size_t(1) << 24;
+
+void checkImplicitCount(const tinygltf::Accessor& a, const std::string& what) {
+    if (a.bufferView < 0 && a.count > kMaxImplicitElements)
+        fail(what + ": " + str(a.count) + " elements without a bufferView (implicit zeros) exceed the limit of " +
+             str(kMaxImplicitElements));
+}
+
 // Sparse accessors overwrite some elements of the (possibly all-zero) base data.
 template <typename Put>
 void applySparse(const tinygltf::Model& m, const tinygltf::Accessor& a, std::size_t elemSize, const std::string& what,
@@ -197,6 +208,7 @@ std::vector<glm::vec3> readPositions(const tinygltf::Model& m, int index, const 
              std::to_string(a.componentType) + ")");
     if (a.count > std::numeric_limits<std::uint32_t>::max()) fail(what + ": too many vertices");
     if (a.bufferView >= 0) viewBytes(m, a.bufferView, a.byteOffset, a.count, 12, 0, what);  // before allocating
+    checkImplicitCount(a, what);
     std::vector<glm::vec3> out(a.count, glm::vec3(0.0f));  // no bufferView: zeros (then sparse)
     forEachElement(m, a, 12, what, [&](std::size_t i, const unsigned char* p) { std::memcpy(&out[i], p, 12); });
     return out;
@@ -210,6 +222,7 @@ std::vector<std::uint32_t> readIndices(const tinygltf::Model& m, int index, cons
         fail(what + ": indices must be unsigned byte/short/int SCALAR (is " + typeName(a.type) +
              ", componentType " + std::to_string(a.componentType) + ")");
     if (a.bufferView >= 0) viewBytes(m, a.bufferView, a.byteOffset, a.count, isz, 0, what);
+    checkImplicitCount(a, what);
     std::vector<std::uint32_t> out(a.count, 0u);
     forEachElement(m, a, isz, what, [&](std::size_t i, const unsigned char* p) { out[i] = readIndex(p, isz); });
     return out;
@@ -228,6 +241,7 @@ std::vector<float> readFloats(const tinygltf::Model& m, int index, int type, boo
              (a.normalized ? ", normalized" : "") + ")");
     const std::size_t cs = componentSize(a.componentType), elem = cs * std::size_t(n);
     if (a.bufferView >= 0) viewBytes(m, a.bufferView, a.byteOffset, a.count, elem, 0, w);  // before allocating
+    checkImplicitCount(a, w);
     std::vector<float> out(a.count * std::size_t(n), 0.0f);
     forEachElement(m, a, elem, w, [&](std::size_t i, const unsigned char* p) {
         for (int c = 0; c < n; ++c) {
@@ -247,6 +261,7 @@ std::vector<glm::uvec4> readJoints(const tinygltf::Model& m, int index, const st
         fail(w + ": must be unsigned byte/short VEC4 (is " + typeName(a.type) + ", componentType " +
              std::to_string(a.componentType) + ")");
     if (a.bufferView >= 0) viewBytes(m, a.bufferView, a.byteOffset, a.count, 4 * cs, 0, w);
+    checkImplicitCount(a, w);
     std::vector<glm::uvec4> out(a.count, glm::uvec4(0u));
     forEachElement(m, a, 4 * cs, w, [&](std::size_t i, const unsigned char* p) {
         for (int c = 0; c < 4; ++c) out[i][c] = readIndex(p + cs * std::size_t(c), cs);
@@ -379,6 +394,46 @@ std::string oneLine(std::string s) {
     return s;
 }
 
+namespace {
+
+// File callbacks for bytes from memory: every external URI is "not found", nothing is opened.
+bool noFileExists(const std::string&, void*) { return false; }
+std::string noExpand(const std::string& p, void*) { return p; }
+bool noRead(std::vector<unsigned char>*, std::string* err, const std::string& p, void*) {
+    if (err) *err = "external file '" + p + "' is not read when loading from memory";
+    return false;
+}
+bool noWrite(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    if (err) *err = "writing is not supported";
+    return false;
+}
+
+}  // namespace
+
+Status parseBytes(std::span<const unsigned char> bytes, const std::string& name,
+                  const std::optional<std::string>& baseDir, tinygltf::Model& model,
+                  std::vector<std::string>& warnings) {
+    if (bytes.size() > std::numeric_limits<unsigned int>::max())
+        return Status(ErrorCode::Unsupported, name + ": larger than 4 GiB");
+    tinygltf::TinyGLTF loader;
+    loader.SetImageLoader(&ignoreImage, nullptr);
+    if (!baseDir) loader.SetFsCallbacks({&noFileExists, &noExpand, &noRead, &noWrite, nullptr});
+    std::string err, warn;
+    // Sniff the GLB magic rather than trusting the extension.
+    bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+    const std::string dir = baseDir.value_or("");
+    bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), dir)
+                     : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
+                                                  unsigned(bytes.size()), dir);
+    if (!ok) {
+        std::string why = oneLine(err.empty() ? warn : err);
+        return Status(ErrorCode::ParseError, name + ": " + (why.empty() ? "tinygltf could not parse the file" : why));
+    }
+    if (!warn.empty()) warnings.push_back(name + ": tinygltf: " + oneLine(warn));
+    if (!err.empty()) warnings.push_back(name + ": tinygltf: " + oneLine(err));
+    return Status::ok();
+}
+
 Status parseFile(const std::string& path, tinygltf::Model& model, std::vector<std::string>& warnings) {
     namespace fs = std::filesystem;
     std::error_code ec;
@@ -388,25 +443,7 @@ Status parseFile(const std::string& path, tinygltf::Model& model, std::vector<st
     if (!in) return Status(ErrorCode::IoError, path + ": cannot open for reading");
     std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (in.bad()) return Status(ErrorCode::IoError, path + ": read failed");
-    if (bytes.size() > std::numeric_limits<unsigned int>::max())
-        return Status(ErrorCode::Unsupported, path + ": larger than 4 GiB");
-
-    tinygltf::TinyGLTF loader;
-    loader.SetImageLoader(&ignoreImage, nullptr);
-    std::string err, warn;
-    std::string baseDir = fs::path(path).parent_path().string();
-    // Sniff the GLB magic rather than trusting the extension.
-    bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
-    bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), baseDir)
-                     : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
-                                                  unsigned(bytes.size()), baseDir);
-    if (!ok) {
-        std::string why = oneLine(err.empty() ? warn : err);
-        return Status(ErrorCode::ParseError, path + ": " + (why.empty() ? "tinygltf could not parse the file" : why));
-    }
-    if (!warn.empty()) warnings.push_back(path + ": tinygltf: " + oneLine(warn));
-    if (!err.empty()) warnings.push_back(path + ": tinygltf: " + oneLine(err));
-    return Status::ok();
+    return parseBytes(bytes, path, fs::path(path).parent_path().string(), model, warnings);
 }
 
 }  // namespace bvx::gltf

@@ -47,8 +47,10 @@ inline RayShear shearRay(const float o[3], const float d[3]) {
 // neighbour across the edge computes exactly its negation. Zero counts as inside, so a ray through
 // an edge or vertex hits at least one of the triangles there: no leaks on a closed mesh. The
 // decision uses no division; one division gives t and the barycentrics (u, v) of v1 and v2.
-// Degenerate or NaN triangles (det == 0 or NaN) are never hit. Returns true on a hit of the
-// supporting triangle (any t); the caller checks t's range.
+// Degenerate or NaN triangles (det == 0 or NaN) are never hit, and neither is a triangle whose test
+// overflows float (a huge direction or origin): an infinite det would make 1/det zero and accept
+// t = 0, so det and t must be finite. Returns true on a hit of the supporting triangle (any finite
+// t); the caller checks t's range.
 inline bool intersectTriangle(const TriRecord& tr, const RayShear& r, float& t, float& u, float& v) {
     const float az = tr.v0[r.kz] - r.o[2], bz = tr.v1[r.kz] - r.o[2], cz = tr.v2[r.kz] - r.o[2];
     const float ax = (tr.v0[r.kx] - r.o[0]) - r.sx * az, ay = (tr.v0[r.ky] - r.o[1]) - r.sy * az;
@@ -59,13 +61,13 @@ inline bool intersectTriangle(const TriRecord& tr, const RayShear& r, float& t, 
     const float ew = bx * ay - by * ax;  // edge v0 v1: the weight of v2
     if ((eu < 0.0f || ev < 0.0f || ew < 0.0f) && (eu > 0.0f || ev > 0.0f || ew > 0.0f)) return false;
     const float det = eu + ev + ew;
-    if (det == 0.0f || !(det == det)) return false;
+    if (det == 0.0f || !std::isfinite(det)) return false;
     const float tt = eu * (r.sz * az) + ev * (r.sz * bz) + ew * (r.sz * cz);
     const float inv = 1.0f / det;
     t = tt * inv;
     u = ev * inv;
     v = ew * inv;
-    return true;
+    return std::isfinite(t);  // also false when 1/det overflowed (u, v would be NaN or infinite)
 }
 
 inline bool finite3(const glm::vec3& a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
