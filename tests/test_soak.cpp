@@ -5,11 +5,15 @@
 // vkFreeMemory, interposed here) stay flat after the first scenes, within a stated margin; sampled
 // frames still validate (tracer = brute force on random rays; Vulkan = CPU buffer for buffer), and
 // every scene's device memory is freed with it.
-// And 10,000 create / build / destroy cycles of a Builder: flat memory.
+// And 10,000 create / build / destroy cycles of a Builder: flat heap (bytes in use).
 #include <gtest/gtest.h>
 
 #include <dlfcn.h>
+#include <malloc.h>
 #include <unistd.h>
+#if defined(__SANITIZE_ADDRESS__)
+extern "C" std::size_t __sanitizer_get_current_allocated_bytes();  // the ASan runtime (no header with g++ 12)
+#endif
 
 #include <atomic>
 #include <cstdio>
@@ -75,6 +79,17 @@ VKAPI_ATTR void VKAPI_CALL vkFreeMemory(VkDevice d, VkDeviceMemory m, const VkAl
 using namespace bvx;
 
 namespace {
+
+// Heap bytes in use: the sanitizer allocator's count under ASan (whose quarantine of freed blocks
+// makes the resident set grow by design), else glibc's (mallinfo2: in-use chunks plus mmapped ones).
+long long heapBytes() {
+#if defined(__SANITIZE_ADDRESS__)
+    return (long long)__sanitizer_get_current_allocated_bytes();
+#else
+    const struct mallinfo2 m = mallinfo2();
+    return (long long)(m.uordblks + m.hblkhd);
+#endif
+}
 
 // Resident set size in bytes (/proc/self/statm).
 long long residentBytes() {
@@ -243,16 +258,18 @@ TEST(Soak, TenThousandBuilderCycles) {
         soup.pos.insert(soup.pos.end(), {{x, 0.0f, z}, {x + 0.1f, 0.05f, z}, {x, 0.1f, z + 0.1f}});
     }
     const MeshView v = soup.view();
-    long long rssAt1000 = 0;
+    long long heapAt1000 = 0, rssAt1000 = 0;
     for (int i = 0; i < 10000; ++i) {
         auto b = Builder::create({});
         ASSERT_TRUE(b.isOk());
         ASSERT_TRUE((*b)->build({&v, 1}, GridSpec::fit(16 + 4 * (i % 8))).isOk()) << "cycle " << i;
-        if (i == 999) rssAt1000 = residentBytes();
+        if (i == 999) heapAt1000 = heapBytes(), rssAt1000 = residentBytes();
     }
-    const long long rss = residentBytes();
-    std::printf("resident set after 1,000 cycles %.1f MB, after 10,000 %.1f MB\n", rssAt1000 / 1048576.0, rss / 1048576.0);
-    EXPECT_LE(rss, rssAt1000 + (8ll << 20));
+    const long long heap = heapBytes(), rss = residentBytes();
+    std::printf("heap in use after 1,000 cycles %.2f MB, after 10,000 %.2f MB (resident set %.1f -> %.1f MB)\n", heapAt1000 / 1048576.0,
+                heap / 1048576.0, rssAt1000 / 1048576.0, rss / 1048576.0);
+    // A cycle that leaked even 100 bytes would add ~0.9 MB over the 9,000 cycles.
+    EXPECT_LE(heap, heapAt1000 + (256ll << 10));
 }
 
 }  // namespace
