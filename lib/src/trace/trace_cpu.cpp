@@ -39,7 +39,8 @@ struct Walk {
     int fineDims[3];
     float t0, t1;  // the part of [tmin, tmax] inside the grid box
     float eps;
-    detail::RayShear shear;  // of the triangle test
+    mutable detail::RayShear shear;  // of the triangle test, set at the first one (a ray that meets no
+    mutable bool sheared = false;    // occupied sub-cell never pays its three divisions)
 
     // t at which the ray crosses fine lattice plane j (0..4*dims) of axis a.
     float crossT(int a, int j) const { return (float(j) * h - o[a]) * inv[a]; }
@@ -92,8 +93,7 @@ bool setupWalk(const GridDesc& g, const Ray& r, Walk& w) {
         }
     }
     w.eps = traceEpsilon(g, r);
-    const float o[3] = {r.origin.x, r.origin.y, r.origin.z}, d[3] = {r.dir.x, r.dir.y, r.dir.z};
-    w.shear = detail::shearRay(o, d);
+    w.sheared = false;
     return w.t0 <= w.t1;
 }
 
@@ -332,6 +332,11 @@ private:
     // accepted (written to res).
     bool testSubCell(const Ray& r, const Walk& w, std::uint32_t i, float lo, float hi, RayResult& res) const {
         const std::uint32_t begin = mMap.subTriBegin[i], end = mMap.subTriBegin[i + 1];
+        if (!w.sheared) {
+            const float o[3] = {r.origin.x, r.origin.y, r.origin.z}, d[3] = {r.dir.x, r.dir.y, r.dir.z};
+            w.shear = detail::shearRay(o, d);
+            w.sheared = true;
+        }
         const detail::RayShear& sh = w.shear;
         float bestT = kInf, bestU = 0, bestV = 0;
         std::uint32_t best = kNoTriangle;
