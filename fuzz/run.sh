@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Builds (if needed) and runs one libFuzzer target for SECONDS, over the committed corpus
-# (fuzz/corpus/TARGET), seeds from the shared models (fuzz/seeds.sh) and what earlier runs found
+# Builds (if needed) and runs one libFuzzer target for SECONDS, over the committed binary inputs
+# (fuzz/corpus/TARGET), the hand-made model-file seeds (fuzz/handmade.sh), seeds from the shared models (fuzz/seeds.sh) and what earlier runs found
 # (BUILD/corpus/TARGET, where new inputs go). Used by CI (short runs) and for long runs.
 # Usage: fuzz/run.sh TARGET SECONDS [libFuzzer flags...]
 #   TARGET: gltf | obj | subdiv_obj | build | trace
@@ -35,7 +35,10 @@ flock "$build/.build.lock" nice -n 19 cmake --build "$build" --target "fuzz_$tar
   { tail -50 "$build/fuzz_$target.build.log"; exit 1; }
 [ -d "$build/seeds" ] || bash fuzz/seeds.sh "$build"
 
+bash fuzz/handmade.sh "$build/handmade"  # the hand-made text/GLB seeds, written here (not committed)
 work="$build/corpus/$target" artifacts="$build/artifacts/$target"
+inputs=("$work")
+for d in "fuzz/corpus/$target" "$build/handmade/$target" "$build/seeds/$target"; do [ -d "$d" ] && inputs+=("$d"); done
 mkdir -p "$work" "$artifacts"
 case "$target" in
   gltf | obj | subdiv_obj) maxlen=65536 ;;  # the largest shared OBJ is 37 KB; bigger GLBs are cut
@@ -44,7 +47,7 @@ esac
 log="$build/fuzz_$target.log"
 cmd=(nice -n 19 "$build/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048
      -malloc_limit_mb=2048 -max_len="$maxlen" -print_final_stats=1 -artifact_prefix="$artifacts/" "$@"
-     "$work" "fuzz/corpus/$target" "$build/seeds/$target")
+     "${inputs[@]}")
 echo "run.sh: ${cmd[*]}"
 stamp="$build/fuzz_$target.stamp"
 touch "$stamp"
