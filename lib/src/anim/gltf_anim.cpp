@@ -18,11 +18,6 @@ namespace {
 using gltf::fail;
 using gltf::str;
 
-// Thrown inside this file only; loadAnimatedGltf turns it into an Unsupported status.
-struct UnsupportedError {
-    std::string message;
-};
-
 std::string nodeName(const tinygltf::Model& m, std::size_t i) {
     return "node " + str(i) + (m.nodes[i].name.empty() ? "" : " '" + m.nodes[i].name + "'");
 }
@@ -275,9 +270,10 @@ private:
             return;
         }
         const std::string& mn = mM.meshes[std::size_t(mesh)].name;
-        throw UnsupportedError{cw + ": animates the morph target weights of mesh '" +
-                               (mn.empty() ? "mesh" + std::to_string(mesh) : mn) + "' (" + nodeName(mM, node) +
-                               "): morph targets are not supported"};
+        throw gltf::LoadError{cw + ": animates the morph target weights of mesh '" +
+                                  (mn.empty() ? "mesh" + std::to_string(mesh) : mn) + "' (" + nodeName(mM, node) +
+                                  "): morph targets are not supported",
+                              ErrorCode::Unsupported};
     }
 
     AnimSampler readSampler(const tinygltf::AnimationSampler& in, AnimPath path, const std::string& what) {
@@ -328,34 +324,21 @@ Result<AnimatedModel> loadImpl(const std::string& name, Parse parse) {
     return model;
 }
 
-template <typename Parse>
-Result<AnimatedModel> loadGuarded(const std::string& name, Parse parse) {
-    try {
-        return loadImpl(name, parse);
-    } catch (const gltf::LoadError& e) {
-        return Status(ErrorCode::ParseError, name + ": " + e.message);
-    } catch (const UnsupportedError& e) {
-        return Status(ErrorCode::Unsupported, name + ": " + e.message);
-    } catch (const std::bad_alloc&) {
-        return Status(ErrorCode::OutOfMemory, name + ": out of memory while loading");
-    } catch (const std::exception& e) {
-        return Status(ErrorCode::ParseError, name + ": " + e.what());
-    } catch (...) {
-        return Status(ErrorCode::ParseError, name + ": unknown error while loading");
-    }
-}
-
 }  // namespace
 
 Result<AnimatedModel> loadAnimatedGltf(const std::string& path) {
-    return loadGuarded(path, [&](tinygltf::Model& m, std::vector<std::string>& w) {
-        return gltf::parseFile(path, m, w);
+    return gltf::guardedLoad<AnimatedModel>(path, [&] {
+        return loadImpl(path, [&](tinygltf::Model& m, std::vector<std::string>& w) {
+            return gltf::parseFile(path, m, w);
+        });
     });
 }
 
 Result<AnimatedModel> loadAnimatedGltfFromMemory(std::span<const std::uint8_t> bytes, const std::string& name) {
-    return loadGuarded(name, [&](tinygltf::Model& m, std::vector<std::string>& w) {
-        return gltf::parseBytes(bytes, name, std::nullopt, m, w);
+    return gltf::guardedLoad<AnimatedModel>(name, [&] {
+        return loadImpl(name, [&](tinygltf::Model& m, std::vector<std::string>& w) {
+            return gltf::parseBytes(bytes, name, std::nullopt, m, w);
+        });
     });
 }
 

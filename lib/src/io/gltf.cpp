@@ -99,32 +99,21 @@ Result<Scene> loadGltfImpl(const std::string& name, Parse parse) {
     return scene;
 }
 
-template <typename Parse>
-Result<Scene> loadGltfGuarded(const std::string& name, Parse parse) {
-    try {
-        return loadGltfImpl(name, parse);
-    } catch (const gltf::LoadError& e) {
-        return Status(ErrorCode::ParseError, name + ": " + e.message);
-    } catch (const std::bad_alloc&) {
-        return Status(ErrorCode::OutOfMemory, name + ": out of memory while loading");
-    } catch (const std::exception& e) {
-        return Status(ErrorCode::ParseError, name + ": " + e.what());
-    } catch (...) {
-        return Status(ErrorCode::ParseError, name + ": unknown error while loading");
-    }
-}
-
 }  // namespace
 
 Result<Scene> loadGltf(const std::string& path) {
-    return loadGltfGuarded(path, [&](tinygltf::Model& m, std::vector<std::string>& w) {
-        return gltf::parseFile(path, m, w);
+    return gltf::guardedLoad<Scene>(path, [&] {
+        return loadGltfImpl(path, [&](tinygltf::Model& m, std::vector<std::string>& w) {
+            return gltf::parseFile(path, m, w);
+        });
     });
 }
 
 Result<Scene> loadGltfFromMemory(std::span<const std::uint8_t> bytes, const std::string& name) {
-    return loadGltfGuarded(name, [&](tinygltf::Model& m, std::vector<std::string>& w) {
-        return gltf::parseBytes(bytes, name, std::nullopt, m, w);
+    return gltf::guardedLoad<Scene>(name, [&] {
+        return loadGltfImpl(name, [&](tinygltf::Model& m, std::vector<std::string>& w) {
+            return gltf::parseBytes(bytes, name, std::nullopt, m, w);
+        });
     });
 }
 

@@ -1,6 +1,8 @@
 // glTF parsing and validated accessor reads shared by the static and the animated loader.
 #include "io/gltf_access.h"
 
+#include "io/file_open.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -436,11 +438,8 @@ Status parseBytes(std::span<const unsigned char> bytes, const std::string& name,
 
 Status parseFile(const std::string& path, tinygltf::Model& model, std::vector<std::string>& warnings) {
     namespace fs = std::filesystem;
-    std::error_code ec;
-    if (!fs::exists(path, ec)) return Status(ErrorCode::IoError, path + ": file not found");
-    if (!fs::is_regular_file(path, ec)) return Status(ErrorCode::IoError, path + ": not a regular file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return Status(ErrorCode::IoError, path + ": cannot open for reading");
+    std::ifstream in;
+    if (Status s = detail::openRegularFile(path, in); !s) return s;
     std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (in.bad()) return Status(ErrorCode::IoError, path + ": read failed");
     return parseBytes(bytes, path, fs::path(path).parent_path().string(), model, warnings);

@@ -4,6 +4,8 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <exception>
+#include <new>
 #include <optional>
 #include <span>
 #include <string>
@@ -20,6 +22,7 @@ namespace bvx::gltf {
 
 struct LoadError {
     std::string message;
+    ErrorCode code = ErrorCode::ParseError;
 };
 
 [[noreturn]] void fail(std::string message);
@@ -27,6 +30,23 @@ std::string str(std::size_t v);
 const char* typeName(int type);
 const char* modeName(int mode);
 int componentCount(int type);  // SCALAR 1 ... MAT4 16; 0 if unknown
+
+// Runs a loader's body and turns what it throws into a Status prefixed with `name`: LoadError
+// keeps its code, bad_alloc is OutOfMemory, anything else a ParseError.
+template <typename T, typename Body>
+Result<T> guardedLoad(const std::string& name, Body body) {
+    try {
+        return body();
+    } catch (const LoadError& e) {
+        return Status(e.code, name + ": " + e.message);
+    } catch (const std::bad_alloc&) {
+        return Status(ErrorCode::OutOfMemory, name + ": out of memory while loading");
+    } catch (const std::exception& e) {
+        return Status(ErrorCode::ParseError, name + ": " + e.what());
+    } catch (...) {
+        return Status(ErrorCode::ParseError, name + ": unknown error while loading");
+    }
+}
 
 // Reads `path` (GLB sniffed by its magic) into `model`; IoError / ParseError name the file.
 // tinygltf's own warnings go to `warnings`, prefixed with the path. Images are not decoded.

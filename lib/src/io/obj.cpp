@@ -11,6 +11,7 @@
 
 #include "brickvox/io.h"
 #include "io/obj_parse.h"
+#include "io/file_open.h"
 
 namespace bvx {
 namespace {
@@ -19,11 +20,8 @@ using namespace detail::obj;
 
 Result<Scene> loadObjImpl(const std::string& path) {
     namespace fs = std::filesystem;
-    std::error_code ec;
-    if (!fs::exists(path, ec)) return Status(ErrorCode::IoError, path + ": file not found");
-    if (!fs::is_regular_file(path, ec)) return Status(ErrorCode::IoError, path + ": not a regular file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return Status(ErrorCode::IoError, path + ": cannot open for reading");
+    std::ifstream in;
+    if (Status s = detail::openRegularFile(path, in); !s) return s;
 
     Mesh mesh;
     mesh.name = fs::path(path).stem().string();
@@ -37,10 +35,7 @@ Result<Scene> loadObjImpl(const std::string& path) {
     while (std::getline(in, line)) {
         ++lineNo;
         try {
-            std::string_view s(line);
-            if (auto hash = s.find('#'); hash != std::string_view::npos) s = s.substr(0, hash);
-            if (!s.empty() && s.back() == '\r') s.remove_suffix(1);
-            std::vector<std::string_view> w = splitWords(s);
+            std::vector<std::string_view> w = lineWords(line);
             if (w.empty()) continue;
             std::string_view key = w[0];
             if (key == "v") {

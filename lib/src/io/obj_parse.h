@@ -31,6 +31,13 @@ inline std::vector<std::string_view> splitWords(std::string_view s) {
     return words;
 }
 
+// The words of one line, without its comment (from '#') and a trailing CR.
+inline std::vector<std::string_view> lineWords(std::string_view line) {
+    if (auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    return splitWords(line);
+}
+
 inline float parseFloat(std::string_view w) {
     std::string_view s = w;
     if (!s.empty() && s[0] == '+') s.remove_prefix(1);  // from_chars rejects a leading '+'

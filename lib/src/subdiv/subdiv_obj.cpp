@@ -13,6 +13,7 @@
 
 #include "brickvox/subdivision.h"
 #include "io/obj_parse.h"
+#include "io/file_open.h"
 
 namespace bvx {
 namespace {
@@ -171,12 +172,8 @@ Status checkTags(const SubdivCage& cage, const Pending& pending, const std::stri
 }
 
 Result<SubdivCage> loadImpl(const std::string& path, SubdivScheme scheme) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    if (!fs::exists(path, ec)) return Status(ErrorCode::IoError, path + ": file not found");
-    if (!fs::is_regular_file(path, ec)) return Status(ErrorCode::IoError, path + ": not a regular file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return Status(ErrorCode::IoError, path + ": cannot open for reading");
+    std::ifstream in;
+    if (Status s = detail::openRegularFile(path, in); !s) return s;
 
     SubdivCage cage;
     cage.scheme = scheme;
@@ -188,10 +185,7 @@ Result<SubdivCage> loadImpl(const std::string& path, SubdivScheme scheme) {
         ++lineNo;
         const std::string where = path + ":" + std::to_string(lineNo);
         try {
-            std::string_view s(line);
-            if (auto hash = s.find('#'); hash != std::string_view::npos) s = s.substr(0, hash);
-            if (!s.empty() && s.back() == '\r') s.remove_suffix(1);
-            std::vector<std::string_view> w = splitWords(s);
+            std::vector<std::string_view> w = lineWords(line);
             if (w.empty()) continue;
             std::string_view key = w[0];
             if (key == "v") {
