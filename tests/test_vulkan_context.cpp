@@ -17,6 +17,7 @@
 #include "vulkan/context.h"
 // glslangValidator output; it does not include <cstdint> itself.
 #include "test_fill_spv.h"
+#include "vk_test.h"
 
 using namespace bvx;
 using namespace bvx::vk;
@@ -328,12 +329,14 @@ TEST(VulkanContext, ExternalDevice) {
     qci.queueFamilyIndex = family;
     qci.queueCount = 1;
     qci.pQueuePriorities = &prio;
-    VkPhysicalDeviceFeatures features{};
-    features.shaderInt64 = VK_TRUE;
-    auto dci = vkStruct<VkDeviceCreateInfo>(VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO);
+    // Scalar block layout through the 1.2 core struct here; the test below also tries the KHR struct.
+    auto f12 = vkStruct<VkPhysicalDeviceVulkan12Features>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES);
+    f12.scalarBlockLayout = VK_TRUE;
+    auto f2 = vkStruct<VkPhysicalDeviceFeatures2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12);
+    f2.features.shaderInt64 = VK_TRUE;
+    auto dci = vkStruct<VkDeviceCreateInfo>(VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &f2);
     dci.queueCreateInfoCount = 1;
     dci.pQueueCreateInfos = &qci;
-    dci.pEnabledFeatures = &features;
     VkDevice device = VK_NULL_HANDLE;
     ASSERT_EQ(vkCreateDevice(pd, &dci, nullptr, &device), VK_SUCCESS);
     VkQueue queue = VK_NULL_HANDLE;
@@ -346,6 +349,7 @@ TEST(VulkanContext, ExternalDevice) {
         d.device = device;
         d.queueFamily = family;
         d.queue = queue;
+        d.enabledFeatures = &f2;
         auto ctx = Context::create(d);
         ASSERT_TRUE(ctx.isOk()) << ctx.status().message();
         EXPECT_FALSE((*ctx)->owned());
@@ -386,6 +390,46 @@ TEST(VulkanContext, ExternalDevice) {
     destroyMessenger(instance, messenger, nullptr);
     vkDestroyInstance(instance, nullptr);
     EXPECT_EQ(gExternalMessages.load(), 0);
+}
+
+// Vulkan cannot report a device's enabled features: the chain the application passes is checked,
+// and each missing feature is named. The checks come before the device is used.
+TEST(VulkanContext, ExternalDeviceFeaturesChecked) {
+    bvxtest::ExternalDevice dev;
+    ASSERT_TRUE(dev.create());
+    auto tryWith = [&](const VkPhysicalDeviceFeatures2* features) {
+        VulkanDeviceDesc d = dev.desc().vulkan;
+        d.enabledFeatures = features;
+        return Context::create(d).status();
+    };
+    auto expectNamed = [](const Status& s, ErrorCode code, const char* what) {
+        EXPECT_EQ(s.code(), code) << s.message();
+        EXPECT_NE(s.message().find(what), std::string::npos) << s.message();
+        EXPECT_NE(s.message().find("external Vulkan device"), std::string::npos) << s.message();
+    };
+    expectNamed(tryWith(nullptr), ErrorCode::InvalidArgument, "enabledFeatures is not set");
+
+    auto f12 = vkStruct<VkPhysicalDeviceVulkan12Features>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES);
+    auto f2 = vkStruct<VkPhysicalDeviceFeatures2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12);
+    expectNamed(tryWith(&f2), ErrorCode::InvalidArgument, "shaderInt64 is not enabled");
+    f2.features.shaderInt64 = VK_TRUE;
+    expectNamed(tryWith(&f2), ErrorCode::InvalidArgument, "scalarBlockLayout is not enabled");
+    // lavapipe supports both, so the message tells the application to enable it.
+    expectNamed(tryWith(&f2), ErrorCode::InvalidArgument, "the device supports it");
+    f12.scalarBlockLayout = VK_TRUE;
+    EXPECT_TRUE(tryWith(&f2).isOk()) << tryWith(&f2).message();
+
+    // The extension struct counts as well, anywhere in the chain.
+    auto khr = vkStruct<VkPhysicalDeviceScalarBlockLayoutFeatures>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SCALAR_BLOCK_LAYOUT_FEATURES);
+    khr.scalarBlockLayout = VK_TRUE;
+    auto other = vkStruct<VkPhysicalDeviceVulkan11Features>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_1_FEATURES, &khr);
+    f2.pNext = &other;
+    EXPECT_TRUE(tryWith(&f2).isOk()) << tryWith(&f2).message();
+
+    auto wrong = f2;
+    wrong.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES;
+    expectNamed(tryWith(&wrong), ErrorCode::InvalidArgument, "not VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2");
+    dev.destroy();
 }
 
 TEST(VulkanContext, ExternalDeviceMissingHandles) {

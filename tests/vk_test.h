@@ -43,7 +43,12 @@ struct ExternalDevice {
     VkDevice device = VK_NULL_HANDLE;
     VkQueue queue = VK_NULL_HANDLE;
     std::uint32_t family = 0;
+    VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+    VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};  // as given to vkCreateDevice
 
+    ExternalDevice() = default;
+    ExternalDevice(const ExternalDevice&) = delete;  // f2 points into this object
+    ExternalDevice& operator=(const ExternalDevice&) = delete;
     bool create() {
         VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
         app.apiVersion = VK_API_VERSION_1_2;
@@ -67,10 +72,8 @@ struct ExternalDevice {
         qci.queueFamilyIndex = family;
         qci.queueCount = 1;
         qci.pQueuePriorities = &prio;
-        VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
         f12.scalarBlockLayout = VK_TRUE;
         f12.hostQueryReset = VK_TRUE;
-        VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
         f2.pNext = &f12;
         f2.features.shaderInt64 = VK_TRUE;
         VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
@@ -90,6 +93,7 @@ struct ExternalDevice {
         d.vulkan.device = device;
         d.vulkan.queueFamily = family;
         d.vulkan.queue = queue;
+        d.vulkan.enabledFeatures = &f2;
         return d;
     }
     void destroy() {

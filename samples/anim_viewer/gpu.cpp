@@ -3,14 +3,6 @@
 #include <cstdio>
 #include <cstring>
 
-#if defined(__SANITIZE_ADDRESS__)
-#include <dlfcn.h>
-#include <link.h>
-
-#include <string>
-#include <vector>
-#endif
-
 namespace viewer {
 
 bvx::Status vkError(const char* what, VkResult r) {
@@ -26,24 +18,6 @@ VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT 
         std::fprintf(stderr, "[validation] %s\n", data->pMessage);
     }
     return VK_FALSE;
-}
-
-// ASan builds: keeps the Vulkan ICDs and layers loaded after vkDestroyInstance, so that
-// LeakSanitizer still sees their globals and can name their frames at exit (as the library's
-// pinVulkanModules in lib/src/vulkan/context.cpp).
-void pinVulkanModules() {
-#if defined(__SANITIZE_ADDRESS__)
-    std::vector<std::string> names;
-    dl_iterate_phdr(
-        [](dl_phdr_info* info, std::size_t, void* out) {
-            const char* name = info->dlpi_name;
-            if (name && (std::strstr(name, "/libvulkan_") || std::strstr(name, "/libVkLayer_")))
-                static_cast<std::vector<std::string>*>(out)->push_back(name);
-            return 0;
-        },
-        &names);
-    for (const auto& n : names) (void)dlopen(n.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);  // after the walk: no dlopen under its lock
-#endif
 }
 
 bool hasLayer(const char* name) {
@@ -103,7 +77,7 @@ bvx::Status Gpu::create(const GpuDesc& desc) {
     ici.enabledExtensionCount = std::uint32_t(exts.size());
     ici.ppEnabledExtensionNames = exts.data();
     if (VkResult r = vkCreateInstance(&ici, nullptr, &instance); r != VK_SUCCESS) return vkError("vkCreateInstance", r);
-    pinVulkanModules();
+    bvx::pinVulkanModules();  // ASan builds: LeakSanitizer can name the drivers' frames
     if (desc.validation) {
         auto fn = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(vkGetInstanceProcAddr(instance, "vkCreateDebugUtilsMessengerEXT"));
         if (!fn || fn(instance, &mci, nullptr, &mMessenger) != VK_SUCCESS)
@@ -165,10 +139,10 @@ bvx::Status Gpu::createDevice(const GpuDesc& desc) {
     qci.queueFamilyIndex = family;
     qci.queueCount = 1;
     qci.pQueuePriorities = &prio;
-    VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+    f12 = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
     f12.scalarBlockLayout = VK_TRUE;
     f12.hostQueryReset = VK_TRUE;
-    VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12};
+    f2 = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12};
     f2.features.shaderInt64 = VK_TRUE;
     std::vector<const char*> exts;
     if (desc.swapchain) exts.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
@@ -204,6 +178,7 @@ bvx::VulkanDeviceDesc Gpu::externalDesc() const {
     d.device = device;
     d.queueFamily = family;
     d.queue = queue;
+    d.enabledFeatures = &f2;
     return d;
 }
 

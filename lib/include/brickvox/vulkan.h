@@ -35,7 +35,19 @@ struct VulkanDeviceDesc {
     VkDevice device = VK_NULL_HANDLE;
     std::uint32_t queueFamily = 0;
     VkQueue queue = VK_NULL_HANDLE;
+    // External device: the features it was created with, as the VkPhysicalDeviceFeatures2 chain given
+    // to vkCreateDevice (shaderInt64 in `features`; scalarBlockLayout in a chained
+    // VkPhysicalDeviceVulkan12Features or VkPhysicalDeviceScalarBlockLayoutFeatures). Required: Vulkan
+    // cannot be asked which features a device has enabled, so brickvox checks this chain and names a
+    // missing feature. Read during Builder::create only.
+    const VkPhysicalDeviceFeatures2* enabledFeatures = nullptr;
 };
+
+// Sanitizer builds (BRICKVOX_SANITIZE=address): keeps the Vulkan drivers and layers loaded in this
+// process after vkDestroyInstance (RTLD_NODELETE), so that LeakSanitizer, which runs at exit, still
+// sees their globals and can name their frames. Call it after vkCreateInstance when the application
+// makes its own instance (brickvox does so for its own). A no-op in other builds. Thread-safe.
+void pinVulkanModules();
 
 }  // namespace bvx
 

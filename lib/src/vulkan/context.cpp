@@ -191,25 +191,43 @@ Result<int> selectDevice(const std::vector<Candidate>& all, const VulkanDeviceDe
     return best;
 }
 
-// ASan builds (BRICKVOX_SANITIZE): LeakSanitizer runs at exit, after vkDestroyInstance unloaded the
-// ICDs and layers; what their globals still pointed to then looks leaked, and their frames print
-// as "<unknown module>", which no suppression can name. Pinned (RTLD_NODELETE) they stay loaded:
-// their globals stay roots, and their own leaks keep their names (cmake/sanitizers/lsan.supp).
-// A no-op in other builds.
-void pinVulkanModules() {
-#if defined(__SANITIZE_ADDRESS__)
-    std::vector<std::string> names;
-    dl_iterate_phdr(
-        [](dl_phdr_info* info, std::size_t, void* out) {
-            const char* name = info->dlpi_name;
-            if (name && (std::strstr(name, "/libvulkan_") || std::strstr(name, "/libVkLayer_")))
-                static_cast<std::vector<std::string>*>(out)->push_back(name);
-            return 0;
-        },
-        &names);
-    for (const auto& n : names) (void)dlopen(n.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);  // after the walk: no dlopen under its lock
-#endif
+// Vulkan cannot be asked which features a device was created with, so the application states them
+// (VulkanDeviceDesc::enabledFeatures); the message says whether the device could have had a
+// missing feature or lacks it altogether.
+Status checkEnabledFeatures(const VulkanDeviceDesc& desc, const std::string& name) {
+    const std::string what = "external Vulkan device " + name + ": ";
+    if (!desc.enabledFeatures)
+        return Status(ErrorCode::InvalidArgument,
+                      what + "VulkanDeviceDesc::enabledFeatures is not set (the VkPhysicalDeviceFeatures2 chain given to "
+                             "vkCreateDevice; brickvox needs shaderInt64 and scalarBlockLayout enabled)");
+    const auto* f2 = desc.enabledFeatures;
+    if (f2->sType != VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2)
+        return Status(ErrorCode::InvalidArgument, what + "enabledFeatures has sType " + std::to_string(int(f2->sType)) +
+                                                      ", not VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2");
+    bool scalar = false;
+    int links = 0;
+    for (auto* p = static_cast<const VkBaseInStructure*>(f2->pNext); p; p = p->pNext) {
+        if (++links > 64)
+            return Status(ErrorCode::InvalidArgument, what + "enabledFeatures' pNext chain has more than 64 links (a cycle?)");
+        if (p->sType == VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES)
+            scalar |= reinterpret_cast<const VkPhysicalDeviceVulkan12Features*>(p)->scalarBlockLayout == VK_TRUE;
+        else if (p->sType == VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SCALAR_BLOCK_LAYOUT_FEATURES)
+            scalar |= reinterpret_cast<const VkPhysicalDeviceScalarBlockLayoutFeatures*>(p)->scalarBlockLayout == VK_TRUE;
+    }
+    auto s12 = vkStruct<VkPhysicalDeviceVulkan12Features>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES);
+    auto s2 = vkStruct<VkPhysicalDeviceFeatures2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &s12);
+    vkGetPhysicalDeviceFeatures2(desc.physicalDevice, &s2);
+    auto missing = [&](const char* feature, bool supported) {
+        return Status(ErrorCode::InvalidArgument, what + feature + " is not enabled (" +
+                           (supported ? "the device supports it: enable it in vkCreateDevice"
+                                      : "the device does not support it") +
+                           ")");
+    };
+    if (f2->features.shaderInt64 != VK_TRUE) return missing("shaderInt64", s2.features.shaderInt64);
+    if (!scalar) return missing("scalarBlockLayout", s12.scalarBlockLayout);
+    return Status::ok();
 }
+
 
 }  // namespace
 
@@ -299,9 +317,7 @@ Result<std::shared_ptr<Context>> Context::create(const VulkanDeviceDesc& desc) {
         if (ctx->mProps.apiVersion < VK_API_VERSION_1_2)
             return deviceError("external Vulkan device " + name + " has Vulkan " + versionString(ctx->mProps.apiVersion) +
                                "; brickvox needs 1.2");
-        VkPhysicalDeviceFeatures f{};
-        vkGetPhysicalDeviceFeatures(desc.physicalDevice, &f);
-        if (!f.shaderInt64) return deviceError("external Vulkan device " + name + " lacks shaderInt64");
+        if (Status s = checkEnabledFeatures(desc, name); !s) return s;
         auto q = queueFamilies(desc.physicalDevice);
         if (desc.queueFamily >= q.size() || !(q[desc.queueFamily].queueFlags & VK_QUEUE_COMPUTE_BIT))
             return Status(ErrorCode::InvalidArgument, "external Vulkan device " + name + ": queue family " +
@@ -740,3 +756,26 @@ void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkAccessFlags 
 }
 
 }  // namespace bvx::vk
+
+namespace bvx {
+
+// ASan builds (BRICKVOX_SANITIZE): LeakSanitizer runs at exit, after vkDestroyInstance unloaded the
+// ICDs and layers; what their globals still pointed to then looks leaked, and their frames print
+// as "<unknown module>", which no suppression can name. Pinned (RTLD_NODELETE) they stay loaded:
+// their globals stay roots, and their own leaks keep their names (cmake/sanitizers/lsan.supp).
+void pinVulkanModules() {
+#if defined(__SANITIZE_ADDRESS__)
+    std::vector<std::string> names;
+    dl_iterate_phdr(
+        [](dl_phdr_info* info, std::size_t, void* out) {
+            const char* name = info->dlpi_name;
+            if (name && (std::strstr(name, "/libvulkan_") || std::strstr(name, "/libVkLayer_")))
+                static_cast<std::vector<std::string>*>(out)->push_back(name);
+            return 0;
+        },
+        &names);
+    for (const auto& n : names) (void)dlopen(n.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);  // after the walk: no dlopen under its lock
+#endif
+}
+
+}  // namespace bvx
