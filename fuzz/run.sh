@@ -5,7 +5,8 @@
 # Usage: fuzz/run.sh TARGET SECONDS [libFuzzer flags...]
 #   TARGET: gltf | obj | subdiv_obj | build | trace
 # Env: BRICKVOX_FUZZ_BUILD (build dir, default build-fuzz), BRICKVOX_FUZZ_JOBS (build -j, default 2),
-#      BRICKVOX_ASSETS (models, default ../shared/assets).
+#      BRICKVOX_ASSETS (models, default ../shared/assets), BRICKVOX_FUZZ_NICE (the fuzzer's nice level,
+#      default 19; long runs beside other work use a lower one to get CPU time).
 # Crashes, leaks, timeouts (-timeout=10), RSS or single allocations over 2 GiB land in
 # BUILD/artifacts/TARGET/ and make the exit status nonzero. One line per run is appended to
 # BUILD/fuzz-log.tsv: target, wall s, CPU s, executions, corpus files, crash files, command.
@@ -20,6 +21,7 @@ shift 2
 case "$target" in gltf | obj | subdiv_obj | build | trace) ;; *) echo "run.sh: unknown target '$target'" >&2; exit 2 ;; esac
 build="${BRICKVOX_FUZZ_BUILD:-build-fuzz}"
 jobs="${BRICKVOX_FUZZ_JOBS:-2}"
+nicelevel="${BRICKVOX_FUZZ_NICE:-19}"
 
 if [ ! -f "$build/CMakeCache.txt" ]; then
   mkdir -p "$build"
@@ -45,7 +47,7 @@ case "$target" in
   *) maxlen=4096 ;;
 esac
 log="$build/fuzz_$target.log"
-cmd=(nice -n 19 "$build/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048
+cmd=(nice -n "$nicelevel" "$build/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048
      -malloc_limit_mb=2048 -max_len="$maxlen" -print_final_stats=1 -artifact_prefix="$artifacts/" "$@"
      "${inputs[@]}")
 echo "run.sh: ${cmd[*]}"
