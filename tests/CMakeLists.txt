@@ -25,6 +25,18 @@ if(BRICKVOX_WITH_OPENVDB)
   target_link_libraries(test_stadium PRIVATE brickvox::vdb)
 endif()
 
+# The tracer against Embree 3 (libembree-dev), an oracle that shares no code with it. CI installs
+# Embree; there a missing one fails the configuration rather than dropping the test.
+find_package(embree 3 CONFIG QUIET)
+if(embree_FOUND)
+  brickvox_test(test_trace_embree)
+  target_link_libraries(test_trace_embree PRIVATE embree)
+elseif("$ENV{CI}" STREQUAL "true")
+  message(FATAL_ERROR "Embree 3 (libembree-dev) not found: test_trace_embree needs it under CI=true")
+else()
+  message(WARNING "Embree 3 (libembree-dev) not found: test_trace_embree is not built")
+endif()
+
 # Vulkan suites run on whatever device is present (lavapipe in CI) with the validation layer on.
 set(test_spv ${CMAKE_CURRENT_BINARY_DIR}/spv/test_fill_spv.h)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/spv)

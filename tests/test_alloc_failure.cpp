@@ -19,6 +19,7 @@
 #include "brickmap_compare.h"
 #include "brickvox/builder.h"
 #include "brickvox/io.h"
+#include "sanitized.h"
 #include "vk_test.h"
 
 // The injection points are the allocations made by this executable's code (the library is
@@ -148,7 +149,8 @@ struct Frames {
     Frames() { small.meshes = {large.meshes.back()}; }
 };
 
-// Break points 1..n (a Vulkan builder takes ~1 s to create on lavapipe: fewer there): all of them up to `most`, else `most` spread evenly.
+// Break points 1..n (a Vulkan builder takes ~1 s to create on lavapipe: fewer there; fewer again under a
+// sanitizer, tests/sanitized.h): all of them up to `most`, else `most` spread evenly.
 std::vector<long long> breakPoints(long long n, long long most) {
     std::vector<long long> k;
     const long long count = std::min<long long>(n, most);
@@ -188,7 +190,6 @@ void sweep(Make make, Arm arm, const std::atomic<long long>& seen, const char* w
             const Status s = b->build(large, spec);
             arm(0);
             if (std::getenv("BVX_ALLOC_VERBOSE")) std::printf("%s break %lld: %s\n", what, k, s ? "ok" : s.message().c_str());
-            if (std::getenv("BVX_ALLOC_VERBOSE")) std::printf("%s break %lld: %s\n", what, k, s ? "ok" : s.message().c_str());
             if (!s) {
                 ++failed;
                 // Out of memory, or (a failed map) a device error.
@@ -196,8 +197,8 @@ void sweep(Make make, Arm arm, const std::atomic<long long>& seen, const char* w
                 EXPECT_EQ(s.code(), oom ? ErrorCode::OutOfMemory : ErrorCode::DeviceError) << what << " break " << k << ": " << s.message();
                 EXPECT_FALSE(s.message().empty());
                 if (vkFailures) {
-                EXPECT_EQ(s.vkResult(), gVkInjected.load()) << what << " break " << k << ": " << s.message();
-            }
+                    EXPECT_EQ(s.vkResult(), gVkInjected.load()) << what << " break " << k << ": " << s.message();
+                }
                 EXPECT_EQ(bvxtest::firstDifference(before, b->result()), "") << what << " break " << k << ": previous result changed";
             }
             const Status again = b->build(large, spec);
@@ -217,18 +218,18 @@ void sweep(Make make, Arm arm, const std::atomic<long long>& seen, const char* w
 TEST(AllocFailure, CpuHostAllocations) {
     BuilderDesc d;
     d.threads = 2;
-    sweep([&] { auto b = Builder::create(d); return b ? std::move(b.value()) : nullptr; }, armHost, gSeen, "CPU, host", false, 200);
+    sweep([&] { auto b = Builder::create(d); return b ? std::move(b.value()) : nullptr; }, armHost, gSeen, "CPU, host", false, bvxtest::sweepCount(200, 60));
 }
 
 TEST(AllocFailure, VulkanHostAllocations) {
     if (!bvxtest::makeBuilder(bvxtest::vulkanDesc())) GTEST_SKIP() << "no Vulkan device";
-    sweep([] { return bvxtest::makeBuilder(bvxtest::vulkanDesc()); }, armHost, gSeen, "Vulkan, host", false, 30);
+    sweep([] { return bvxtest::makeBuilder(bvxtest::vulkanDesc()); }, armHost, gSeen, "Vulkan, host", false, bvxtest::sweepCount(30, 10));
     EXPECT_EQ(bvxtest::validationMessages().load(), 0) << "validation messages";
 }
 
 TEST(AllocFailure, VulkanDeviceAllocations) {
     if (!bvxtest::makeBuilder(bvxtest::vulkanDesc())) GTEST_SKIP() << "no Vulkan device";
-    sweep([] { return bvxtest::makeBuilder(bvxtest::vulkanDesc()); }, armVk, gVkSeen, "Vulkan, device", true, 40);
+    sweep([] { return bvxtest::makeBuilder(bvxtest::vulkanDesc()); }, armVk, gVkSeen, "Vulkan, device", true, bvxtest::sweepCount(40, 12));
     EXPECT_EQ(bvxtest::validationMessages().load(), 0) << "validation messages";
 }
 

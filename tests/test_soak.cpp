@@ -31,6 +31,7 @@ extern "C" std::size_t __sanitizer_get_current_allocated_bytes();  // the ASan r
 #include "brickvox/trace.h"
 #include "soup.h"
 #include "trace_rays.h"
+#include "sanitized.h"
 #include "vk_test.h"
 
 namespace {
@@ -180,7 +181,9 @@ void expectValid(const Brickmap& map, int frame) {
 }
 
 TEST(Soak, TenThousandCpuFrames) {
-    constexpr int kFrames = 10000, kPerScene = 500;
+    // Sanitized builds: 3,000 frames (six scenes: the four that reach every instance count, then two
+    // that may not grow); the 10,000 run in the normal build.
+    constexpr int kFrames = bvxtest::sweepCount(10000, 3000), kPerScene = 500;
     long long rssAfterFirst = 0, rssMax = 0;
     for (int start = 0; start < kFrames; start += kPerScene) {
         BuilderDesc desc;
