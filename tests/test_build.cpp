@@ -9,6 +9,7 @@
 #include <set>
 #include <thread>
 
+#include "oracle.h"
 #include "soup.h"
 #include "brickvox/builder.h"
 #include "brickvox/layout.h"
@@ -97,16 +98,14 @@ bool sameMap(const Brickmap& a, const Brickmap& b) {
 
 // Every triangle is listed in exactly the cells and sub-cells whose grown box it overlaps
 // (exact test over the whole grid), and nowhere else.
-TEST(Build, ListsHoldExactlyTheOverlappedCells) {
-    Soup s = randomSoup(1, 400);
-    MeshView v = s.view();
-    auto b = cpuBuilder();
-    ASSERT_TRUE(b->build({&v, 1}, GridSpec::fit(48)).isOk());
-    const Brickmap& m = b->result();
-    checkStructure(m);
-    std::vector<std::set<std::uint64_t>> cellsOf(m.triangles.size()), subsOf(m.triangles.size());
+// Per triangle, the cells (index as cellIndex64) and sub-cells (x + sx * (y + sy * z)) listing it.
+struct ListsOf {
+    std::vector<std::set<std::uint64_t>> cells, subs;
+};
+ListsOf listsOf(const Brickmap& m) {
+    ListsOf l{std::vector<std::set<std::uint64_t>>(m.triangles.size()), std::vector<std::set<std::uint64_t>>(m.triangles.size())};
     for (std::uint64_t b = 0; b < m.brickCount(); ++b)
-        for (auto e = m.cellTriBegin[b]; e < m.cellTriBegin[b + 1]; ++e) cellsOf[m.cellTris[e]].insert(m.brickCell[b]);
+        for (auto e = m.cellTriBegin[b]; e < m.cellTriBegin[b + 1]; ++e) l.cells[m.cellTris[e]].insert(m.brickCell[b]);
     const glm::uvec3 sd = m.grid.dims * kBrickDim;
     for (size_t br = 0; br < m.brickCount(); ++br) {
         const std::uint32_t c = m.brickCell[br];
@@ -115,9 +114,23 @@ TEST(Build, ListsHoldExactlyTheOverlappedCells) {
             const glm::uvec3 sc = cc * kBrickDim + layout::bvxSubCoord(sidx);
             const auto list = m.subCellList(br, sidx);
             for (auto e = list.first; e < list.last; ++e)
-                subsOf[m.brickTris[e]].insert(sc.x + std::uint64_t(sd.x) * (sc.y + std::uint64_t(sd.y) * sc.z));
+                l.subs[m.brickTris[e]].insert(sc.x + std::uint64_t(sd.x) * (sc.y + std::uint64_t(sd.y) * sc.z));
         }
     }
+    return l;
+}
+
+TEST(Build, ListsHoldExactlyTheOverlappedCells) {
+    Soup s = randomSoup(1, 400);
+    MeshView v = s.view();
+    auto b = cpuBuilder();
+    ASSERT_TRUE(b->build({&v, 1}, GridSpec::fit(48)).isOk());
+    const Brickmap& m = b->result();
+    checkStructure(m);
+    const ListsOf lists = listsOf(m);
+    const auto& cellsOf = lists.cells;
+    const auto& subsOf = lists.subs;
+    const glm::uvec3 sd = m.grid.dims * kBrickDim;
     const auto sp = detail::snapParams(m.grid);
     for (size_t t = 0; t < m.triangles.size(); ++t) {
         const TriRecord& r = m.triangles[t];
@@ -144,6 +157,80 @@ TEST(Build, ListsHoldExactlyTheOverlappedCells) {
                             subs.insert(std::uint64_t(x) + sd.x * (std::uint64_t(y) + std::uint64_t(sd.y) * z));
         }
         ASSERT_EQ(subs, subsOf[t]) << "triangle " << t;
+    }
+}
+
+// The same lists against an oracle that shares no code with the build: the float triangle in double
+// precision, clipped to each box (tests/oracle.h). Every cell and sub-cell the triangle meets is
+// listed (boxes shrunk by 1e-6 sub-cell, off the ties), and every listed one lies within 1% of a
+// sub-cell of it (the snap moves a vertex by at most half a lattice unit, 1/512 of a sub-cell, and
+// the margin adds one unit). Soups of small, large and sliver triangles, two grids.
+TEST(Build, ListsSandwichTheFloatTriangles) {
+    for (int round = 0; round < 2; ++round) {
+        Soup s = randomSoup(7 + unsigned(round), 300);
+        for (int i = 0; i < 30; ++i) {  // slivers: a vertex near the opposite edge's line
+            const glm::vec3 a = s.pos[3 * i], b = s.pos[3 * i + 1];
+            s.pos.insert(s.pos.end(), {a, b, 0.5f * (a + b) + glm::vec3(1e-4f, 0.0f, -1e-4f)});
+        }
+        MeshView v = s.view();
+        auto builder = cpuBuilder();
+        ASSERT_TRUE(builder->build({&v, 1}, round == 0 ? GridSpec::fit(48) : GridSpec::fit(23)).isOk());
+        const Brickmap& m = builder->result();
+        ASSERT_EQ(m.triangles.size(), s.pos.size() / 3);
+        const ListsOf lists = listsOf(m);
+        const double sub = double(m.grid.cellSize) / kBrickDim;  // world units per sub-cell
+        const std::int64_t sd[3] = {std::int64_t(m.grid.dims.x) * kBrickDim, std::int64_t(m.grid.dims.y) * kBrickDim,
+                                    std::int64_t(m.grid.dims.z) * kBrickDim};
+        std::uint64_t listed = 0;
+        for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+            const std::uint32_t prim = m.triangles[t].primId;
+            bvxtest::D3 d[3];  // the input triangle in sub-cell units, relative to the grid origin
+            for (int k = 0; k < 3; ++k)
+                for (int i = 0; i < 3; ++i) d[k][i] = (double(s.pos[3 * prim + k][i]) - double(m.grid.origin[i])) / sub;
+            std::int64_t lo[3], hi[3];
+            for (int i = 0; i < 3; ++i) {
+                lo[i] = std::max<std::int64_t>(0, std::int64_t(std::floor(std::min({d[0][i], d[1][i], d[2][i]}))) - 1);
+                hi[i] = std::min<std::int64_t>(sd[i] - 1, std::int64_t(std::floor(std::max({d[0][i], d[1][i], d[2][i]}))) + 1);
+            }
+            auto meets = [&](const double blo[3], double size, double grow) {
+                const bvxtest::D3 a{blo[0] - grow, blo[1] - grow, blo[2] - grow}, b{blo[0] + size + grow, blo[1] + size + grow, blo[2] + size + grow};
+                return bvxtest::clipOverlaps(d, a, b);
+            };
+            // Sub-cells.
+            for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
+                for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+                    for (std::int64_t x = lo[0]; x <= hi[0]; ++x) {
+                        const double blo[3] = {double(x), double(y), double(z)};
+                        const bool isListed = lists.subs[t].count(std::uint64_t(x + sd[0] * (y + sd[1] * z))) > 0;
+                        listed += isListed;
+                        if (meets(blo, 1.0, -1e-6)) ASSERT_TRUE(isListed) << "sub-cell missed, triangle " << t;
+                        if (isListed) ASSERT_TRUE(meets(blo, 1.0, 0.01)) << "sub-cell over-filled, triangle " << t;
+                    }
+            // No sub-cell outside the triangle's bounds (+1) is listed.
+            std::uint64_t inBounds = 0;
+            for (std::uint64_t id : lists.subs[t]) {
+                const std::int64_t x = std::int64_t(id % std::uint64_t(sd[0])), y = std::int64_t(id / std::uint64_t(sd[0]) % std::uint64_t(sd[1])),
+                                   z = std::int64_t(id / std::uint64_t(sd[0] * sd[1]));
+                inBounds += x >= lo[0] && x <= hi[0] && y >= lo[1] && y <= hi[1] && z >= lo[2] && z <= hi[2];
+            }
+            ASSERT_EQ(inBounds, lists.subs[t].size()) << "a sub-cell far from triangle " << t;
+            // Cells: listed iff one of its sub-cells is (the brick holds the union), checked by the
+            // oracle on the whole cell box.
+            for (std::uint64_t c : lists.cells[t]) {
+                const glm::uvec3 cc = cellCoord(m.grid, std::uint32_t(c));
+                const double blo[3] = {double(cc.x * kBrickDim), double(cc.y * kBrickDim), double(cc.z * kBrickDim)};
+                ASSERT_TRUE(meets(blo, double(kBrickDim), 0.01)) << "cell over-filled, triangle " << t;
+            }
+            for (std::int64_t z = lo[2] / kBrickDim; z <= hi[2] / kBrickDim; ++z)
+                for (std::int64_t y = lo[1] / kBrickDim; y <= hi[1] / kBrickDim; ++y)
+                    for (std::int64_t x = lo[0] / kBrickDim; x <= hi[0] / kBrickDim; ++x) {
+                        const double blo[3] = {double(x * kBrickDim), double(y * kBrickDim), double(z * kBrickDim)};
+                        if (meets(blo, double(kBrickDim), -1e-6))
+                            ASSERT_TRUE(lists.cells[t].count(cellIndex64(m.grid, std::uint32_t(x), std::uint32_t(y), std::uint32_t(z))))
+                                << "cell missed, triangle " << t;
+                    }
+        }
+        EXPECT_GT(listed, 5 * m.triangles.size()) << "too few listed sub-cells to mean anything";
     }
 }
 

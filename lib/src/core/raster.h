@@ -44,6 +44,7 @@ LatticeBox cellBox(const IVec3& c, i64 cellSize);
 // dominant-axis rasterization (2D footprint on the plane of the largest normal component,
 // depth range per column from the plane, two remaining 2D projection tests per cell), or, when
 // the triangle's bounds meet one cell along an axis, the one 2D projection test that can fail.
+// Precondition: cellSize is a power of two (BVX_LATTICE or a multiple by 4^k).
 template <typename Emit>
 void rasterize(const SnappedTri& t, i64 cellSize, const IVec3& rangeLo, const IVec3& rangeHi, Emit&& emit);
 

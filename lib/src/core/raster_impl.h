@@ -1,6 +1,8 @@
 // Template body of bvx::detail::rasterize (see raster.h).
 #pragma once
 #include <algorithm>
+#include <bit>
+#include <cassert>
 #include <cstdlib>
 
 #include "brickvox/layout.h"
@@ -47,6 +49,13 @@ inline EdgeTest edgeTest(i64 pa, i64 pb, i64 qa, i64 qb, i64 nj, i64 C, i64 m) {
 template <typename Emit>
 void rasterize(const SnappedTri& t, i64 C, const IVec3& rangeLo, const IVec3& rangeHi, Emit&& emit) {
     constexpr i64 m = layout::BVX_MARGIN;
+    // C is a power of two: floor and ceiling divisions by it are shifts (C++20: >> of a negative
+    // value is arithmetic, i.e. floor). Half the per-triangle cost of small triangles was the
+    // 64-bit divisions by C.
+    assert(C > 0 && std::has_single_bit(std::uint64_t(C)));
+    const int cs = std::countr_zero(std::uint64_t(C));
+    const auto floorC = [cs](i64 a) { return a >> cs; };
+    const auto ceilC = [cs](i64 a) { return -((-a) >> cs); };
     i64 e1[3], e2[3], n[3];
     for (int i = 0; i < 3; ++i) {
         e1[i] = t.v[1][i] - t.v[0][i];
@@ -63,11 +72,11 @@ void rasterize(const SnappedTri& t, i64 C, const IVec3& rangeLo, const IVec3& ra
     for (int i = 0; i < 3; ++i) {
         const int a = axis[i];
         const i64 tmin = std::min({t.v[0][a], t.v[1][a], t.v[2][a]}), tmax = std::max({t.v[0][a], t.v[1][a], t.v[2][a]});
-        base[i] = floorDiv(tmin, C);
+        base[i] = floorC(tmin);
         for (int k = 0; k < 3; ++k) P[k][i] = t.v[k][a] - base[i] * C;
         // Cells whose grown box meets the triangle's bounds, within the range.
-        lo[i] = std::max(rangeLo[a] - base[i], ceilDiv(tmin - base[i] * C - m - C, C));
-        hi[i] = std::min(rangeHi[a] - base[i], floorDiv(tmax - base[i] * C + m, C));
+        lo[i] = std::max(rangeLo[a] - base[i], ceilC(tmin - base[i] * C - m - C));
+        hi[i] = std::min(rangeHi[a] - base[i], floorC(tmax - base[i] * C + m));
         if (lo[i] > hi[i]) return;
     }
     const i64 N[3] = {n[axis[0]], n[axis[1]], n[axis[2]]};
@@ -78,7 +87,7 @@ void rasterize(const SnappedTri& t, i64 C, const IVec3& rangeLo, const IVec3& ra
     int single = -1, singles = 0;
     for (int i = 0; i < 3; ++i) {
         const i64 tmin = std::min({P[0][i], P[1][i], P[2][i]}), tmax = std::max({P[0][i], P[1][i], P[2][i]});
-        if (floorDiv(tmax + m, C) == ceilDiv(tmin - m - C, C)) {
+        if (floorC(tmax + m) == ceilC(tmin - m - C)) {
             single = i;
             ++singles;
         }
@@ -161,8 +170,8 @@ void rasterize(const SnappedTri& t, i64 C, const IVec3& rangeLo, const IVec3& ra
                 const i64 lu = cu * C - m, hu = (cu + 1) * C + m, lv = cv * C - m, hv = (cv + 1) * C + m;
                 const i64 aMin = std::min(nu * lu, nu * hu) + std::min(nv * lv, nv * hv);
                 const i64 aMax = std::max(nu * lu, nu * hu) + std::max(nv * lv, nv * hv);
-                k1 = std::min(k1, floorDiv(floorDiv(d - aMin, nw) + m, C));
-                k0 = std::max(k0, ceilDiv(ceilDiv(d - aMax, nw) - m - C, C));
+                k1 = std::min(k1, floorC(floorDiv(d - aMin, nw) + m));
+                k0 = std::max(k0, ceilC(ceilDiv(d - aMax, nw) - m - C));
             }
             i64 atU[3], atV[3];  // the tests' values at w = 0
             for (int k = 0; k < 3; ++k) {
