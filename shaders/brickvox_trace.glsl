@@ -156,9 +156,9 @@ void bvxShearRay(vec3 o, vec3 d) {
     }
     bvxShearK = ivec3(kx, ky, kz);
     bvxShearO = vec3(o[kx], o[ky], o[kz]);
-    precise float sx = d[kx] / d[kz];
-    precise float sy = d[ky] / d[kz];
     precise float sz = 1.0 / d[kz];
+    precise float sx = d[kx] * sz;
+    precise float sy = d[ky] * sz;
     bvxShearS = vec3(sx, sy, sz);
 }
 

@@ -13,7 +13,8 @@ namespace bvx::detail {
 
 // Per-ray constants of the watertight test (Woop, Benthin and Wald, JCGT 2013): kz is the axis
 // of the largest |dir| (ties to the lower axis), kx and ky follow it cyclically (swapped when
-// dir[kz] < 0, which keeps the winding), and the shear (sx, sy) maps dir onto the kz axis.
+// dir[kz] < 0, which keeps the winding), and the shear (sx, sy) = (d[kx], d[ky]) / d[kz] maps dir
+// onto the kz axis.
 // o is the origin permuted (o[0] = origin[kx], ...). Precondition: !rayInvalid(ray).
 struct RayShear {
     int kx, ky, kz;
@@ -35,9 +36,12 @@ inline RayShear shearRay(const float o[3], const float d[3]) {
     r.o[0] = o[r.kx];
     r.o[1] = o[r.ky];
     r.o[2] = o[r.kz];
-    r.sx = d[r.kx] / d[r.kz];
-    r.sy = d[r.ky] / d[r.kz];
+    // One division: |d[kx]|, |d[ky]| <= |d[kz]| and 1 / d[kz] is finite for a valid ray, so the
+    // products are finite. (Any per-ray shear keeps the test watertight: all of a ray's triangles
+    // see the same one.)
     r.sz = 1.0f / d[r.kz];
+    r.sx = d[r.kx] * r.sz;
+    r.sy = d[r.ky] * r.sz;
     return r;
 }
 

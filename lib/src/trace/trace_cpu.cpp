@@ -40,7 +40,7 @@ struct Walk {
     float t0, t1;  // the part of [tmin, tmax] inside the grid box
     float eps;
     mutable detail::RayShear shear;  // of the triangle test, set at the first one (a ray that meets no
-    mutable bool sheared = false;    // occupied sub-cell never pays its three divisions)
+    mutable bool sheared = false;    // occupied sub-cell never pays for it)
 
     // t at which the ray crosses fine lattice plane j (0..4*dims) of axis a.
     float crossT(int a, int j) const { return (float(j) * h - o[a]) * inv[a]; }
