@@ -22,7 +22,8 @@ struct RayShear {
     float sx, sy, sz;
 };
 
-inline RayShear shearRay(const float o[3], const float d[3]) {
+// `inv`, when given, holds 1 / d[a] on the axis of the largest |d| (the tracer's walk has it).
+inline RayShear shearRay(const float o[3], const float d[3], const float* inv = nullptr) {
     RayShear r;
     const float ax = std::fabs(d[0]), ay = std::fabs(d[1]), az = std::fabs(d[2]);
     r.kz = ax >= ay && ax >= az ? 0 : ay >= az ? 1 : 2;
@@ -39,7 +40,7 @@ inline RayShear shearRay(const float o[3], const float d[3]) {
     // One division: |d[kx]|, |d[ky]| <= |d[kz]| and 1 / d[kz] is finite for a valid ray, so the
     // products are finite. (Any per-ray shear keeps the test watertight: all of a ray's triangles
     // see the same one.)
-    r.sz = 1.0f / d[r.kz];
+    r.sz = inv ? inv[r.kz] : 1.0f / d[r.kz];
     r.sx = d[r.kx] * r.sz;
     r.sy = d[r.ky] * r.sz;
     return r;
@@ -78,11 +79,16 @@ inline bool finite3(const glm::vec3& a) { return std::isfinite(a.x) && std::isfi
 
 // kInvalid rule shared by tracer and oracle: non-finite origin/direction, NaN tmin/tmax, or a
 // direction with no axis whose reciprocal is finite.
-inline bool rayInvalid(const Ray& r) {
+// `inv` = (1 / dir.x, 1 / dir.y, 1 / dir.z), computed by the caller that needs them anyway.
+inline bool rayInvalid(const Ray& r, const float inv[3]) {
     if (!finite3(r.origin) || !finite3(r.dir) || std::isnan(r.tmin) || std::isnan(r.tmax)) return true;
     for (int a = 0; a < 3; ++a)
-        if (r.dir[a] != 0.0f && std::isfinite(1.0f / r.dir[a])) return false;
+        if (r.dir[a] != 0.0f && std::isfinite(inv[a])) return false;
     return true;
+}
+inline bool rayInvalid(const Ray& r) {
+    const float inv[3] = {1.0f / r.dir.x, 1.0f / r.dir.y, 1.0f / r.dir.z};
+    return rayInvalid(r, inv);
 }
 
 // Geometric normal normalize((v1 - v0) x (v2 - v0)) (not flipped), in double: exact edges and a

@@ -68,8 +68,22 @@ inline int argMin3(const float t[3]) {
 }
 inline float min3(const float t[3]) { return std::min(t[0], std::min(t[1], t[2])); }
 
+inline float maxAbs(const glm::vec3& v) { return std::max(std::fabs(v.x), std::max(std::fabs(v.y), std::fabs(v.z))); }
+
+// traceEpsilon's terms that depend on the grid only, computed once per map (the same floats as
+// computed per ray: the result is bit-identical).
+struct EpsilonTerms {
+    float gridScale;  // max|grid.origin_i| + max(dims) * cellSize
+    float subTerm;    // subCellSize / 1024
+    explicit EpsilonTerms(const GridDesc& g)
+        : gridScale(maxAbs(g.origin) + float(std::max(g.dims.x, std::max(g.dims.y, g.dims.z))) * g.cellSize),
+          subTerm(g.cellSize * (0.25f / 1024.0f)) {}
+    float of(const Ray& r) const { return (subTerm + std::max(maxAbs(r.origin), gridScale) * (1.0f / 1048576.0f)) / maxAbs(r.dir); }
+};
+
 // Sets up the walk; false when the ray misses the grid box within [tmin, tmax].
-bool setupWalk(const GridDesc& g, const Ray& r, Walk& w) {
+// `rinv` = 1 / r.dir per axis.
+[[gnu::always_inline]] inline bool setupWalk(const GridDesc& g, const EpsilonTerms& e, const Ray& r, const float rinv[3], Walk& w) {
     w.h = g.cellSize * 0.25f;
     w.invH = 4.0f / g.cellSize;
     w.t0 = r.tmin;
@@ -78,7 +92,7 @@ bool setupWalk(const GridDesc& g, const Ray& r, Walk& w) {
         w.o[a] = r.origin[a] - g.origin[a];
         w.d[a] = r.dir[a];
         w.fineDims[a] = int(g.dims[a] * 4u);
-        const float inv = 1.0f / r.dir[a];
+        const float inv = rinv[a];
         if (r.dir[a] != 0.0f && std::isfinite(inv)) {
             w.inv[a] = inv;
             w.step[a] = r.dir[a] > 0.0f ? 1 : -1;
@@ -92,7 +106,7 @@ bool setupWalk(const GridDesc& g, const Ray& r, Walk& w) {
             if (w.o[a] < 0.0f || w.o[a] > float(w.fineDims[a]) * w.h) return false;
         }
     }
-    w.eps = traceEpsilon(g, r);
+    w.eps = e.of(r);
     w.sheared = false;
     return w.t0 <= w.t1;
 }
@@ -157,7 +171,11 @@ struct RayResult {
 class Tracer {
 public:
     Tracer(const Brickmap& m, const TraceOptions& o)
-        : mMap(m), mOpt(o), mLevels(int(layout::bvxTreeLevels(m.grid.dims))), mTopDims(layout::bvxTopDims(m.grid.dims, std::uint32_t(mLevels))) {}
+        : mMap(m),
+          mOpt(o),
+          mLevels(int(layout::bvxTreeLevels(m.grid.dims))),
+          mTopDims(layout::bvxTopDims(m.grid.dims, std::uint32_t(mLevels))),
+          mEps(m.grid) {}
 
     [[gnu::always_inline]] RayResult trace(const Ray& r) const { return mLevels == 1 ? walk<false>(r) : walk<true>(r); }
 
@@ -167,12 +185,13 @@ private:
     template <bool Deep>
     [[gnu::always_inline]] RayResult walk(const Ray& r) const {
         RayResult res{detail::missHit(0), {}};
-        if (detail::rayInvalid(r)) {
+        const float inv[3] = {1.0f / r.dir.x, 1.0f / r.dir.y, 1.0f / r.dir.z};  // once, for the check and the walk
+        if (detail::rayInvalid(r, inv)) {
             res.hit.flags = kInvalid;
             return res;
         }
         Walk w;
-        if (mMap.topNodes.empty() || !setupWalk(mMap.grid, r, w)) return res;
+        if (mMap.topNodes.empty() || !setupWalk(mMap.grid, mEps, r, inv, w)) return res;
         const GridDesc& g = mMap.grid;
         int c[3], fine[3];
         float tMaxC[3];
@@ -334,7 +353,7 @@ private:
         const std::uint32_t begin = mMap.subTriBegin[i], end = mMap.subTriBegin[i + 1];
         if (!w.sheared) {
             const float o[3] = {r.origin.x, r.origin.y, r.origin.z}, d[3] = {r.dir.x, r.dir.y, r.dir.z};
-            w.shear = detail::shearRay(o, d);
+            w.shear = detail::shearRay(o, d, w.inv);  // w.inv[kz] = 1 / d[kz]: the largest |d| is finite to invert
             w.sheared = true;
         }
         const detail::RayShear& sh = w.shear;
@@ -367,6 +386,7 @@ private:
     const TraceOptions& mOpt;
     int mLevels;              // of the map's tree (per map, not per ray)
     layout::uvec3 mTopDims;
+    EpsilonTerms mEps;
 };
 
 constexpr std::size_t kBlock = 256;  // rays per work item
@@ -399,13 +419,7 @@ Status checkRayBuffers(const char* fn, std::size_t rays, std::size_t out, std::s
 
 }  // namespace
 
-float traceEpsilon(const GridDesc& g, const Ray& r) {
-    auto maxAbs = [](const glm::vec3& v) { return std::max(std::fabs(v.x), std::max(std::fabs(v.y), std::fabs(v.z))); };
-    const float extent = float(std::max(g.dims.x, std::max(g.dims.y, g.dims.z))) * g.cellSize;
-    const float scale = std::max(maxAbs(r.origin), maxAbs(g.origin) + extent);
-    const float pos = g.cellSize * (0.25f / 1024.0f) + scale * (1.0f / 1048576.0f);
-    return pos / maxAbs(r.dir);
-}
+float traceEpsilon(const GridDesc& g, const Ray& r) { return EpsilonTerms(g).of(r); }
 
 Status traceRays(const Brickmap& map, std::span<const Ray> rays, std::span<Hit> out, const TraceOptions& options,
                  TraceStats* stats, std::span<RayCost> costs) {

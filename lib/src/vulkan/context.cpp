@@ -218,16 +218,14 @@ Status checkEnabledFeatures(const VulkanDeviceDesc& desc, const std::string& nam
     auto s2 = vkStruct<VkPhysicalDeviceFeatures2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &s12);
     vkGetPhysicalDeviceFeatures2(desc.physicalDevice, &s2);
     auto missing = [&](const char* feature, bool supported) {
-        return Status(ErrorCode::InvalidArgument, what + feature + " is not enabled (" +
-                           (supported ? "the device supports it: enable it in vkCreateDevice"
-                                      : "the device does not support it") +
-                           ")");
+        return Status(ErrorCode::InvalidArgument,
+                      what + feature + " is not enabled (" +
+                          (supported ? "the device supports it: enable it in vkCreateDevice" : "the device does not support it") + ")");
     };
     if (f2->features.shaderInt64 != VK_TRUE) return missing("shaderInt64", s2.features.shaderInt64);
     if (!scalar) return missing("scalarBlockLayout", s12.scalarBlockLayout);
     return Status::ok();
 }
-
 
 }  // namespace
 
