@@ -6,12 +6,14 @@
 // Run: engine_loop [--backend cpu|vulkan] [--frames N] [--instances N] [--resolution N | --cell-size H]
 //                  [--frames-in-flight N] [--assets DIR]
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -34,10 +36,40 @@ struct Options {
     std::string assets = "../shared/assets";
 };
 
-bool parse(int argc, char** argv, Options& o) {
+// Strict numbers: the whole argument, in range (no atoi: "12x", "1e99" and overflow are errors).
+bool parseInt(const char* v, long long lo, long long hi, long long& out) {
+    char* end = nullptr;
+    errno = 0;
+    const long long x = std::strtoll(v, &end, 10);
+    if (errno != 0 || end == v || *end != 0 || x < lo || x > hi) return false;
+    out = x;
+    return true;
+}
+bool parseFloat(const char* v, float lo, float hi, float& out) {
+    char* end = nullptr;
+    errno = 0;
+    const float x = std::strtof(v, &end);
+    if (errno != 0 || end == v || *end != 0 || !std::isfinite(x) || x < lo || x > hi) return false;
+    out = x;
+    return true;
+}
+
+// Fills `o`; on a bad argument, false with `error` naming the option and its limits.
+bool parse(int argc, char** argv, Options& o, std::string& error) {
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
-        const bool more = i + 1 < argc;
+        const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
+        auto integer = [&](long long lo, long long hi, auto& out) {
+            long long x = 0;
+            if (!v || !parseInt(v, lo, hi, x)) {
+                error = a + ": expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got '" +
+                        (v ? v : "nothing") + "'";
+                return false;
+            }
+            out = static_cast<std::remove_reference_t<decltype(out)>>(x);
+            ++i;
+            return true;
+        };
         if (a == "--help") {
             std::puts("usage: engine_loop [--backend cpu|vulkan] [--frames N] [--instances N] [--resolution N | --cell-size H]\n"
                       "                   [--frames-in-flight N] [--assets DIR]\n"
@@ -45,31 +77,35 @@ bool parse(int argc, char** argv, Options& o) {
                       "DIR, default ../shared/assets) over the built-in scene and builds a brickmap per frame. On\n"
                       "Vulkan each frame is recorded into the sample's own command buffer and submitted with its\n"
                       "fence; with N frames in flight (default 2) it waits only for the fence of frame k - N.\n"
+                      "--frames 1..100000 (default 100), --instances 0..256 (default 8), --resolution 16..2048\n"
+                      "(default 192), --frames-in-flight 2..16.\n"
                       "--cell-size H: a world-anchored grid of coarse cell size H (static voxels stay still).");
             std::exit(0);
-        } else if (a == "--backend" && more) {
-            const std::string b = argv[++i];
-            if (b != "cpu" && b != "vulkan") return false;
+        } else if (a == "--backend") {
+            const std::string b = v ? v : "";
+            if (b != "cpu" && b != "vulkan") return error = "--backend: expected cpu or vulkan, got '" + b + "'", false;
             o.backend = b == "cpu" ? bvx::Backend::Cpu : bvx::Backend::Vulkan;
-        } else if (a == "--frames" && more) {
-            o.frames = std::atoi(argv[++i]);
-        } else if (a == "--instances" && more) {
-            o.instances = std::atoi(argv[++i]);
-        } else if (a == "--assets" && more) {
+            ++i;
+        } else if (a == "--frames") {
+            if (!integer(1, 100000, o.frames)) return false;
+        } else if (a == "--instances") {
+            if (!integer(0, 256, o.instances)) return false;
+        } else if (a == "--assets") {
+            if (!v) return error = "--assets: expected a folder", false;
             o.assets = argv[++i];
-        } else if (a == "--cell-size" && more) {
-            o.cellSize = std::strtof(argv[++i], nullptr);
-            if (!(o.cellSize > 0)) return false;
-        } else if (a == "--frames-in-flight" && more) {
-            o.framesInFlight = unsigned(std::atoi(argv[++i]));
-            if (o.framesInFlight < 2 || o.framesInFlight > 16) return false;
-        } else if (a == "--resolution" && more) {
-            o.resolution = unsigned(std::atoi(argv[++i]));
+        } else if (a == "--cell-size") {
+            if (!v || !parseFloat(v, 1e-6f, 1e6f, o.cellSize))
+                return error = "--cell-size: expected a number in 1e-6..1e6, got '" + std::string(v ? v : "nothing") + "'", false;
+            ++i;
+        } else if (a == "--frames-in-flight") {
+            if (!integer(2, 16, o.framesInFlight)) return false;
+        } else if (a == "--resolution") {
+            if (!integer(16, 2048, o.resolution)) return false;
         } else {
-            return false;
+            return error = "unknown option '" + a + "'", false;
         }
     }
-    return o.frames > 0 && o.instances >= 0;
+    return true;
 }
 
 // Where character i is at time t: walking around a circle on the ground, facing along it.
@@ -161,8 +197,8 @@ struct FrameRing {
 
 int main(int argc, char** argv) {
     Options opt;
-    if (!parse(argc, argv, opt)) {
-        std::fprintf(stderr, "engine_loop: bad arguments (see --help)\n");
+    if (std::string error; !parse(argc, argv, opt, error)) {
+        std::fprintf(stderr, "engine_loop: %s (see --help)\n", error.c_str());
         return 2;
     }
     // 1. Once: the scene object, on the backend of choice.
