@@ -19,6 +19,13 @@ void Bounds::extend(const glm::vec3& p) {
 }
 
 namespace {
+// A float in messages: %g keeps small and huge sizes readable (std::to_string prints 2^-38 as 0.000000).
+std::string numberString(float v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", double(v));
+    return buf;
+}
+
 // Calls f(p0, p1, p2) for every triangle whose indices are in range and whose vertices are finite:
 // the triangles the bounds and the automatic grid's histograms count (the GPU's bounds pass too).
 // Only the triangles whose frame index (mesh by mesh, in order) lies in [lo, hi).
@@ -113,8 +120,8 @@ Status validateGrid(const GridDesc& g) {
     // The lattice must resolve the origin: snapping subtracts it in float.
     // The snap's float-float clip supports lattice scales 2^-52..2^48, i.e. cell sizes 2^-38..2^62
     // (the same bounds as shaders/grid.comp).
-    if (!(g.cellSize >= 0x1p-38f)) return bad("cellSize " + std::to_string(g.cellSize) + " is too small (at least 2^-38)");
-    if (!(g.cellSize <= 0x1p62f)) return bad("cellSize " + std::to_string(g.cellSize) + " is too large (at most 2^62)");
+    if (!(g.cellSize >= 0x1p-38f)) return bad("cellSize " + numberString(g.cellSize) + " is too small (at least 2^-38)");
+    if (!(g.cellSize <= 0x1p62f)) return bad("cellSize " + numberString(g.cellSize) + " is too large (at most 2^62)");
     return Status::ok();
 }
 
@@ -201,7 +208,7 @@ Result<FrameGrid> anchorGrid(const Bounds& b, float H, const glm::vec3& anchor) 
             const float c = b.hi[i] + pad, dc = c - anchor[i];
             const float qa = std::floor(sdiv(da, H)), qc = std::floor(sdiv(dc, H));
             if (!(std::fabs(qa) < 1073741824.0f && std::fabs(qc) < 1073741824.0f))
-                return Status(ErrorCode::InvalidArgument, "grid: the scene is too far from the anchor for cell size " + std::to_string(H));
+                return Status(ErrorCode::InvalidArgument, "grid: the scene is too far from the anchor for cell size " + numberString(H));
             k[i] = int(qa);
             khi[i] = int(qc);
         }
