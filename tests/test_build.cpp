@@ -354,6 +354,9 @@ TEST(Build, BadResolutionAndGridAreClearErrors) {
     EXPECT_FALSE(validateGrid(over).isOk());
     Status keys = validateGrid(manyKeys);
     EXPECT_NE(keys.message().find("2^32 cell keys"), std::string::npos) << keys.message();
+    GridDesc tiny{{0, 0, 0}, 1e-20f, {4, 4, 4}, 0}, vast{{0, 0, 0}, 1e30f, {4, 4, 4}, 0};
+    EXPECT_NE(validateGrid(tiny).message().find("cellSize 1e-20 is too small"), std::string::npos) << validateGrid(tiny).message();
+    EXPECT_NE(validateGrid(vast).message().find("cellSize 1e+30 is too large"), std::string::npos) << validateGrid(vast).message();
     EXPECT_TRUE(checkSnapRange(big, big.origin).isOk());
     GridDesc inexact = big;
     inexact.cellSize = 0.3f;
