@@ -1,5 +1,6 @@
 // Locating ../shared/assets from tests. Under CI=true a missing asset is a failure, never a skip.
 #pragma once
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -20,6 +21,15 @@ inline bool inCI() {
 
 // Full path of an asset relative to the assets folder, e.g. "gltf/Box/Box.glb".
 inline std::string asset(const std::string& rel) { return (assetDir() / rel).string(); }
+
+// A gtest parameter name for a model path: every non-alphanumeric character becomes '_'
+// (INSTANTIATE_TEST_SUITE_P(..., ValuesIn(kAllModels), bvxtest::modelParamName)).
+inline std::string modelParamName(const ::testing::TestParamInfo<const char*>& info) {
+    std::string n = info.param;
+    for (char& c : n)
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+    return n;
+}
 
 }  // namespace bvxtest
 

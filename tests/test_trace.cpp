@@ -72,12 +72,7 @@ TEST_P(TraceAssets, EqualsBruteForce) {
     expectAgree(exact, testRays(exact.grid, b, 3300, 2), std::string(GetParam()) + " binary grid");
 }
 
-INSTANTIATE_TEST_SUITE_P(Assets, TraceAssets, ::testing::ValuesIn(kAllModels), [](const auto& info) {
-    std::string n = info.param;
-    for (char& c : n)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-    return n;
-});
+INSTANTIATE_TEST_SUITE_P(Assets, TraceAssets, ::testing::ValuesIn(kAllModels), bvxtest::modelParamName);
 
 // Loads an asset; skips the test (fails under CI=true) when it is missing.
 #define LOAD_ASSET(scene, rel)                                            \

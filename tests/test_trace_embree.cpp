@@ -222,12 +222,7 @@ TEST_P(TraceEmbreeAssets, AgreesWithEmbree) {
     expectAgreesWithEmbree(*scene, GetParam());
 }
 
-INSTANTIATE_TEST_SUITE_P(Assets, TraceEmbreeAssets, ::testing::ValuesIn(kAllModels), [](const auto& info) {
-    std::string n = info.param;
-    for (char& c : n)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-    return n;
-});
+INSTANTIATE_TEST_SUITE_P(Assets, TraceEmbreeAssets, ::testing::ValuesIn(kAllModels), bvxtest::modelParamName);
 
 TEST(TraceEmbree, BuiltinScene) { expectAgreesWithEmbree(builtinScene(), "built-in scene"); }
 

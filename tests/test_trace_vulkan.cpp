@@ -106,13 +106,7 @@ TEST_P(VulkanTraceAssets, GpuEqualsCpu) {
 
 // Every model (16), 8,000 rays each: with any-hit, > 100k GPU rays compared with the CPU tracer,
 // which test_trace compares with brute force.
-INSTANTIATE_TEST_SUITE_P(Assets, VulkanTraceAssets, ::testing::ValuesIn(kAllModels),
-                         [](const auto& info) {
-                             std::string n = info.param;
-                             for (char& c : n)
-                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                             return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Assets, VulkanTraceAssets, ::testing::ValuesIn(kAllModels), bvxtest::modelParamName);
 
 TEST_F(VulkanTrace, CapInvalidAndCameraRays) {
     const Scene scene = builtinScene();

@@ -125,12 +125,7 @@ TEST_P(VulkanBuildAssets, EqualsCpu) {
     expectEqual(views, GridSpec::fixed(g), std::string(GetParam()) + " explicit 7x11x12");
 }
 
-INSTANTIATE_TEST_SUITE_P(Assets, VulkanBuildAssets, ::testing::ValuesIn(kAllModels), [](const auto& info) {
-    std::string n = info.param;
-    for (char& c : n)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-    return n;
-});
+INSTANTIATE_TEST_SUITE_P(Assets, VulkanBuildAssets, ::testing::ValuesIn(kAllModels), bvxtest::modelParamName);
 
 // Each capacity alone too small: the rebuilt frame equals the CPU.
 TEST_F(VulkanBuild, EachOverflowRebuildsToTheCpuResult) {
