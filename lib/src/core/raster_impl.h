@@ -50,8 +50,8 @@ template <typename Emit>
 void rasterize(const SnappedTri& t, i64 C, const IVec3& rangeLo, const IVec3& rangeHi, Emit&& emit) {
     constexpr i64 m = layout::BVX_MARGIN;
     // C is a power of two: floor and ceiling divisions by it are shifts (C++20: >> of a negative
-    // value is arithmetic, i.e. floor). Half the per-triangle cost of small triangles was the
-    // 64-bit divisions by C.
+    // value is arithmetic, i.e. floor), not 64-bit divisions (callgrind: -10% instructions in the
+    // crowd's coarse raster).
     assert(C > 0 && std::has_single_bit(std::uint64_t(C)));
     const int cs = std::countr_zero(std::uint64_t(C));
     const auto floorC = [cs](i64 a) { return a >> cs; };
