@@ -1,13 +1,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# brickvox_test(NAME [extra sources...] [COST N]): COST (the CPU-seconds the suite takes, roughly)
+# makes a parallel ctest start the long suites first instead of last, so that -j2 keeps both
+# cores busy to the end.
 function(brickvox_test name)
-  add_executable(${name} ${name}.cpp ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 T "" "COST" "")
+  if(NOT T_COST)
+    set(T_COST 0)
+  endif()
+  add_executable(${name} ${name}.cpp ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE brickvox::brickvox GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/lib/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
   target_compile_definitions(${name} PRIVATE BRICKVOX_ASSETS="${BRICKVOX_ASSETS}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "BRICKVOX_ASSETS=${BRICKVOX_ASSETS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "BRICKVOX_ASSETS=${BRICKVOX_ASSETS}" COST ${T_COST})
 endfunction()
 
 brickvox_test(test_overlap)
@@ -79,10 +86,10 @@ brickvox_test(test_watertight)
 # Garbage geometry and rays, the ray-buffer preconditions (both backends).
 brickvox_test(test_garbage)
 # Allocation failure injected at every point of a build (host and Vulkan), nothing leaked.
-brickvox_test(test_alloc_failure)
+brickvox_test(test_alloc_failure COST 60)
 target_link_libraries(test_alloc_failure PRIVATE ${CMAKE_DL_LIBS})
 # Soak: 10,000 animated CPU frames, 600 Vulkan frames, 10,000 builder cycles; memory stays flat.
-brickvox_test(test_soak)
+brickvox_test(test_soak COST 80)
 target_link_libraries(test_soak PRIVATE ${CMAKE_DL_LIBS})
 if(BRICKVOX_BUILD_TOOLS)
   # brickvox trace: every primary ray checked against brute force on the GPU tracer; --time is later work.

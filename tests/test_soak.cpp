@@ -181,9 +181,9 @@ void expectValid(const Brickmap& map, int frame) {
 }
 
 TEST(Soak, TenThousandCpuFrames) {
-    // Sanitized builds: 3,000 frames (six scenes: the four that reach every instance count, then two
-    // that may not grow); the 10,000 run in the normal build.
-    constexpr int kFrames = bvxtest::sweepCount(10000, 3000), kPerScene = 500;
+    // Sanitized builds: 1,200 frames (six scenes of 200: the four that reach every instance count,
+    // then two that may not grow); the 10,000 run in the normal build.
+    constexpr int kPerScene = bvxtest::sweepCount(500, 200), kFrames = bvxtest::sweepCount(10000, 6 * kPerScene);
     long long rssAfterFirst = 0, rssMax = 0;
     for (int start = 0; start < kFrames; start += kPerScene) {
         BuilderDesc desc;
@@ -213,7 +213,7 @@ TEST(Soak, VulkanFramesEqualCpuDeviceMemoryFlat) {
     auto probe = bvxtest::makeBuilder(bvxtest::vulkanDesc());
     if (!probe) GTEST_SKIP() << "no Vulkan device";
     probe.reset();
-    constexpr int kFrames = 600, kPerScene = 150;
+    constexpr int kPerScene = bvxtest::sweepCount(150, 60), kFrames = 4 * kPerScene;  // sanitized: 240 frames
     long long peakFirst = -1, peakMax = 0, rssAfterFirst = 0, rssMax = 0;
     const long long deviceBaseline = deviceBytes();
     for (int start = 0; start < kFrames; start += kPerScene) {

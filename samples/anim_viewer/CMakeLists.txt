@@ -71,4 +71,5 @@ if(BRICKVOX_BUILD_TESTS)
   add_test(NAME Viewer.HeadlessNeedsFrames COMMAND ${expect} 2 "--headless needs --frames" ${viewer} --headless --out ${vout}/bad)
   add_test(NAME Viewer.NoDisplay COMMAND env -u DISPLAY -u WAYLAND_DISPLAY ${expect} 2 "--headless" ${viewer} --frames 1)
   set_tests_properties(Viewer.HeadlessBuiltinCheck Viewer.HeadlessCesiumManCheck Viewer.WindowedXvfb PROPERTIES TIMEOUT 600)
+  set_tests_properties(Viewer.WindowedXvfb PROPERTIES COST 70)  # a long test: started first by ctest -jN
 endif()

@@ -5,7 +5,7 @@ target_compile_options(engine_loop PRIVATE -Wall -Wextra -Wno-missing-field-init
 if(BRICKVOX_BUILD_TESTS)
   # The integration example runs 100 frames of a 57k-triangle animated scene on the Vulkan backend.
   add_test(NAME Sample.EngineLoop100Frames COMMAND engine_loop --backend vulkan --frames 100 --instances 9 --resolution 128 --assets ${BRICKVOX_ASSETS})
-  set_tests_properties(Sample.EngineLoop100Frames PROPERTIES TIMEOUT 900 PASS_REGULAR_EXPRESSION "100 frames, mean")
+  set_tests_properties(Sample.EngineLoop100Frames PROPERTIES TIMEOUT 900 PASS_REGULAR_EXPRESSION "100 frames, mean" COST 30)
   # The record path, counted from outside the process (../shared/tools/vkcount.c).
   add_test(NAME Sample.EngineLoopHostCalls
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vkcount_test.sh $<TARGET_FILE:engine_loop> ${BRICKVOX_ASSETS} ${BRICKVOX_ASSETS}/../tools/vkcount.c)
