@@ -213,7 +213,9 @@ TEST(Soak, VulkanFramesEqualCpuDeviceMemoryFlat) {
     auto probe = bvxtest::makeBuilder(bvxtest::vulkanDesc());
     if (!probe) GTEST_SKIP() << "no Vulkan device";
     probe.reset();
-    constexpr int kPerScene = bvxtest::sweepCount(150, 60), kFrames = 4 * kPerScene;  // sanitized: 240 frames
+    // Not sampled under ASan: 150 frames fill its quarantine within the first scene, the baseline
+    // (fewer left the resident set growing after it, by design, in a sanitized run).
+    constexpr int kFrames = 600, kPerScene = 150;
     long long peakFirst = -1, peakMax = 0, rssAfterFirst = 0, rssMax = 0;
     const long long deviceBaseline = deviceBytes();
     for (int start = 0; start < kFrames; start += kPerScene) {

@@ -12,6 +12,7 @@
 
 #include <malloc.h>
 
+#include "sanitized.h"
 #include "soup.h"
 #include "assets.h"
 #include "brickvox/builder.h"
@@ -273,7 +274,10 @@ TEST_F(VulkanBuild, RepeatedBuildsDoNotGrowMemory) {
         if (i % 100 == 0) (void)b->result();
     }
     const long rss1 = residentKiB();
-    EXPECT_LT(rss1 - rss0, 2048) << "resident memory grew from " << rss0 << " KiB to " << rss1 << " KiB";
+    // Under ASan its quarantine of freed blocks (256 MB) is still filling here: the resident set grows
+    // by design (2.5 MB once in a sanitized run), and LeakSanitizer checks for leaks in that build.
+    const long limitKiB = bvxtest::kSanitized ? 16384 : 2048;
+    EXPECT_LT(rss1 - rss0, limitKiB) << "resident memory grew from " << rss0 << " KiB to " << rss1 << " KiB";
     // Same two buffer sets alternate: no reallocation.
     const VulkanBrickmapBuffers* now = b->vulkanBuffers();
     EXPECT_EQ(now->cellTris.buffer, first.cellTris.buffer);
