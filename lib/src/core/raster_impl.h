@@ -56,6 +56,31 @@ void rasterize(const SnappedTri& t, i64 C, const IVec3& rangeLo, const IVec3& ra
     const int cs = std::countr_zero(std::uint64_t(C));
     const auto floorC = [cs](i64 a) { return a >> cs; };
     const auto ceilC = [cs](i64 a) { return -((-a) >> cs); };
+    // Candidate cells per axis: those whose grown box meets the triangle's bounds. One candidate
+    // along an axis (before the range clamp): every candidate box then holds the triangle's whole
+    // extent on that axis, so it overlaps the triangle iff their projections along it do (the three
+    // edge tests of that projection); with one candidate along two axes, every candidate overlaps
+    // and the normal is not needed (most triangles of a fine grid: callgrind, the crowd at 256).
+    i64 tmin[3], tmax[3], clo[3], chi[3];
+    int single = -1, singles = 0;
+    for (int a = 0; a < 3; ++a) {
+        tmin[a] = std::min({t.v[0][a], t.v[1][a], t.v[2][a]});
+        tmax[a] = std::max({t.v[0][a], t.v[1][a], t.v[2][a]});
+        const i64 c0 = ceilC(tmin[a] - m - C), c1 = floorC(tmax[a] + m);
+        if (c0 == c1) {
+            single = a;
+            ++singles;
+        }
+        clo[a] = std::max(rangeLo[a], c0);
+        chi[a] = std::min(rangeHi[a], c1);
+        if (clo[a] > chi[a]) return;
+    }
+    if (singles >= 2) {
+        for (i64 z = clo[2]; z <= chi[2]; ++z)
+            for (i64 y = clo[1]; y <= chi[1]; ++y)
+                for (i64 x = clo[0]; x <= chi[0]; ++x) emit(x, y, z);
+        return;
+    }
     i64 e1[3], e2[3], n[3];
     for (int i = 0; i < 3; ++i) {
         e1[i] = t.v[1][i] - t.v[0][i];
@@ -71,39 +96,13 @@ void rasterize(const SnappedTri& t, i64 C, const IVec3& rangeLo, const IVec3& ra
     i64 P[3][3], base[3], lo[3], hi[3];
     for (int i = 0; i < 3; ++i) {
         const int a = axis[i];
-        const i64 tmin = std::min({t.v[0][a], t.v[1][a], t.v[2][a]}), tmax = std::max({t.v[0][a], t.v[1][a], t.v[2][a]});
-        base[i] = floorC(tmin);
+        base[i] = floorC(tmin[a]);
         for (int k = 0; k < 3; ++k) P[k][i] = t.v[k][a] - base[i] * C;
-        // Cells whose grown box meets the triangle's bounds, within the range.
-        lo[i] = std::max(rangeLo[a] - base[i], ceilC(tmin - base[i] * C - m - C));
-        hi[i] = std::min(rangeHi[a] - base[i], floorC(tmax - base[i] * C + m));
-        if (lo[i] > hi[i]) return;
+        lo[i] = clo[a] - base[i];
+        hi[i] = chi[a] - base[i];
     }
     const i64 N[3] = {n[axis[0]], n[axis[1]], n[axis[2]]};
-    // One candidate cell along an axis (before the range clamp): every candidate box then holds the
-    // triangle's whole extent on that axis, so it overlaps the triangle iff their projections along
-    // it do (the three edge tests of that projection); with one candidate along two axes, every
-    // candidate overlaps. The other tests cannot fail.
-    int single = -1, singles = 0;
-    for (int i = 0; i < 3; ++i) {
-        const i64 tmin = std::min({P[0][i], P[1][i], P[2][i]}), tmax = std::max({P[0][i], P[1][i], P[2][i]});
-        if (floorC(tmax + m) == ceilC(tmin - m - C)) {
-            single = i;
-            ++singles;
-        }
-    }
-    if (singles >= 2) {
-        for (i64 cu = lo[0]; cu <= hi[0]; ++cu)
-            for (i64 cv = lo[1]; cv <= hi[1]; ++cv)
-                for (i64 cw = lo[2]; cw <= hi[2]; ++cw) {
-                    IVec3 c;
-                    c[axis[0]] = cu + base[0];
-                    c[axis[1]] = cv + base[1];
-                    c[axis[2]] = cw + base[2];
-                    emit(c[0], c[1], c[2]);
-                }
-        return;
-    }
+    if (singles == 1) single = (single - w + 2) % 3;  // as a frame index: axis[single] is the axis
     if (singles == 1) {
         // The projection along axis `single` (frame index): coordinates (a, b) = the next two, cyclic.
         const int a = (single + 1) % 3, b = (single + 2) % 3;

@@ -32,6 +32,7 @@ public:
     }
 
     void collect(std::span<const detail::SnappedTri> pieces, std::uint32_t t, std::vector<Entry>& out) {
+        if (pieces.size() == 1 && collectBox(pieces[0], t, out)) return;
         // Cell bounds of the pieces' grown bounding boxes, clamped to the grid.
         constexpr i64 m = layout::BVX_MARGIN;
         IVec3 lo{i64(1) << 62, i64(1) << 62, i64(1) << 62}, hi{-(i64(1) << 62), -(i64(1) << 62), -(i64(1) << 62)};
@@ -94,6 +95,41 @@ public:
     }
 
 private:
+    // A piece with one candidate sub-cell along two axes (detail::rasterize: every candidate then
+    // overlaps it) covers a box of sub-cells: its entries come straight from the box, cell by cell,
+    // with no table (most triangles of a fine grid). Returns false, adding nothing, for any other piece.
+    bool collectBox(const detail::SnappedTri& p, std::uint32_t t, std::vector<Entry>& out) const {
+        constexpr i64 m = layout::BVX_MARGIN;
+        constexpr int bits = int(layout::BVX_LATTICE_BITS);
+        i64 lo[3], hi[3];
+        int singles = 0;
+        for (int i = 0; i < 3; ++i) {
+            const i64 c0 = -((m + layout::BVX_LATTICE - std::min({p.v[0][i], p.v[1][i], p.v[2][i]})) >> bits);
+            const i64 c1 = (std::max({p.v[0][i], p.v[1][i], p.v[2][i]}) + m) >> bits;
+            singles += c0 == c1;
+            lo[i] = std::max<i64>(0, c0);
+            hi[i] = std::min(mSubHi[i], c1);
+        }
+        if (singles < 2) return false;
+        if (lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]) return true;
+        for (i64 cz = lo[2] >> 2; cz <= hi[2] >> 2; ++cz) {
+            const std::uint64_t zs = spread(lo[2], hi[2], cz, 16);
+            for (i64 cy = lo[1] >> 2; cy <= hi[1] >> 2; ++cy) {
+                const std::uint64_t ys = spread(lo[1], hi[1], cy, 4);
+                for (i64 cx = lo[0] >> 2; cx <= hi[0] >> 2; ++cx)
+                    out.push_back({key(cx, cy, cz) << 32 | t, spread(lo[0], hi[0], cx, 1) * ys * zs});
+            }
+        }
+        return true;
+    }
+    // One bit every `stride` bits for each sub-cell of [lo, hi] in cell c along an axis: the box's
+    // mask is the product of the three axes' (disjoint bit fields: no carries).
+    static std::uint64_t spread(i64 lo, i64 hi, i64 c, int stride) {
+        const i64 a = std::max(lo, 4 * c) - 4 * c, b = std::min(hi, 4 * c + 3) - 4 * c;
+        std::uint64_t r = 0;
+        for (i64 k = a; k <= b; ++k) r |= std::uint64_t(1) << (stride * k);
+        return r;
+    }
     std::uint64_t key(i64 x, i64 y, i64 z) const {
         return layout::bvxCellKey(layout::uvec3(std::uint32_t(x), std::uint32_t(y), std::uint32_t(z)), mDims, mLevels);
     }
