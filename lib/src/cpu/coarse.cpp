@@ -32,7 +32,7 @@ public:
     }
 
     void collect(std::span<const detail::SnappedTri> pieces, std::uint32_t t, std::vector<Entry>& out) {
-        if (pieces.size() == 1 && collectBox(pieces[0], t, out)) return;
+        if (pieces.size() == 1 && collectOne(pieces[0], t, out)) return;
         // Cell bounds of the pieces' grown bounding boxes, clamped to the grid.
         constexpr i64 m = layout::BVX_MARGIN;
         IVec3 lo{i64(1) << 62, i64(1) << 62, i64(1) << 62}, hi{-(i64(1) << 62), -(i64(1) << 62), -(i64(1) << 62)};
@@ -95,40 +95,59 @@ public:
     }
 
 private:
-    // A piece with one candidate sub-cell along two axes (detail::rasterize: every candidate then
-    // overlaps it) covers a box of sub-cells: its entries come straight from the box, cell by cell,
-    // with no table (most triangles of a fine grid). Returns false, adding nothing, for any other piece.
-    bool collectBox(const detail::SnappedTri& p, std::uint32_t t, std::vector<Entry>& out) const {
+    // One piece whose cell bounds hold at most one cell, or whose candidate sub-cells (those whose
+    // grown box meets its bounds) are one along two axes, so that every candidate overlaps it
+    // (detail::rasterize): its entries with no table (most triangles of a fine grid: callgrind, the
+    // crowd at 256). Returns false, adding nothing, for any other piece.
+    bool collectOne(const detail::SnappedTri& p, std::uint32_t t, std::vector<Entry>& out) const {
         constexpr i64 m = layout::BVX_MARGIN;
         constexpr int bits = int(layout::BVX_LATTICE_BITS);
-        i64 lo[3], hi[3];
+        IVec3 lo, hi;  // candidate sub-cells, clamped to the grid; their cells are lo >> 2 .. hi >> 2
         int singles = 0;
         for (int i = 0; i < 3; ++i) {
-            const i64 c0 = -((m + layout::BVX_LATTICE - std::min({p.v[0][i], p.v[1][i], p.v[2][i]})) >> bits);
-            const i64 c1 = (std::max({p.v[0][i], p.v[1][i], p.v[2][i]}) + m) >> bits;
-            singles += c0 == c1;
-            lo[i] = std::max<i64>(0, c0);
-            hi[i] = std::min(mSubHi[i], c1);
+            const i64 s0 = -((m + layout::BVX_LATTICE - std::min({p.v[0][i], p.v[1][i], p.v[2][i]})) >> bits);
+            const i64 s1 = (std::max({p.v[0][i], p.v[1][i], p.v[2][i]}) + m) >> bits;
+            singles += s0 == s1;
+            lo[i] = std::max<i64>(0, s0);
+            hi[i] = std::min(mSubHi[i], s1);
+            if (lo[i] > hi[i]) return true;
         }
-        if (singles < 2) return false;
-        if (lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]) return true;
-        for (i64 cz = lo[2] >> 2; cz <= hi[2] >> 2; ++cz) {
-            const std::uint64_t zs = spread(lo[2], hi[2], cz, 16);
-            for (i64 cy = lo[1] >> 2; cy <= hi[1] >> 2; ++cy) {
-                const std::uint64_t ys = spread(lo[1], hi[1], cy, 4);
-                for (i64 cx = lo[0] >> 2; cx <= hi[0] >> 2; ++cx)
-                    out.push_back({key(cx, cy, cz) << 32 | t, spread(lo[0], hi[0], cx, 1) * ys * zs});
+        if (singles >= 2) {
+            for (i64 cz = lo[2] >> 2; cz <= hi[2] >> 2; ++cz) {
+                const std::uint64_t zs = spread(lo[2], hi[2], cz, 16);
+                for (i64 cy = lo[1] >> 2; cy <= hi[1] >> 2; ++cy) {
+                    const std::uint64_t ys = spread(lo[1], hi[1], cy, 4);
+                    for (i64 cx = lo[0] >> 2; cx <= hi[0] >> 2; ++cx)
+                        out.push_back({key(cx, cy, cz) << 32 | t, spread(lo[0], hi[0], cx, 1) * ys * zs});
+                }
             }
+            return true;
         }
+        if ((lo[0] >> 2) != (hi[0] >> 2) || (lo[1] >> 2) != (hi[1] >> 2) || (lo[2] >> 2) != (hi[2] >> 2)) return false;
+        const IVec3 slo{lo[0] & ~i64(3), lo[1] & ~i64(3), lo[2] & ~i64(3)};
+        std::uint64_t mask = 0;
+        detail::rasterize(p, layout::BVX_LATTICE, lo, hi, [&](i64 x, i64 y, i64 z) {
+            mask |= std::uint64_t(1) << ((x - slo[0]) + 4 * (y - slo[1]) + 16 * (z - slo[2]));
+        });
+        if (mask) out.push_back({key(slo[0] >> 2, slo[1] >> 2, slo[2] >> 2) << 32 | t, mask});
         return true;
     }
-    // One bit every `stride` bits for each sub-cell of [lo, hi] in cell c along an axis: the box's
-    // mask is the product of the three axes' (disjoint bit fields: no carries).
+    // The sub-cells of [lo, hi] in cell c along an axis, as bits every `stride` (1, 4 or 16) bits:
+    // the box's mask is the product of the three axes' (disjoint bit fields: no carries).
     static std::uint64_t spread(i64 lo, i64 hi, i64 c, int stride) {
+        static constexpr auto kTable = [] {
+            std::array<std::array<std::uint64_t, 16>, 3> r{};
+            for (int v = 0; v < 16; ++v)
+                for (int k = 0; k < 4; ++k)
+                    if (v >> k & 1) {
+                        r[0][v] |= std::uint64_t(1) << k;
+                        r[1][v] |= std::uint64_t(1) << (4 * k);
+                        r[2][v] |= std::uint64_t(1) << (16 * k);
+                    }
+            return r;
+        }();
         const i64 a = std::max(lo, 4 * c) - 4 * c, b = std::min(hi, 4 * c + 3) - 4 * c;
-        std::uint64_t r = 0;
-        for (i64 k = a; k <= b; ++k) r |= std::uint64_t(1) << (stride * k);
-        return r;
+        return kTable[stride == 1 ? 0 : stride == 4 ? 1 : 2][(2 << b) - (1 << a)];
     }
     std::uint64_t key(i64 x, i64 y, i64 z) const {
         return layout::bvxCellKey(layout::uvec3(std::uint32_t(x), std::uint32_t(y), std::uint32_t(z)), mDims, mLevels);
