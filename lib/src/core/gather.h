@@ -31,20 +31,25 @@ Status forEachTriangleIn(std::span<const MeshView> meshes, std::uint64_t lo, std
         if (base + m.triangleCount <= lo) continue;
         const std::size_t first = lo > base ? std::size_t(lo - base) : 0;
         const std::size_t last = std::size_t(std::min<std::uint64_t>(m.triangleCount, hi - base));
-        for (std::size_t t = first; t < last; ++t) {
+        Status bad;
+        const bool ok = forEachIndexTriple(m, first, last, [&](std::size_t t, std::uint32_t i0, std::uint32_t i1, std::uint32_t i2) {
+            const std::uint32_t idx[3] = {i0, i1, i2};
             glm::vec3 p[3];
             bool finite = true;
             for (int c = 0; c < 3; ++c) {
-                const std::uint32_t idx = readIndex(m, t, c);
-                if (idx >= m.vertexCount)
-                    return Status(ErrorCode::InvalidArgument, "mesh " + std::to_string(k) + " triangle " + std::to_string(t) +
-                                                                  ": index " + std::to_string(idx) + " out of range (vertexCount " +
-                                                                  std::to_string(m.vertexCount) + ")");
-                p[c] = readPosition(m, idx);
-                finite = finite && std::isfinite(p[c].x) && std::isfinite(p[c].y) && std::isfinite(p[c].z);
+                if (idx[c] >= m.vertexCount) {
+                    bad = Status(ErrorCode::InvalidArgument, "mesh " + std::to_string(k) + " triangle " + std::to_string(t) + ": index " +
+                                                                 std::to_string(idx[c]) + " out of range (vertexCount " +
+                                                                 std::to_string(m.vertexCount) + ")");
+                    return false;
+                }
+                p[c] = readPosition(m, idx[c]);
+                finite = finite && detail::finite(p[c]);
             }
             fn(p, m, t, finite);
-        }
+            return true;
+        });
+        if (!ok) return bad;
     }
     return Status::ok();
 }

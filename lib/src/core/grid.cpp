@@ -37,17 +37,12 @@ void forEachFiniteTriangleIn(std::span<const MeshView> meshes, std::uint64_t lo,
         if (!m.positions || base + m.triangleCount <= lo) continue;
         const std::size_t first = lo > base ? std::size_t(lo - base) : 0;
         const std::size_t last = std::size_t(std::min<std::uint64_t>(m.triangleCount, hi - base));
-        for (std::size_t t = first; t < last; ++t) {
-            glm::vec3 p[3];
-            bool ok = true;
-            for (int c = 0; c < 3 && ok; ++c) {
-                const std::uint32_t i = detail::readIndex(m, t, c);
-                ok = i < m.vertexCount;
-                if (ok) p[c] = detail::readPosition(m, i);
-                ok = ok && std::isfinite(p[c].x) && std::isfinite(p[c].y) && std::isfinite(p[c].z);
-            }
-            if (ok) f(p[0], p[1], p[2]);
-        }
+        detail::forEachIndexTriple(m, first, last, [&](std::size_t, std::uint32_t i0, std::uint32_t i1, std::uint32_t i2) {
+            if (i0 >= m.vertexCount || i1 >= m.vertexCount || i2 >= m.vertexCount) return true;
+            const glm::vec3 p0 = detail::readPosition(m, i0), p1 = detail::readPosition(m, i1), p2 = detail::readPosition(m, i2);
+            if (detail::finite(p0) && detail::finite(p1) && detail::finite(p2)) f(p0, p1, p2);
+            return true;
+        });
     }
 }
 }  // namespace

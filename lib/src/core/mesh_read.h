@@ -1,5 +1,6 @@
 // Reading a caller's MeshView (strided positions, 16/32-bit or implicit indices).
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -15,19 +16,29 @@ inline glm::vec3 readPosition(const MeshView& m, std::size_t i) {
     return {p[0], p[1], p[2]};
 }
 
-inline std::uint32_t readIndex(const MeshView& m, std::size_t tri, int corner) {
-    if (m.indexType == IndexType::None) return std::uint32_t(3 * tri + corner);
-    const std::size_t size = m.indexType == IndexType::U16 ? 2 : 4;
-    const std::size_t stride = m.indexStride ? m.indexStride : 3 * size;
-    const char* p = static_cast<const char*>(m.indices) + tri * stride + corner * size;
-    if (size == 2) {
-        std::uint16_t v;
-        std::memcpy(&v, p, 2);
-        return v;
+inline bool finite(const glm::vec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+
+// Calls fn(t, i0, i1, i2) for the triangles t in [first, last) of m with their three indices, in
+// order, until fn returns false; returns false then. The index type is looked at once (readIndex
+// per corner costs a third of a scan of the triangles: callgrind, the crowd).
+template <typename Fn>
+bool forEachIndexTriple(const MeshView& m, std::size_t first, std::size_t last, Fn&& fn) {
+    if (m.indexType == IndexType::None) {
+        for (std::size_t t = first; t < last; ++t)
+            if (!fn(t, std::uint32_t(3 * t), std::uint32_t(3 * t + 1), std::uint32_t(3 * t + 2))) return false;
+        return true;
     }
-    std::uint32_t v;
-    std::memcpy(&v, p, 4);
-    return v;
+    auto loop = [&]<typename Index>(Index) {
+        const std::size_t stride = m.indexStride ? m.indexStride : 3 * sizeof(Index);
+        const char* p = static_cast<const char*>(m.indices) + first * stride;
+        for (std::size_t t = first; t < last; ++t, p += stride) {
+            Index v[3];
+            std::memcpy(v, p, sizeof v);
+            if (!fn(t, std::uint32_t(v[0]), std::uint32_t(v[1]), std::uint32_t(v[2]))) return false;
+        }
+        return true;
+    };
+    return m.indexType == IndexType::U16 ? loop(std::uint16_t{}) : loop(std::uint32_t{});
 }
 
 }  // namespace bvx::detail

@@ -21,6 +21,13 @@ SnapParams snapParamsAnchored(const GridDesc& g, glm::vec3 anchor, glm::ivec3 ce
         sp.offset[i] = i64(4 * layout::BVX_LATTICE) * cellsFromAnchor[i];
         sp.clipHi[i] = i64(4) * g.dims[i] * layout::BVX_LATTICE + layout::BVX_LATTICE;
     }
+    const i64 half = layout::BVX_LATTICE / 2;
+    for (int i = 0; i < 3; ++i) {
+        sp.boxLo[i] = float(sp.clipLo + sp.offset[i]);
+        sp.boxHi[i] = float(sp.clipHi[i] + sp.offset[i]);
+        sp.farLo[i] = float(sp.offset[i] - half);
+        sp.farHi[i] = float(sp.clipHi[i] - layout::BVX_LATTICE + half + sp.offset[i]);
+    }
     return sp;
 }
 
@@ -255,39 +262,23 @@ i64 roundFF(FF y, i64 lo, i64 hi) {
 SnapOutcome snapTriangle(const SnapParams& sp, const glm::vec3 p[3], std::vector<SnappedTri>& pieces) {
     float f[3][3];
     bool inside = true;
-    float fmin[3], fmax[3];
-    for (int i = 0; i < 3; ++i) {
-        fmin[i] = 1e38f;
-        fmax[i] = -1e38f;
-    }
-    // The clip box and the far-outside bounds in anchor-relative lattice units (exact floats).
-    float boxLo[3], boxHi[3], farLo[3], farHi[3];
-    const i64 half = layout::BVX_LATTICE / 2;
-    for (int i = 0; i < 3; ++i) {
-        boxLo[i] = float(sp.clipLo + sp.offset[i]);
-        boxHi[i] = float(sp.clipHi[i] + sp.offset[i]);
-        farLo[i] = float(sp.offset[i] - half);
-        farHi[i] = float(sp.clipHi[i] - layout::BVX_LATTICE + half + sp.offset[i]);
-    }
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < 3; ++k)
         for (int i = 0; i < 3; ++i) {
             float d = p[k][i] - sp.anchor[i];
             f[k][i] = d * sp.scale;
-            inside = inside && f[k][i] >= boxLo[i] && f[k][i] <= boxHi[i];
-            fmin[i] = std::min(fmin[i], f[k][i]);
-            fmax[i] = std::max(fmax[i], f[k][i]);
+            inside &= (f[k][i] >= sp.boxLo[i]) & (f[k][i] <= sp.boxHi[i]);
         }
-    }
     if (inside) {
-        SnappedTri t;
+        SnappedTri& t = pieces.emplace_back();
         for (int k = 0; k < 3; ++k)
             for (int i = 0; i < 3; ++i) t.v[k][i] = i64(std::nearbyint(f[k][i])) - sp.offset[i];
-        pieces.push_back(t);
         return SnapOutcome::Inside;
     }
     // Far outside the grid on some axis (the bound has half a sub-cell of slack for float error).
-    for (int i = 0; i < 3; ++i)
-        if (fmax[i] < farLo[i] || fmin[i] > farHi[i]) return SnapOutcome::Outside;
+    for (int i = 0; i < 3; ++i) {
+        const float lo = std::min({f[0][i], f[1][i], f[2][i]}), hi = std::max({f[0][i], f[1][i], f[2][i]});
+        if (hi < sp.farLo[i] || lo > sp.farHi[i]) return SnapOutcome::Outside;
+    }
 
     FV poly[kMaxPoly];
     const int n = clipFF(sp, p, poly);

@@ -40,6 +40,9 @@ struct SnapParams {
     IVec3 offset;      // 4 * BVX_LATTICE * (whole cells from the anchor to the grid origin)
     i64 clipLo;        // -BVX_LATTICE
     IVec3 clipHi;      // 4 * dims * BVX_LATTICE + BVX_LATTICE
+    // Derived (set by snapParams*): the clip box and the far-outside bounds (half a sub-cell of
+    // slack) in anchor-relative lattice units, as floats, for snapTriangle's per-vertex tests.
+    float boxLo[3], boxHi[3], farLo[3], farHi[3];
 };
 // Grid-relative snap: anchor = g.origin, offset = 0.
 SnapParams snapParams(const GridDesc& g);
