@@ -95,11 +95,12 @@ public:
     }
 
 private:
-    // One piece whose cell bounds hold at most one cell, or whose candidate sub-cells (those whose
-    // grown box meets its bounds) are one along two axes, so that every candidate overlaps it
-    // (detail::rasterize): its entries with no table (most triangles of a fine grid: callgrind, the
-    // crowd at 256). Returns false, adding nothing, for any other piece.
-    bool collectOne(const detail::SnappedTri& p, std::uint32_t t, std::vector<Entry>& out) const {
+    // One piece, its bounds computed once: with one candidate sub-cell (whose grown box meets its
+    // bounds) along two axes every candidate overlaps it (detail::rasterize), so its entries come
+    // from the box; in one cell, the raster ORs one mask; else a table of masks for up to
+    // kTableCells cells (most triangles of a fine grid take the first two: callgrind, the crowd at
+    // 256). Returns false, adding nothing, for a piece whose cells are more.
+    bool collectOne(const detail::SnappedTri& p, std::uint32_t t, std::vector<Entry>& out) {
         constexpr i64 m = layout::BVX_MARGIN;
         constexpr int bits = int(layout::BVX_LATTICE_BITS);
         IVec3 lo, hi;  // candidate sub-cells, clamped to the grid; their cells are lo >> 2 .. hi >> 2
@@ -123,13 +124,31 @@ private:
             }
             return true;
         }
-        if ((lo[0] >> 2) != (hi[0] >> 2) || (lo[1] >> 2) != (hi[1] >> 2) || (lo[2] >> 2) != (hi[2] >> 2)) return false;
-        const IVec3 slo{lo[0] & ~i64(3), lo[1] & ~i64(3), lo[2] & ~i64(3)};
-        std::uint64_t mask = 0;
+        const IVec3 clo{lo[0] >> 2, lo[1] >> 2, lo[2] >> 2}, chi{hi[0] >> 2, hi[1] >> 2, hi[2] >> 2};
+        const IVec3 slo{4 * clo[0], 4 * clo[1], 4 * clo[2]};
+        if (clo == chi) {
+            std::uint64_t mask = 0;
+            detail::rasterize(p, layout::BVX_LATTICE, lo, hi, [&](i64 x, i64 y, i64 z) {
+                mask |= std::uint64_t(1) << ((x - slo[0]) + 4 * (y - slo[1]) + 16 * (z - slo[2]));
+            });
+            if (mask) out.push_back({key(clo[0], clo[1], clo[2]) << 32 | t, mask});
+            return true;
+        }
+        const i64 nx = chi[0] - clo[0] + 1, ny = chi[1] - clo[1] + 1, volume = nx * ny * (chi[2] - clo[2] + 1);
+        if (volume > kTableCells) return false;
+        // The sub-cell raster into a table of the cells' masks.
+        std::fill_n(mTable.begin(), volume, 0);
         detail::rasterize(p, layout::BVX_LATTICE, lo, hi, [&](i64 x, i64 y, i64 z) {
-            mask |= std::uint64_t(1) << ((x - slo[0]) + 4 * (y - slo[1]) + 16 * (z - slo[2]));
+            x -= slo[0];
+            y -= slo[1];
+            z -= slo[2];
+            mTable[(x >> 2) + nx * ((y >> 2) + ny * (z >> 2))] |= std::uint64_t(1) << ((x & 3) + 4 * (y & 3) + 16 * (z & 3));
         });
-        if (mask) out.push_back({key(slo[0] >> 2, slo[1] >> 2, slo[2] >> 2) << 32 | t, mask});
+        i64 i = 0;
+        for (i64 z = clo[2]; z <= chi[2]; ++z)
+            for (i64 y = clo[1]; y <= chi[1]; ++y)
+                for (i64 x = clo[0]; x <= chi[0]; ++x, ++i)
+                    if (mTable[i]) out.push_back({key(x, y, z) << 32 | t, mTable[i]});
         return true;
     }
     // The sub-cells of [lo, hi] in cell c along an axis, as bits every `stride` (1, 4 or 16) bits:
