@@ -20,14 +20,35 @@ constexpr i64 kTableCells = 512;
 
 using Entry = CoarseEntry;
 
+// bvxCellKey(c) as x[c.x] + y[c.y] + z[c.z]: the key is (top cell index) << 6 * levels | the
+// per-level digits, the top index is linear in each axis's part and the digits of the three axes
+// are disjoint bits, so each axis contributes a term of its own (callgrind: bvxCellKey's loop cost
+// about 65 instructions per entry). Built once per frame for the grid.
+struct CellKeys {
+    explicit CellKeys(const layout::uvec3& dims) {
+        const std::uint32_t levels = layout::bvxTreeLevels(dims), s = 2 * levels;
+        const layout::uvec3 top = layout::bvxTopDims(dims, levels);
+        const std::uint32_t topStride[3] = {1, top.x, top.x * top.y};
+        for (int a = 0; a < 3; ++a) {
+            axis[a].resize(dims[a]);
+            for (std::uint32_t c = 0; c < dims[a]; ++c) {
+                std::uint32_t k = (c >> s) * topStride[a] << 6 * levels;
+                for (std::uint32_t l = 0; l < levels; ++l) k |= ((c >> 2 * l) & 3u) << (6 * l + 2 * a);
+                axis[a][c] = k;
+            }
+        }
+    }
+    std::vector<std::uint32_t> axis[3];
+};
+
 // The (key, mask) entries of triangle t, appended to `out` (each key once, any order). The mask of
 // cell c is the set of its sub-cells whose grown box overlaps a piece of t: the cell's grown box
 // is the union of its sub-cells' grown boxes, so the cells with a nonzero mask are exactly the
 // cells the coarse raster accepts, and each mask is what the per-cell fine raster gives.
 class TriangleCells {
 public:
-    explicit TriangleCells(const GridDesc& grid) : mDims(grid.dims), mLevels(layout::bvxTreeLevels(grid.dims)) {
-        mSubHi = {i64(mDims.x) * 4 - 1, i64(mDims.y) * 4 - 1, i64(mDims.z) * 4 - 1};
+    TriangleCells(const GridDesc& grid, const CellKeys& keys) : mKeys(keys) {
+        mSubHi = {i64(grid.dims.x) * 4 - 1, i64(grid.dims.y) * 4 - 1, i64(grid.dims.z) * 4 - 1};
         mTable.resize(kTableCells, 0);
     }
 
@@ -169,10 +190,9 @@ private:
         return kTable[stride == 1 ? 0 : stride == 4 ? 1 : 2][(2 << b) - (1 << a)];
     }
     std::uint64_t key(i64 x, i64 y, i64 z) const {
-        return layout::bvxCellKey(layout::uvec3(std::uint32_t(x), std::uint32_t(y), std::uint32_t(z)), mDims, mLevels);
+        return std::uint64_t(mKeys.axis[0][std::size_t(x)] + mKeys.axis[1][std::size_t(y)] + mKeys.axis[2][std::size_t(z)]);
     }
-    layout::uvec3 mDims;
-    std::uint32_t mLevels;
+    const CellKeys& mKeys;
     IVec3 mSubHi;
     std::vector<std::uint64_t> mTable;
 };
@@ -260,11 +280,12 @@ Status stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned th
     const std::size_t n = tris.records.size();
     const std::size_t blocks = std::max<std::size_t>(1, std::min<std::size_t>(n / 256, 64));
 
+    const CellKeys keys(grid.dims);
     // Each block rasterizes a contiguous triangle range, in triangle order.
     out.blocks.resize(blocks);
     std::vector<std::uint64_t> outside(blocks, 0);
     detail::parallelBlocks(n, blocks, threads, [&](std::size_t lo, std::size_t hi, std::size_t b) {
-        TriangleCells cells(grid);
+        TriangleCells cells(grid, keys);
         // A local vector (its header on this thread's stack: no false sharing with the other
         // blocks' headers), swapped with the kept one to reuse its capacity.
         std::vector<Entry> v;
