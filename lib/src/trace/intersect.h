@@ -57,14 +57,19 @@ inline RayShear shearRay(const float o[3], const float d[3], const float* inv = 
 // t = 0, so det and t must be finite. Returns true on a hit of the supporting triangle (any finite
 // t); the caller checks t's range.
 inline bool intersectTriangle(const TriRecord& tr, const RayShear& r, float& t, float& u, float& v) {
-    const float az = tr.v0[r.kz] - r.o[2], bz = tr.v1[r.kz] - r.o[2], cz = tr.v2[r.kz] - r.o[2];
-    const float ax = (tr.v0[r.kx] - r.o[0]) - r.sx * az, ay = (tr.v0[r.ky] - r.o[1]) - r.sy * az;
-    const float bx = (tr.v1[r.kx] - r.o[0]) - r.sx * bz, by = (tr.v1[r.ky] - r.o[1]) - r.sy * bz;
-    const float cx = (tr.v2[r.kx] - r.o[0]) - r.sx * cz, cy = (tr.v2[r.ky] - r.o[1]) - r.sy * cz;
+    // The coordinates by pointer: glm's vec3::operator[] is a switch (callgrind: 39% of this test's
+    // instructions). The members are three contiguous floats (what glm::value_ptr relies on).
+    static_assert(sizeof(glm::vec3) == 3 * sizeof(float));
+    const float *p0 = &tr.v0.x, *p1 = &tr.v1.x, *p2 = &tr.v2.x;
+    const float az = p0[r.kz] - r.o[2], bz = p1[r.kz] - r.o[2], cz = p2[r.kz] - r.o[2];
+    const float ax = (p0[r.kx] - r.o[0]) - r.sx * az, ay = (p0[r.ky] - r.o[1]) - r.sy * az;
+    const float bx = (p1[r.kx] - r.o[0]) - r.sx * bz, by = (p1[r.ky] - r.o[1]) - r.sy * bz;
+    const float cx = (p2[r.kx] - r.o[0]) - r.sx * cz, cy = (p2[r.ky] - r.o[1]) - r.sy * cz;
     const float eu = cx * by - cy * bx;  // edge v1 v2: the weight of v0
     const float ev = ax * cy - ay * cx;  // edge v2 v0: the weight of v1
     const float ew = bx * ay - by * ax;  // edge v0 v1: the weight of v2
-    if ((eu < 0.0f || ev < 0.0f || ew < 0.0f) && (eu > 0.0f || ev > 0.0f || ew > 0.0f)) return false;
+    // Signs mixed: a miss (bitwise: one unpredictable branch, not six).
+    if (((eu < 0.0f) | (ev < 0.0f) | (ew < 0.0f)) & ((eu > 0.0f) | (ev > 0.0f) | (ew > 0.0f))) return false;
     const float det = eu + ev + ew;
     if (det == 0.0f || !std::isfinite(det)) return false;
     const float tt = eu * (r.sz * az) + ev * (r.sz * bz) + ew * (r.sz * cz);
