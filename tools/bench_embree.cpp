@@ -6,6 +6,7 @@
 #include <thread>
 
 #include <embree3/rtcore.h>
+#include <xmmintrin.h>
 
 #include "bench_peers.h"
 
@@ -18,7 +19,12 @@ template <class F>
 void parallelBlocks(std::size_t n, std::size_t block, unsigned threads, F&& work) {
     std::atomic<std::size_t> next{0};
     auto run = [&] {
+        // Flush-to-zero and denormals-are-zero while Embree traces, as its API documentation asks
+        // of every thread that calls rtcIntersect/rtcOccluded; restored after.
+        const unsigned csr = _mm_getcsr();
+        _mm_setcsr(csr | 0x8040u);
         for (std::size_t b; (b = next.fetch_add(block)) < n;) work(b, std::min(n, b + block));
+        _mm_setcsr(csr);
     };
     std::vector<std::thread> pool;
     for (unsigned t = 1; t < std::max(1u, threads); ++t) pool.emplace_back(run);
