@@ -292,10 +292,10 @@ Status stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned th
         v.swap(out.blocks[b]);
         v.clear();
         std::uint64_t missed = 0;
+        detail::SnappedTri scratch[7];
         for (std::size_t t = lo; t < hi; ++t) {
             const std::size_t before = v.size();
-            const std::span<const detail::SnappedTri> pieces(tris.pieces.data() + tris.pieceBegin[t],
-                                                             tris.pieceBegin[t + 1] - tris.pieceBegin[t]);
+            const std::span<const detail::SnappedTri> pieces = tris.piecesOf(t, scratch);
             if (!pieces.empty()) cells.collect(pieces, std::uint32_t(t), v);
             if (v.size() == before && !tris.rejectedFlag[t]) ++missed;
         }

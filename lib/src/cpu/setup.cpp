@@ -52,11 +52,14 @@ Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& frame,
     const std::uint64_t n = out.input;
     out.records.resize(n);
     out.rejectedFlag.resize(n);
-    out.pieceBegin.resize(n + 1);  // piece counts first (at t + 1), then their prefix sums
+    out.pieces.resize(n);
+    out.pieceCount.resize(n);
+    out.extraBegin.resize(n);
     // Snapped against the frame's anchor (the origin itself unless the grid is world-anchored).
     const detail::SnapParams sp = detail::snapParamsAnchored(grid, frame.anchor, frame.anchorCells);
-    // Contiguous blocks of triangles in parallel; pieces are joined in block order, so the result
-    // does not depend on the thread count. An index error reports the first bad triangle.
+    // Contiguous blocks of triangles in parallel, each writing its triangles' slots; the clipped
+    // triangles' extra pieces are joined in block order, so the result does not depend on the
+    // thread count. An index error reports the first bad triangle.
     const std::size_t blocks = std::max<std::size_t>(1, std::min<std::size_t>(n / 4096, 64));
     // Pieces lie in the clip box: when it is no wider than kMaxPieceExtent, none can be too large.
     bool clipBoxFits = true;
@@ -66,19 +69,24 @@ Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& frame,
         Status error, tooLarge;
     };
     std::vector<Block> part(blocks);
-    out.blockPieces.resize(blocks);
+    out.blockExtra.resize(blocks);
+    out.blockClipped.resize(blocks);
     detail::parallelBlocks(n, blocks, threads, [&](std::size_t lo, std::size_t hi, std::size_t b) {
-        Block blk;  // local, as the pieces' vector header: no false sharing between blocks
-        std::vector<detail::SnappedTri> pieces;
-        pieces.swap(out.blockPieces[b]);
-        pieces.clear();
+        Block blk;  // local, as the vectors' headers: no false sharing between blocks
+        std::vector<detail::SnappedTri> extra, pieces;
+        std::vector<std::uint32_t> clipped;
+        extra.swap(out.blockExtra[b]);
+        clipped.swap(out.blockClipped[b]);
+        extra.clear();
+        clipped.clear();
+        pieces.reserve(8);
         std::size_t g = lo;  // frame index of the triangle being visited
         blk.error = detail::forEachTriangleIn(meshes, lo, hi, [&](const glm::vec3 p[3], const MeshView& m, std::size_t t, bool finite) {
             if (!finite) {
                 ++blk.rejected;
                 out.records[g] = detail::rejectedRecord(m, t);
                 out.rejectedFlag[g] = 1;
-                out.pieceBegin[++g] = 0;
+                out.pieceCount[g++] = 0;
                 return;
             }
             TriRecord& r = out.records[g];
@@ -89,9 +97,9 @@ Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& frame,
             r.primId = std::uint32_t(t);
             r.instanceId = m.instanceId;
             out.rejectedFlag[g] = 0;
-            const std::size_t before = pieces.size();
+            pieces.clear();
             if (detail::snapTriangle(sp, p, pieces) == detail::SnapOutcome::Clipped) ++blk.clipped;
-            for (std::size_t k = before; k < pieces.size() && blk.tooLarge && !clipBoxFits; ++k)
+            for (std::size_t k = 0; k < pieces.size() && blk.tooLarge && !clipBoxFits; ++k)
                 for (int i = 0; i < 3; ++i) {
                     const auto& v = pieces[k].v;
                     const detail::i64 extent = std::max({v[0][i], v[1][i], v[2][i]}) - std::min({v[0][i], v[1][i], v[2][i]});
@@ -103,34 +111,38 @@ Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& frame,
                                                std::to_string(detail::kMaxPieceExtent / layout::BVX_LATTICE) +
                                                " in one piece (use coarser sub-cells)");
                 }
-            out.pieceBegin[++g] = std::uint32_t(pieces.size() - before);
+            out.pieceCount[g] = std::uint8_t(pieces.size());
+            if (!pieces.empty()) out.pieces[g] = pieces[0];
+            if (pieces.size() > 1) {
+                out.extraBegin[g] = std::uint32_t(extra.size());  // block-relative until the join below
+                clipped.push_back(std::uint32_t(g));
+                extra.insert(extra.end(), pieces.begin() + 1, pieces.end());
+            }
+            ++g;
         });
         part[b] = std::move(blk);
-        out.blockPieces[b].swap(pieces);
+        out.blockExtra[b].swap(extra);
+        out.blockClipped[b].swap(clipped);
     });
     for (const Block& blk : part)
         if (!blk.error) return blk.error;
     for (const Block& blk : part)
         if (!blk.tooLarge) return blk.tooLarge;
-    std::size_t total = 0;
+    std::size_t total = n;
     for (std::size_t b = 0; b < blocks; ++b) {
         out.rejected += part[b].rejected;
         out.clipped += part[b].clipped;
-        total += out.blockPieces[b].size();
+        total += out.blockExtra[b].size();
     }
     if (total > 0xFFFFFFFFull)
         return Status(ErrorCode::OutOfMemory, "setup stage: " + std::to_string(total) + " triangle pieces exceed 2^32-1");
-    // Each block copies its pieces to its offset and turns its counts into offsets, in parallel.
-    std::vector<std::size_t> offset(blocks + 1, 0);
-    for (std::size_t b = 0; b < blocks; ++b) offset[b + 1] = offset[b] + out.blockPieces[b].size();
-    out.pieces.resize(total);
-    out.pieceBegin[0] = 0;
-    detail::parallelBlocks(n, blocks, threads, [&](std::size_t lo, std::size_t hi, std::size_t b) {
-        const auto& v = out.blockPieces[b];
-        std::copy(v.begin(), v.end(), out.pieces.begin() + std::ptrdiff_t(offset[b]));
-        std::uint32_t sum = std::uint32_t(offset[b]);
-        for (std::size_t t = lo; t < hi; ++t) out.pieceBegin[t + 1] = sum += out.pieceBegin[t + 1];
-    });
+    // The extra pieces (clipped triangles only: few) joined in block order, their offsets made global.
+    out.extra.clear();
+    for (std::size_t b = 0; b < blocks; ++b) {
+        const std::uint32_t base = std::uint32_t(out.extra.size());
+        for (std::uint32_t t : out.blockClipped[b]) out.extraBegin[t] += base;
+        out.extra.insert(out.extra.end(), out.blockExtra[b].begin(), out.blockExtra[b].end());
+    }
     return Status::ok();
 }
 

@@ -1,6 +1,7 @@
 // The CPU reference backend's pipeline stages. Each has the name of its shader (shaders/) and of
 // its test: setup -> coarse -> bricks -> fine.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -13,19 +14,32 @@
 
 namespace bvx::cpu {
 
-// The frame's triangles (all of them, in input order) with their lattice pieces (CSR: pieces of
-// triangle t are pieces[pieceBegin[t] .. pieceBegin[t+1])). A triangle with no piece misses the
-// grid or is rejected (rejectedFlag[t]: a non-finite coordinate). Kept from frame to frame by the
-// builder, so the vectors' capacity is reused.
+// The frame's triangles (all of them, in input order) with their lattice pieces. Triangle t has
+// pieceCount[t] pieces (0: it misses the grid or is rejected, rejectedFlag[t]: a non-finite
+// coordinate); its first is pieces[t] (one slot per triangle, written in place by the setup blocks:
+// no gather pass), the others (a clipped triangle's, up to 6) extra[extraBegin[t] ..]. Kept from
+// frame to frame by the builder, so the vectors' capacity is reused.
 struct FrameTriangles {
     std::vector<TriRecord> records;
     std::vector<detail::SnappedTri> pieces;
-    std::vector<std::uint32_t> pieceBegin{0};
+    std::vector<std::uint8_t> pieceCount;
     std::vector<std::uint8_t> rejectedFlag;
-    std::vector<std::vector<detail::SnappedTri>> blockPieces;  // scratch: per triangle block
+    std::vector<detail::SnappedTri> extra;
+    std::vector<std::uint32_t> extraBegin;                     // valid where pieceCount[t] > 1
+    std::vector<std::vector<detail::SnappedTri>> blockExtra;   // scratch: per triangle block
+    std::vector<std::vector<std::uint32_t>> blockClipped;      // scratch: triangles with extra pieces, per block
     std::uint64_t input = 0;
     std::uint64_t rejected = 0;  // a NaN/Inf coordinate
     std::uint64_t clipped = 0;
+
+    // The pieces of triangle t; `scratch` (7 pieces) holds them when there are several.
+    std::span<const detail::SnappedTri> piecesOf(std::size_t t, detail::SnappedTri* scratch) const {
+        const std::uint32_t k = pieceCount[t];
+        if (k <= 1) return {pieces.data() + t, k};
+        scratch[0] = pieces[t];
+        std::copy_n(extra.begin() + extraBegin[t], k - 1, scratch + 1);
+        return {scratch, k};
+    }
 };
 
 // setup: reads the caller's meshes, rejects non-finite triangles, snaps the rest onto the grid's
