@@ -71,23 +71,10 @@ public:
             volume *= hi[i] - lo[i] + 1;
         }
         if (volume <= kTableCells) {
-            const i64 nx = hi[0] - lo[0] + 1, ny = hi[1] - lo[1] + 1;
-            std::fill_n(mTable.begin(), volume, 0);
-            const IVec3 slo{4 * lo[0], 4 * lo[1], 4 * lo[2]};
             const IVec3 shi{4 * hi[0] + 3, 4 * hi[1] + 3, 4 * hi[2] + 3};
-            for (const auto& p : pieces)
-                detail::rasterize(p, layout::BVX_LATTICE, slo, shi, [&](i64 x, i64 y, i64 z) {
-                    x -= slo[0];
-                    y -= slo[1];
-                    z -= slo[2];
-                    const i64 cell = (x >> 2) + nx * ((y >> 2) + ny * (z >> 2));
-                    mTable[cell] |= std::uint64_t(1) << ((x & 3) + 4 * (y & 3) + 16 * (z & 3));
-                });
-            i64 i = 0;
-            for (i64 z = lo[2]; z <= hi[2]; ++z)
-                for (i64 y = lo[1]; y <= hi[1]; ++y)
-                    for (i64 x = lo[0]; x <= hi[0]; ++x, ++i)
-                        if (mTable[i]) out.push_back({key(x, y, z) << 32 | t, mTable[i]});
+            tableEntries(lo, hi, t, out, [&](auto&& emit) {
+                for (const auto& p : pieces) detail::rasterize(p, layout::BVX_LATTICE, IVec3{4 * lo[0], 4 * lo[1], 4 * lo[2]}, shi, emit);
+            });
             return;
         }
         // Large: the coarse raster finds the cells, then each cell's sub-cells. Clipped pieces may
@@ -155,11 +142,18 @@ private:
             if (mask) out.push_back({key(clo[0], clo[1], clo[2]) << 32 | t, mask});
             return true;
         }
-        const i64 nx = chi[0] - clo[0] + 1, ny = chi[1] - clo[1] + 1, volume = nx * ny * (chi[2] - clo[2] + 1);
-        if (volume > kTableCells) return false;
-        // The sub-cell raster into a table of the cells' masks.
-        std::fill_n(mTable.begin(), volume, 0);
-        detail::rasterize(p, layout::BVX_LATTICE, lo, hi, [&](i64 x, i64 y, i64 z) {
+        if ((chi[0] - clo[0] + 1) * (chi[1] - clo[1] + 1) * (chi[2] - clo[2] + 1) > kTableCells) return false;
+        tableEntries(clo, chi, t, out, [&](auto&& emit) { detail::rasterize(p, layout::BVX_LATTICE, lo, hi, emit); });
+        return true;
+    }
+    // The entries of cells [clo, chi] (at most kTableCells) from a sub-cell raster: raster(emit)
+    // calls emit(x, y, z) for the sub-cells, whose bits go into a table of the cells' masks.
+    template <typename Raster>
+    void tableEntries(const IVec3& clo, const IVec3& chi, std::uint32_t t, std::vector<Entry>& out, Raster&& raster) {
+        const i64 nx = chi[0] - clo[0] + 1, ny = chi[1] - clo[1] + 1;
+        std::fill_n(mTable.begin(), nx * ny * (chi[2] - clo[2] + 1), 0);
+        const IVec3 slo{4 * clo[0], 4 * clo[1], 4 * clo[2]};
+        raster([&](i64 x, i64 y, i64 z) {
             x -= slo[0];
             y -= slo[1];
             z -= slo[2];
@@ -170,7 +164,6 @@ private:
             for (i64 y = clo[1]; y <= chi[1]; ++y)
                 for (i64 x = clo[0]; x <= chi[0]; ++x, ++i)
                     if (mTable[i]) out.push_back({key(x, y, z) << 32 | t, mTable[i]});
-        return true;
     }
     // The sub-cells of [lo, hi] in cell c along an axis, as bits every `stride` (1, 4 or 16) bits:
     // the box's mask is the product of the three axes' (disjoint bit fields: no carries).
