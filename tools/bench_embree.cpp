@@ -6,7 +6,9 @@
 #include <thread>
 
 #include <embree3/rtcore.h>
+#if defined(__SSE__)
 #include <xmmintrin.h>
+#endif
 
 #include "bench_peers.h"
 
@@ -21,10 +23,14 @@ void parallelBlocks(std::size_t n, std::size_t block, unsigned threads, F&& work
     auto run = [&] {
         // Flush-to-zero and denormals-are-zero while Embree traces, as its API documentation asks
         // of every thread that calls rtcIntersect/rtcOccluded; restored after.
+#if defined(__SSE__)
         const unsigned csr = _mm_getcsr();
         _mm_setcsr(csr | 0x8040u);
+#endif
         for (std::size_t b; (b = next.fetch_add(block)) < n;) work(b, std::min(n, b + block));
+#if defined(__SSE__)
         _mm_setcsr(csr);
+#endif
     };
     std::vector<std::thread> pool;
     for (unsigned t = 1; t < std::max(1u, threads); ++t) pool.emplace_back(run);
