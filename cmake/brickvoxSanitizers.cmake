@@ -39,8 +39,11 @@ message(STATUS "brickvox: sanitizers ${BRICKVOX_SANITIZE}")
 
 set(supp ${PROJECT_SOURCE_DIR}/cmake/sanitizers)
 # Options: halt and exit non-zero on the first report; detect_leaks on for ASan (default on Linux,
-# stated); abort_on_error off so ctest sees the report and an exit code, not a core dump.
-set(asan_opts "detect_leaks=1:abort_on_error=0:halt_on_error=1:strict_string_checks=1:check_initialization_order=1:suppressions=${supp}/asan.supp")
+# stated); abort_on_error off so ctest sees the report and an exit code, not a core dump. The
+# quarantine of freed memory is 32 MB, not 256: the soak and repeated-build tests bound the
+# resident set, and with 256 MB they measured the quarantine filling (Soak.TenThousandCpuFrames:
+# 318 -> 380 MB over its last two scenes; 85 -> 84 MB with 32, 50 -> 47 with 8).
+set(asan_opts "detect_leaks=1:abort_on_error=0:halt_on_error=1:strict_string_checks=1:check_initialization_order=1:quarantine_size_mb=32:suppressions=${supp}/asan.supp")
 set(lsan_opts "suppressions=${supp}/lsan.supp:print_suppressions=0")
 set(ubsan_opts "print_stacktrace=1:halt_on_error=1:suppressions=${supp}/ubsan.supp")
 set(tsan_opts "halt_on_error=1:second_deadlock_stack=1:suppressions=${supp}/tsan.supp")
