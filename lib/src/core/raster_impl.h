@@ -102,8 +102,8 @@ void rasterize(const SnappedTri& t, i64 C, const IVec3& rangeLo, const IVec3& ra
         hi[i] = chi[a] - base[i];
     }
     const i64 N[3] = {n[axis[0]], n[axis[1]], n[axis[2]]};
-    if (singles == 1) single = (single - w + 2) % 3;  // as a frame index: axis[single] is the axis
     if (singles == 1) {
+        single = (single - w + 2) % 3;  // as a frame index: axis[single] is the axis
         // The projection along axis `single` (frame index): coordinates (a, b) = the next two, cyclic.
         const int a = (single + 1) % 3, b = (single + 2) % 3;
         EdgeTest e[3];
