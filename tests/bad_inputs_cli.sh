@@ -155,6 +155,7 @@ row "camera field of view 180" "--camera: the field of view must be between 0 an
 row "camera with 9 numbers" "--camera expects ex,ey,ez,tx,ty,tz,ux,uy,uz,fov \(10 finite numbers\)" trace --camera 0,0,5,0,0,0,0,1,0
 row "max steps beyond 32 bits" "--max-steps must be 0\.\.4294967295, got 4294967296" trace --max-steps 4294967296
 row "ao rays 0" "--ao-rays must be 1\.\.1024, got 0" trace --ao-rays 0
+row "trace repeat 101" "--repeat must be 1\.\.100, got 101" trace --repeat 101
 row "17 billion AO rays" "--mode ao: 4096x4096 pixels x --ao-rays 1024 = 17179869184 rays, more than the limit of 268435456" trace --size 4096x4096 --mode ao --ao-rays 1024
 row "unknown mode" "unknown mode 'x' \(normals, shaded, ao or heat\)" trace --mode x
 # bench.

@@ -1,5 +1,6 @@
 // brickvox trace: build one brickmap, trace a picture of it, optionally check every primary ray
 // against brute force.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -51,6 +52,8 @@ const char* kHelp =
     "  --device N|NAME    Vulkan device by index (0..65535) or name substring (also: env BRICKVOX_DEVICE)\n"
     "  --vk-validation    enable the Vulkan validation layer; exit status 1 on any message\n"
     "  --threads N        CPU worker threads, 0..1024 (default 0: all cores)\n"
+    "  --repeat N         trace the rays N times, 1..100 (default 1): trace_ms and mrays_per_s are the\n"
+    "                     median, trace_ms_best and mrays_per_s_best the fastest (same hits every time)\n"
     "  --out FILE.png     write the picture (written to a temporary name, then renamed; replaces only a\n"
     "                     regular file)\n"
     "  --check            trace every primary ray also by brute force over all triangles; exit status 1\n"
@@ -128,13 +131,19 @@ std::uint64_t countMismatches(const bvx::GridDesc& g, std::span<const bvx::Ray> 
     return bad;
 }
 
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 double since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // --rays IN --hits OUT: traces the file's rays on the chosen backend and writes their hit records.
 int replayRays(const Args& args, const std::vector<bvx::Ray>& rays, const TraceFn& trace, const bvx::Brickmap* map, unsigned threads,
-               const std::string& input, const std::string& backend, const bvx::Builder& bld) {
+               unsigned repeat, const std::string& input, const std::string& backend, const bvx::Builder& bld) {
     std::string err;
     const auto maxSteps = args.getUnsigned("max-steps", 0, err);
     bvx::TraceOptions opt;
@@ -142,9 +151,14 @@ int replayRays(const Args& args, const std::vector<bvx::Ray>& rays, const TraceF
     opt.maxSteps = std::uint32_t(maxSteps.value_or(0));
     std::vector<bvx::Hit> hits(rays.size());
     bvx::TraceStats st;
-    const auto t0 = std::chrono::steady_clock::now();
-    if (bvx::Status s = trace(rays, hits, opt, &st, {}); !s) return fail("trace failed: " + s.message());
-    const double ms = since(t0);
+    std::vector<double> times;
+    for (unsigned k = 0; k < repeat; ++k) {
+        st = bvx::TraceStats{};
+        const auto t0 = std::chrono::steady_clock::now();
+        if (bvx::Status s = trace(rays, hits, opt, &st, {}); !s) return fail("trace failed: " + s.message());
+        times.push_back(since(t0));
+    }
+    const double ms = median(times), bestMs = *std::min_element(times.begin(), times.end());
     std::uint64_t mismatches = 0;
     std::string first;
     if (args.has("check")) {  // brute force: closest hits as countMismatches, any hits by hit/miss
@@ -167,6 +181,7 @@ int replayRays(const Args& args, const std::vector<bvx::Ray>& rays, const TraceF
         j.value("hits_file", args.get("hits")).value("any_hit", opt.anyHit).value("rays", (unsigned long long)st.rays);
         j.value("hits", (unsigned long long)st.hits).value("misses", (unsigned long long)(st.rays - st.hits - st.capped - st.invalid));
         j.value("capped", (unsigned long long)st.capped).value("invalid", (unsigned long long)st.invalid).value("trace_ms", ms).value("mrays_per_s", mrays);
+        j.value("repeat", repeat).value("trace_ms_best", bestMs).value("mrays_per_s_best", bestMs > 0 ? double(st.rays) / (bestMs * 1e3) : 0.0);
         if (args.has("check")) j.value("mismatches", (unsigned long long)mismatches);
         j.endObject();
         std::printf("%s\n", j.str().c_str());
@@ -174,6 +189,7 @@ int replayRays(const Args& args, const std::vector<bvx::Ray>& rays, const TraceF
         std::printf("traced %llu rays from %s (%s): %llu hits, %llu capped, %llu invalid in %.2f ms (%.3f Mrays/s); wrote %s\n",
                     (unsigned long long)st.rays, args.get("rays").c_str(), opt.anyHit ? "any hit" : "closest hit", (unsigned long long)st.hits,
                     (unsigned long long)st.capped, (unsigned long long)st.invalid, ms, mrays, args.get("hits").c_str());
+        if (repeat > 1) std::printf("timing     median of %u traces; best %.2f ms\n", repeat, bestMs);
         if (args.has("check"))
             std::printf("check %s: %llu mismatches%s%s\n", mismatches ? "FAILED" : "passed", (unsigned long long)mismatches, first.empty() ? "" : ": ",
                         first.c_str());
@@ -186,7 +202,7 @@ int runTrace(int argc, char** argv) {
     Args args;
     if (std::string e = args.parse(argc, argv, 2,
                                    {"resolution", "size", "camera", "mode", "backend", "out", "time", "device", "threads", "max-steps", "ao-rays", "subdiv",
-                                    "rays", "hits", "write-rays"},
+                                    "rays", "hits", "write-rays", "repeat"},
                                    {"check", "json", "help", "vk-validation", "any-hit"});
         !e.empty())
         return fail(e + " (see --help)");
@@ -217,6 +233,8 @@ int runTrace(int argc, char** argv) {
     if (!maxSteps) return fail(err);
     auto aoRays = args.getUnsignedIn("ao-rays", 16, 1, 1024, err);
     if (!aoRays) return fail(err);
+    auto repeat = args.getUnsignedIn("repeat", 1, 1, 100, err);
+    if (!repeat) return fail(err);
     auto level = args.getUnsignedIn("subdiv", 0, 1, kMaxSubdivLevel, err);
     if (!level) return fail(err);
     const bvx::GridSpec gridSpec = autoRes ? bvx::GridSpec::autoSized() : bvx::GridSpec::fit(unsigned(*res));
@@ -309,7 +327,7 @@ int runTrace(int argc, char** argv) {
         return bvx::traceRays(*map, r, h, oo, st, c);
     };
 
-    if (rayFile) return replayRays(args, fileRays, trace, map, nThreads, frames ? frames->description() : scene.source, backend, *bld);
+    if (rayFile) return replayRays(args, fileRays, trace, map, nThreads, unsigned(*repeat), frames ? frames->description() : scene.source, backend, *bld);
 
     bvx::Bounds bounds = bvx::computeBounds(views);
     if (animated)  // the deformed frame's own triangles
@@ -331,10 +349,17 @@ int runTrace(int argc, char** argv) {
     bvx::TraceStats st;
     bvx::TraceOptions opt;
     opt.maxSteps = std::uint32_t(*maxSteps);
-    t0 = std::chrono::steady_clock::now();
-    if (bvx::Status s = trace(rays, hits, opt, &st, costs); !s) return fail("trace failed: " + s.message());
-    const double traceMs = since(t0);
-    const double gpuMs = vkTracer ? vkTracer->lastDispatchMs() : 0.0;
+    // --repeat: the same rays traced N times (same hits each time); the median and the best time.
+    std::vector<double> traceTimes, gpuTimes;
+    for (unsigned long long k = 0; k < *repeat; ++k) {
+        st = bvx::TraceStats{};
+        t0 = std::chrono::steady_clock::now();
+        if (bvx::Status s = trace(rays, hits, opt, &st, costs); !s) return fail("trace failed: " + s.message());
+        traceTimes.push_back(since(t0));
+        if (vkTracer) gpuTimes.push_back(vkTracer->lastDispatchMs());
+    }
+    const double traceMs = median(traceTimes), traceBestMs = *std::min_element(traceTimes.begin(), traceTimes.end());
+    const double gpuMs = vkTracer ? median(gpuTimes) : 0.0;
 
     const bvx::GridDesc& g = bld->vulkanBuffers() ? bld->vulkanBuffers()->grid : bld->result().grid;
     const glm::vec3 ext = g.cellSize * glm::vec3(g.dims);
@@ -384,8 +409,11 @@ int runTrace(int argc, char** argv) {
         j.value("hits", (unsigned long long)st.hits);
         j.value("capped", (unsigned long long)st.capped);
         j.value("invalid", (unsigned long long)st.invalid);
+        j.value("repeat", (unsigned long long)*repeat);
         j.value("trace_ms", traceMs);
         j.value("mrays_per_s", mrays);
+        j.value("trace_ms_best", traceBestMs);
+        j.value("mrays_per_s_best", traceBestMs > 0 ? double(st.rays) / (traceBestMs * 1e3) : 0.0);
         if (vkTracer) {
             j.value("gpu_ms", gpuMs);
             j.value("gpu_mrays_per_s", gpuMs > 0 ? double(st.rays) / (gpuMs * 1e3) : 0.0);
@@ -420,6 +448,7 @@ int runTrace(int argc, char** argv) {
         std::printf("primary    %llu rays, %llu hits, %llu capped, %llu invalid in %.2f ms: %.3f Mrays/s", (unsigned long long)st.rays,
                     (unsigned long long)st.hits, (unsigned long long)st.capped, (unsigned long long)st.invalid, traceMs, mrays);
         if (vkTracer) std::printf(" (GPU %.2f ms)", gpuMs);
+        if (*repeat > 1) std::printf(" (median of %llu; best %.2f ms)", (unsigned long long)*repeat, traceBestMs);
         std::printf("\ncost/ray   %.2f cells, %.2f sub-cells, %.2f triangle tests\n", double(st.cellsVisited) / n,
                     double(st.subCellsVisited) / n, double(st.triangleTests) / n);
         if (info.secondaryRays)

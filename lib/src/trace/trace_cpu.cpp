@@ -13,6 +13,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -175,7 +176,8 @@ public:
           mOpt(o),
           mLevels(int(layout::bvxTreeLevels(m.grid.dims))),
           mTopDims(layout::bvxTopDims(m.grid.dims, std::uint32_t(mLevels))),
-          mEps(m.grid) {}
+          mEps(m.grid),
+          mCap(o.maxSteps ? o.maxSteps : ~std::uint32_t(0)) {}
 
     [[gnu::always_inline]] RayResult trace(const Ray& r) const { return mLevels == 1 ? walk<false>(r) : walk<true>(r); }
 
@@ -218,7 +220,7 @@ private:
         }
         const int maxIter = int(g.dims.x + g.dims.y + g.dims.z) + 3;  // cells on any axis-monotone path
         for (int it = 0; it < maxIter; ++it) {
-            if (mOpt.maxSteps && steps >= mOpt.maxSteps) {
+            if (steps >= mCap) {
                 res.hit.flags = kCapped;
                 return res;
             }
@@ -324,7 +326,7 @@ private:
         }
         float tSub = tCur;
         for (int it = 0; it < 12; ++it) {  // at most 4 + 3 + 3 sub-cells on a monotone path
-            if (mOpt.maxSteps && steps >= mOpt.maxSteps) {
+            if (steps >= mCap) {
                 res.hit.flags = kCapped;
                 return Outcome::Done;
             }
@@ -352,8 +354,8 @@ private:
     bool testSubCell(const Ray& r, const Walk& w, std::uint32_t i, float lo, float hi, RayResult& res) const {
         const std::uint32_t begin = mMap.subTriBegin[i], end = mMap.subTriBegin[i + 1];
         if (!w.sheared) {
-            const float o[3] = {r.origin.x, r.origin.y, r.origin.z}, d[3] = {r.dir.x, r.dir.y, r.dir.z};
-            w.shear = detail::shearRay(o, d, w.inv);  // w.inv[kz] = 1 / d[kz]: the largest |d| is finite to invert
+            const float o[3] = {r.origin.x, r.origin.y, r.origin.z};
+            w.shear = detail::shearRay(o, w.d, w.inv);  // w.inv[kz] = 1 / d[kz]: the largest |d| is finite to invert
             w.sheared = true;
         }
         const detail::RayShear& sh = w.shear;
@@ -387,6 +389,7 @@ private:
     int mLevels;              // of the map's tree (per map, not per ray)
     layout::uvec3 mTopDims;
     EpsilonTerms mEps;
+    std::uint32_t mCap;  // maxSteps, or no cap (a walk takes far fewer than 2^32 steps)
 };
 
 constexpr std::size_t kBlock = 256;  // rays per work item
@@ -408,6 +411,31 @@ void forRayBlocks(std::size_t n, unsigned threads, Fn&& fn) {
     for (auto& th : pool) th.join();
 }
 
+inline void countHit(const Hit& h, TraceStats& s) {
+    s.hits += (h.flags & kHit) ? 1 : 0;
+    s.capped += (h.flags & kCapped) ? 1 : 0;
+    s.invalid += (h.flags & kInvalid) ? 1 : 0;
+}
+inline void countCost(const RayCost& c, TraceStats& s) {
+    s.cellsVisited += c.cells;
+    s.subCellsVisited += c.subCells;
+    s.triangleTests += c.triangleTests;
+}
+inline void countRay(const Hit& h, const RayCost& c, TraceStats& s) {
+    ++s.rays;
+    countHit(h, s);
+    countCost(c, s);
+}
+void addStats(const TraceStats& a, TraceStats& s) {
+    s.rays += a.rays;
+    s.hits += a.hits;
+    s.capped += a.capped;
+    s.invalid += a.invalid;
+    s.cellsVisited += a.cellsVisited;
+    s.subCellsVisited += a.subCellsVisited;
+    s.triangleTests += a.triangleTests;
+}
+
 Status checkRayBuffers(const char* fn, std::size_t rays, std::size_t out, std::size_t costs) {
     if (out < rays)
         return Status(ErrorCode::InvalidArgument, std::string(fn) + ": out holds " + std::to_string(out) + " hits for " + std::to_string(rays) + " rays");
@@ -425,34 +453,31 @@ Status traceRays(const Brickmap& map, std::span<const Ray> rays, std::span<Hit> 
                  TraceStats* stats, std::span<RayCost> costs) {
     if (Status s = checkRayBuffers("traceRays", rays.size(), out.size(), costs.size()); !s) return s;
     const std::size_t n = rays.size();
-    const bool keepCosts = !costs.empty();
-    std::vector<RayCost> local;
-    if (!keepCosts && stats) local.resize(n);
-    std::span<RayCost> cost = keepCosts ? costs : std::span<RayCost>(local);
     const Tracer tracer(map, options);
+    // The stats are counted as the rays are traced (per block, then merged): a second pass over
+    // the hits and costs read them back from memory (44 bytes a ray).
+    TraceStats total;
+    std::mutex merge;
     forRayBlocks(n, options.threads, [&](std::size_t lo, std::size_t hi) {
+        TraceStats part;
         for (std::size_t i = lo; i < hi; ++i) {
-            RayResult r = tracer.trace(rays[i]);
+            const RayResult r = tracer.trace(rays[i]);
             out[i] = r.hit;
-            if (!cost.empty()) cost[i] = r.cost;
+            if (!costs.empty()) costs[i] = r.cost;
+            if (stats) countRay(r.hit, r.cost, part);
         }
+        if (!stats) return;
+        const std::lock_guard<std::mutex> lock(merge);
+        addStats(part, total);
     });
-    if (stats) accumulateTraceStats(out.first(n), cost, *stats);
+    if (stats) addStats(total, *stats);
     return Status::ok();
 }
 
 void accumulateTraceStats(std::span<const Hit> hits, std::span<const RayCost> costs, TraceStats& s) {
     s.rays += hits.size();
-    for (const Hit& h : hits) {
-        s.hits += (h.flags & kHit) ? 1 : 0;
-        s.capped += (h.flags & kCapped) ? 1 : 0;
-        s.invalid += (h.flags & kInvalid) ? 1 : 0;
-    }
-    for (const RayCost& c : costs) {
-        s.cellsVisited += c.cells;
-        s.subCellsVisited += c.subCells;
-        s.triangleTests += c.triangleTests;
-    }
+    for (const Hit& h : hits) countHit(h, s);
+    for (const RayCost& c : costs) countCost(c, s);
 }
 
 Status traceRaysBruteForce(const Brickmap& map, std::span<const Ray> rays, std::span<Hit> out, const TraceOptions& options) {
