@@ -162,15 +162,37 @@ void bvxShearRay(vec3 o, vec3 d) {
     bvxShearS = vec3(sx, sy, sz);
 }
 
+// intersect.h's productError and edgeFunction: the exact sign of a*b - c*d (Dekker's product
+// when the rounded products are equal).
+float bvxProductError(float a, float b, float p) {
+    precise float ta = 4097.0 * a;
+    precise float ah = ta - (ta - a);
+    precise float al = a - ah;
+    precise float tb = 4097.0 * b;
+    precise float bh = tb - (tb - b);
+    precise float bl = b - bh;
+    precise float e = ((ah * bh - p) + ah * bl + al * bh) + al * bl;
+    return e;
+}
+
+float bvxEdgeFunction(float a, float b, float c, float d) {
+    precise float p = a * b;
+    precise float q = c * d;
+    precise float e = p - q;
+    if (e != 0.0) return e;
+    precise float f = bvxProductError(a, b, p) - bvxProductError(c, d, q);
+    return f;
+}
+
 bool bvxIntersectTriangle(TriRecord tr, out float t, out float u, out float v) {
     int kx = bvxShearK.x, ky = bvxShearK.y, kz = bvxShearK.z;
     precise float az = tr.v0[kz] - bvxShearO.z, bz = tr.v1[kz] - bvxShearO.z, cz = tr.v2[kz] - bvxShearO.z;
     precise float ax = (tr.v0[kx] - bvxShearO.x) - bvxShearS.x * az, ay = (tr.v0[ky] - bvxShearO.y) - bvxShearS.y * az;
     precise float bx = (tr.v1[kx] - bvxShearO.x) - bvxShearS.x * bz, by = (tr.v1[ky] - bvxShearO.y) - bvxShearS.y * bz;
     precise float cx = (tr.v2[kx] - bvxShearO.x) - bvxShearS.x * cz, cy = (tr.v2[ky] - bvxShearO.y) - bvxShearS.y * cz;
-    precise float eu = cx * by - cy * bx;
-    precise float ev = ax * cy - ay * cx;
-    precise float ew = bx * ay - by * ax;
+    precise float eu = bvxEdgeFunction(cx, by, cy, bx);
+    precise float ev = bvxEdgeFunction(ax, cy, ay, cx);
+    precise float ew = bvxEdgeFunction(bx, ay, by, ax);
     t = 0.0;
     u = 0.0;
     v = 0.0;

@@ -59,7 +59,7 @@ brickvox_test(test_vulkan_record)
 # The GPU halves of the exact snap (fdivRn, ...) against the CPU, through tiny test shaders that
 # include the library's GLSL from shaders/.
 set(snap_test_spv "")
-foreach(shader test_fdiv test_snap)
+foreach(shader test_fdiv test_snap test_edge)
   set(out ${CMAKE_CURRENT_BINARY_DIR}/spv/${shader}_spv.h)
   add_custom_command(OUTPUT ${out}
     COMMAND ${GLSLANG_VALIDATOR} --target-env vulkan1.2 -V -I${PROJECT_SOURCE_DIR}/shaders --depfile ${out}.d

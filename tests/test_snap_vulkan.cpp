@@ -1,7 +1,9 @@
-// The GPU halves of the exact snap, run as small compute shaders on whatever Vulkan device is
-// present (lavapipe in CI) with the validation layer on, and compared bit for bit with the CPU:
-// fdivRn (shaders/fdiv.glsl) against C++ float division; snapTriangle (shaders/snap.glsl, its
-// float-float clip included) against detail::snapTriangle; and no shader needs shaderFloat64.
+// The GPU halves of the exact float arithmetic, run as small compute shaders on whatever Vulkan
+// device is present (lavapipe in CI) with the validation layer on, and compared bit for bit with
+// the CPU: fdivRn (shaders/fdiv.glsl) against C++ float division; snapTriangle (shaders/snap.glsl,
+// its float-float clip included) against detail::snapTriangle; the watertight test's exact-sign
+// edge function (brickvox_trace.glsl) against detail::edgeFunction; and no shader needs
+// shaderFloat64.
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -21,7 +23,9 @@
 
 #include "vk_context_test.h"
 #include "core/snap.h"
+#include "edge_cases.h"
 #include "snap_cases.h"
+#include "trace/intersect.h"
 #include "vulkan/context.h"
 // glslangValidator output; it does not include <cstdint> itself.
 #include "coarse_count_spv.h"
@@ -29,6 +33,7 @@
 #include "fine_count_spv.h"
 #include "fine_fill_spv.h"
 #include "setup_spv.h"
+#include "test_edge_spv.h"
 #include "test_fdiv_spv.h"
 #include "test_snap_spv.h"
 
@@ -264,10 +269,32 @@ bool declaresFloat64(std::span<const std::uint32_t> words) {
     }
     return false;
 }
+// bvxEdgeFunction equals detail::edgeFunction bit for bit, and both have the exact sign, on
+// operands whose rounded products cancel.
+TEST_F(SnapVulkan, EdgeFunctionEqualsCpu) {
+    const auto cases = bvxtest::edgeFunctionCases(100000, 20261217);
+    std::vector<std::uint32_t> in;
+    for (const auto& c : cases)
+        for (float x : c) in.push_back(bitsOf(x));
+    const std::uint32_t n = std::uint32_t(cases.size());
+    std::vector<std::uint32_t> gpu(n);
+    run(std::span<const std::uint32_t>(test_edge_spv, sizeof(test_edge_spv) / 4), "test_edge", in.data(), in.size() * 4, gpu.data(),
+        gpu.size() * 4, n);
+    std::uint64_t mismatches = 0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+        const auto& [a, b, c, d] = cases[i];
+        const float want = bvx::detail::edgeFunction(a, b, c, d), got = fromBits(gpu[i]);
+        const int sign = got > 0 ? 1 : got < 0 ? -1 : 0;
+        if ((bitsOf(want) != gpu[i] || sign != bvxtest::exactEdgeSign(a, b, c, d)) && ++mismatches <= 10)
+            ADD_FAILURE() << std::hexfloat << a << " * " << b << " - " << c << " * " << d << ": GPU " << got << ", C++ " << want;
+    }
+    EXPECT_EQ(mismatches, 0u) << "of " << n;
+}
+
 TEST(SnapSpirv, NoShaderNeedsFloat64) {
 #define BVX_SPV(name) std::pair<const char*, std::span<const std::uint32_t>>(#name, std::span<const std::uint32_t>(name, sizeof(name) / 4))
     for (const auto& [name, words] : {BVX_SPV(setup_spv), BVX_SPV(coarse_count_spv), BVX_SPV(coarse_fill_spv), BVX_SPV(fine_count_spv),
-                                      BVX_SPV(fine_fill_spv), BVX_SPV(test_snap_spv), BVX_SPV(test_fdiv_spv)}) {
+                                      BVX_SPV(fine_fill_spv), BVX_SPV(test_snap_spv), BVX_SPV(test_fdiv_spv), BVX_SPV(test_edge_spv)}) {
         ASSERT_GT(words.size(), 5u) << name;
         EXPECT_EQ(words[0], 0x07230203u) << name;
         EXPECT_FALSE(declaresFloat64(words)) << name << " declares OpCapability Float64";

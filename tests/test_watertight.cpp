@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <numbers>
@@ -16,10 +17,12 @@
 #include <glm/mat3x3.hpp>
 
 #include "assets.h"
+#include "edge_cases.h"
 #include "brickvox/builder.h"
 #include "brickvox/subdivision.h"
 #include "brickvox/trace.h"
 #include "brickvox/trace_vulkan.h"
+#include "trace/intersect.h"
 #include "trace_rays.h"
 #include "vk_test.h"
 
@@ -286,6 +289,49 @@ TEST(Watertight, VulkanTracerNoLeaks) {
     tracer->reset();
     vk.reset();
     EXPECT_EQ(bvxtest::validationMessages().load(), 0) << "validation messages";
+}
+
+// The edge function's sign is exact where the rounded products cancel (the float difference alone
+// gives 0 for many of these cases, and a zero counts as inside).
+TEST(Watertight, EdgeFunctionSignIsExact) {
+    std::size_t wrong = 0, cancelled = 0;
+    const auto cases = bvxtest::edgeFunctionCases(200000, 20261216);
+    for (const auto& [a, b, c, d] : cases) {
+        const float e = detail::edgeFunction(a, b, c, d);
+        const int sign = e > 0 ? 1 : e < 0 ? -1 : 0, exact = bvxtest::exactEdgeSign(a, b, c, d);
+        cancelled += a * b == c * d && exact != 0;
+        if (sign != exact && ++wrong <= 5) ADD_FAILURE() << std::hexfloat << a << " * " << b << " - " << c << " * " << d << ": " << e;
+    }
+    EXPECT_EQ(wrong, 0u) << "of " << cases.size();
+    EXPECT_GT(cancelled, cases.size() / 10) << "the cases must exercise the cancellation";
+}
+
+// Found by `brickvox trace stadium --check`: a 2 cm Suzanne triangle 185 m from the camera, seen
+// nearly edge-on, its three edges almost pointing at a ray passing 140 m away. Each float edge
+// function was one ulp of its products or zero, so the float test accepted it (t = 341.4);
+// the ray does not come near it.
+TEST(Watertight, FarEdgeOnSliverIsNotHit) {
+    auto f = [](const char* hex) { return std::strtof(hex, nullptr); };
+    Mesh m;
+    m.positions = {{f("-0x1.8fb8p+6"), f("0x1.17ffap-3"), f("0x1.4f9ffcp-1")},
+                   {f("-0x1.8fce2p+6"), f("0x1.cb7f6p-4"), f("0x1.57dff4p-1")},
+                   {f("-0x1.8fb58p+6"), f("0x1.0afff8p-3"), f("0x1.5be004p-1")}};
+    m.indices = {0, 1, 2};
+    const Ray ray{{f("0x1.5a8ec4p+7"), f("0x1.fbeefap+6"), f("0x1.3b0d6cp+8")}, 0.0f,
+                  {f("-0x1.8f1a04p-2"), f("-0x1.c5bf92p-7"), f("-0x1.d77566p-1")}, INFINITY};
+    auto b = Builder::create({});
+    ASSERT_TRUE(b.isOk());
+    const MeshView v = m.view();
+    ASSERT_TRUE((*b)->build({&v, 1}, GridSpec::fit(16)).isOk());
+    std::vector<Hit> hit(1);
+    ASSERT_TRUE(traceRaysBruteForce((*b)->result(), {&ray, 1}, hit, {}).isOk());
+    EXPECT_EQ(hit[0].flags, 0u) << "t " << hit[0].t;
+    // The triangle itself is hit: a ray along its normal through its centroid.
+    const glm::vec3 centre = (m.positions[0] + m.positions[1] + m.positions[2]) / 3.0f;
+    const glm::vec3 normal = glm::normalize(glm::cross(m.positions[1] - m.positions[0], m.positions[2] - m.positions[0]));
+    const Ray toward{centre + normal, 0.0f, -normal, INFINITY};
+    ASSERT_TRUE(traceRaysBruteForce((*b)->result(), {&toward, 1}, hit, {}).isOk());
+    EXPECT_EQ(hit[0].flags, kHit);
 }
 
 }  // namespace

@@ -46,9 +46,29 @@ inline RayShear shearRay(const float o[3], const float d[3], const float* inv = 
     return r;
 }
 
+// The rounding error a*b - p of the float product p = a*b, exact (Dekker's product, Veltkamp's
+// split by 2^12 + 1) while nothing overflows or goes subnormal.
+inline float productError(float a, float b, float p) {
+    constexpr float kSplit = 4097.0f;
+    const float ta = kSplit * a, ah = ta - (ta - a), al = a - ah;
+    const float tb = kSplit * b, bh = tb - (tb - b), bl = b - bh;
+    return ((ah * bh - p) + ah * bl + al * bh) + al * bl;
+}
+
+// The edge function a*b - c*d, with its exact sign. Rounding is monotone, so the float difference
+// of the rounded products has the exact sign or is zero; it is zero also when the products are far
+// larger than their difference (a small triangle far from the ray, its edges nearly pointing at it),
+// and a zero counts as inside: three such zeros accepted triangles metres away from the ray. When
+// the products round equal, the difference of their exact rounding errors is the exact value's sign.
+inline float edgeFunction(float a, float b, float c, float d) {
+    const float p = a * b, q = c * d;
+    const float e = p - q;
+    return e != 0.0f ? e : productError(a, b, p) - productError(c, d, q);
+}
+
 // The watertight test against TriRecord (v0, v1, v2). Each vertex is moved to the ray's frame on
 // its own (a vertex shared by two triangles lands on the same bits in both), and each edge's
-// function is a difference of two rounded products: its sign is the exact sign or zero, and the
+// function has the exact sign of the transformed vertices' cross product (edgeFunction): the
 // neighbour across the edge computes exactly its negation. Zero counts as inside, so a ray through
 // an edge or vertex hits at least one of the triangles there: no leaks on a closed mesh. The
 // decision uses no division; one division gives t and the barycentrics (u, v) of v1 and v2.
@@ -65,9 +85,9 @@ inline bool intersectTriangle(const TriRecord& tr, const RayShear& r, float& t, 
     const float ax = (p0[r.kx] - r.o[0]) - r.sx * az, ay = (p0[r.ky] - r.o[1]) - r.sy * az;
     const float bx = (p1[r.kx] - r.o[0]) - r.sx * bz, by = (p1[r.ky] - r.o[1]) - r.sy * bz;
     const float cx = (p2[r.kx] - r.o[0]) - r.sx * cz, cy = (p2[r.ky] - r.o[1]) - r.sy * cz;
-    const float eu = cx * by - cy * bx;  // edge v1 v2: the weight of v0
-    const float ev = ax * cy - ay * cx;  // edge v2 v0: the weight of v1
-    const float ew = bx * ay - by * ax;  // edge v0 v1: the weight of v2
+    const float eu = edgeFunction(cx, by, cy, bx);  // edge v1 v2: the weight of v0
+    const float ev = edgeFunction(ax, cy, ay, cx);  // edge v2 v0: the weight of v1
+    const float ew = edgeFunction(bx, ay, by, ax);  // edge v0 v1: the weight of v2
     // Signs mixed: a miss (bitwise: one unpredictable branch, not six).
     if (((eu < 0.0f) | (ev < 0.0f) | (ew < 0.0f)) & ((eu > 0.0f) | (ev > 0.0f) | (ew > 0.0f))) return false;
     const float det = eu + ev + ew;
