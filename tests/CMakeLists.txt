@@ -83,6 +83,8 @@ brickvox_test(test_trace)
 brickvox_test(test_trace_vulkan)
 # Watertightness: rays from inside closed meshes never leak (both tracers and the oracle).
 brickvox_test(test_watertight)
+# Both call trace/intersect.h's edgeFunction directly: compiled as the tracer is, without contraction.
+set_source_files_properties(test_watertight.cpp test_snap_vulkan.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 # Garbage geometry and rays, the ray-buffer preconditions (both backends).
 brickvox_test(test_garbage)
 # Allocation failure injected at every point of a build (host and Vulkan), nothing leaked.
