@@ -215,6 +215,13 @@ TEST(Soak, VulkanFramesEqualCpuDeviceMemoryFlat) {
     probe.reset();
     // Not sampled under ASan: 150 frames fill its quarantine within the first scene, the baseline
     // (fewer left the resident set growing after it, by design, in a sanitized run).
+    // glibc raises its mmap threshold each time a large block is freed, after which large buffers
+    // come from the heap and fragment it: the resident set then grew 26-34 MB over the four
+    // scenes (bound 32 MB; the test failed about one run in two), and 2-4 MB with the threshold
+    // fixed at 128 KB (which turns that adjustment off). The bound is for what the library keeps.
+#ifdef __GLIBC__
+    mallopt(M_MMAP_THRESHOLD, 128 << 10);
+#endif
     constexpr int kFrames = 600, kPerScene = 150;
     long long peakFirst = -1, peakMax = 0, rssAfterFirst = 0, rssMax = 0;
     const long long deviceBaseline = deviceBytes();
