@@ -16,6 +16,7 @@
 #include <brickvox/trace_vulkan.h>
 
 #include "args.h"
+#include "bench_measure.h"  // median
 #include "builder_options.h"
 #include "commands.h"
 #include "scene_arg.h"
@@ -129,12 +130,6 @@ std::uint64_t countMismatches(const bvx::GridDesc& g, std::span<const bvx::Ray> 
         }
     }
     return bad;
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 double since(std::chrono::steady_clock::time_point t0) {
