@@ -49,8 +49,6 @@ brickvox_shader(skin skin.comp)
 # Radix sort (lib/src/vulkan/radix_sort.cpp): one source, a variant per pass.
 brickvox_shader(radix_args radix.comp RADIX_MODE=0)
 brickvox_shader(radix_hist radix.comp RADIX_MODE=1)
-brickvox_shader(radix_scan_local radix.comp RADIX_MODE=2)
-brickvox_shader(radix_scan_top radix.comp RADIX_MODE=3)
 brickvox_shader(radix_scatter radix.comp RADIX_MODE=4)
 brickvox_shader(radix_scatter_reorder radix.comp RADIX_MODE=4 RADIX_REORDER=1)
 add_custom_target(brickvox_shaders DEPENDS ${BRICKVOX_SPV_HEADERS})

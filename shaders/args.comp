@@ -20,6 +20,9 @@ DispatchArgs argsFor(uint items, uint perGroup) {
     return a;
 }
 
+// A scan's dispatch: at least one workgroup (its reduce pass's last workgroup writes the total).
+DispatchArgs scanArgsFor(uint items) { return argsFor(max(items, 1u), 1024u); }
+
 void main() {
     if (pc.mode == 1u) {
         info.bigArgs = argsFor(info.bigTriangles, 1u);
@@ -27,12 +30,12 @@ void main() {
     } else if (pc.mode == 2u) {
         if (info.cellEntries > pc.cellCap) info.status |= BVX_STATUS_CELL_ENTRIES;
         info.entryArgs = argsFor(entryCount(), 64u);
-        info.entryScanArgs = argsFor(entryCount(), 1024u);
+        info.entryScanArgs = scanArgsFor(entryCount());
     } else if (pc.mode == 3u) {
         if (info.bricks > pc.brickCap) info.status |= BVX_STATUS_BRICKS;
-        info.subScanArgs = argsFor(brickCount() * 64u, 1024u);
+        info.subScanArgs = scanArgsFor(brickCount() * 64u);
         info.brickArgs = argsFor(brickCount(), 64u);
-        info.brickScanArgs = argsFor(brickCount(), 1024u);
+        info.brickScanArgs = scanArgsFor(brickCount());
         if (info.bricks <= pc.brickCap) cellTriBegin[info.bricks] = entryCount();
     } else if (pc.mode == 7u) {
         info.nodes += info.levelNodes;

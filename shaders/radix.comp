@@ -2,14 +2,14 @@
 // Stable LSD radix sort of (uint key, uint value) pairs, RADIX_DIGIT_BITS per pass, reduce-then-scan: no
 // workgroup waits for another (no look-back, no spin), so it needs no forward-progress guarantee. The pair
 // count n lives on the GPU; every dispatch but scanTop is sized by an indirect dispatch from it, and every
-// pass costs O(n) whatever the keys are. One source, five variants (RADIX_MODE):
+// pass costs O(n) whatever the keys are. One source, three variants (RADIX_MODE; the scatter in two kinds):
 //   0 args      one invocation: n = min(count, capacity), tiles, and the two indirect dispatch sizes.
 //   1 hist      per tile (RADIX_TILE pairs): digit histogram, stored digit-major hist[d * tiles + tile].
 //               With RADIX_FLAG_COPY it also copies the tile's pairs src -> dst (an even pass count then
-//               starts from dst and still ends in the caller's output).
-//   2 scanLocal exclusive scan of each RADIX_SCAN_BLOCK entries of hist, in place; block totals to partials.
-//   3 scanTop   one workgroup: exclusive scan of the block totals, in place.
-//   4 scatter   each pair goes to (scanned hist + block partial) of its (digit, tile) plus its stable rank
+//               starts from dst and still ends in the caller's output). The last tile to finish (a done
+//               counter per pass in the state buffer) then scans the whole histogram in place: no
+//               workgroup waits for another, and the scan costs no dependent step of its own.
+//   4 scatter   each pair goes to the scanned hist of its (digit, tile) plus its stable rank
 //               among the tile's pairs of that digit: rank = pairs of the digit in earlier invocations
 //               (a shared-memory scan of 16-bit counters packed in pairs) + earlier ones in its own run.
 //               RADIX_REORDER=1 first reorders the tile by digit in shared memory so that neighbouring
@@ -50,10 +50,9 @@ layout(std430, binding = RADIX_BIND_KEYS_DST) writeonly buffer KeysDst { uint ke
 layout(std430, binding = RADIX_BIND_KEYS_DST) writeonly buffer KeysDst4 { uvec4 keysDst4[]; };
 layout(std430, binding = RADIX_BIND_VALUES_DST) writeonly buffer ValuesDst { uint valuesDst[]; };
 layout(std430, binding = RADIX_BIND_VALUES_DST) writeonly buffer ValuesDst4 { uvec4 valuesDst4[]; };
-layout(std430, binding = RADIX_BIND_HIST) buffer Hist { uint hist[]; };
+layout(std430, binding = RADIX_BIND_HIST) coherent buffer Hist { uint hist[]; };
 layout(std430, binding = RADIX_BIND_STATE) buffer State { uint state[]; };
 layout(std430, binding = RADIX_BIND_COUNT) readonly buffer Count { uint countBuf[]; };
-layout(std430, binding = RADIX_BIND_PARTIALS) buffer Partials { uint partials[]; };
 
 layout(push_constant) uniform Push { RadixPush pc; };
 
@@ -81,6 +80,7 @@ void main() {
     state[RADIX_STATE_SCAN_ARGS + 2] = s.z;
     state[RADIX_STATE_N] = n;
     state[RADIX_STATE_TILES] = tiles;
+    for (uint p = 0u; p < RADIX_MAX_PASSES; ++p) state[RADIX_STATE_DONE + p] = 0u;
 }
 
 #else
@@ -191,6 +191,8 @@ uint packedCount(uint word, uint d) { return (word >> ((d & 1u) * 16u)) & 0xFFFF
 #if RADIX_MODE == 1
 // ---- hist
 
+shared bool sLast;
+
 void main() {
     uint n = state[RADIX_STATE_N], tiles = state[RADIX_STATE_TILES];
     uint tile = groupIndex();
@@ -217,52 +219,22 @@ void main() {
     }
     scanCounts(counts, last, false);
     if (t < (1u << pc.bits)) hist[t * tiles + tile] = packedCount(sTotal[t >> 1u], t);
-}
-
-#elif RADIX_MODE == 2
-// ---- scanLocal
-
-void main() {
-    uint tiles = state[RADIX_STATE_TILES];
+    memoryBarrierBuffer();
+    barrier();
+    if (t == 0u) sLast = atomicAdd(state[RADIX_STATE_DONE + pc.shift / RADIX_DIGIT_BITS], 1u) == tiles - 1u;
+    barrier();
+    if (!sLast) return;  // uniform: the last tile scans
+    memoryBarrierBuffer();
+    // Exclusive scan of the digit-major histogram, SCAN_BLOCK entries per round.
     uint entries = (1u << pc.bits) * tiles;
-    uint b = groupIndex();
-    if (b * SCAN_BLOCK >= entries) return;  // whole workgroup (the dispatch is sized for 16 bins)
-    uint t = gl_LocalInvocationID.x;
-    uint first = b * SCAN_BLOCK + t * SCAN_K;
-    uint v[SCAN_K];
-    uint sum = 0u;
-    for (uint j = 0u; j < SCAN_K; ++j) {
-        uint i = first + j;
-        uint x = i < entries ? hist[i] : 0u;
-        v[j] = sum;
-        sum += x;
-    }
-    sScan[sIdx(0u, t)] = sum;
-    rakeScan(1u, true);
-    uint base = sScan[sIdx(0u, t)];
-    for (uint j = 0u; j < SCAN_K; ++j) {
-        uint i = first + j;
-        if (i < entries) hist[i] = base + v[j];
-    }
-    if (t == 0u) partials[b] = sTotal[0];
-}
-
-#elif RADIX_MODE == 3
-// ---- scanTop (one workgroup, any number of blocks)
-
-void main() {
-    uint tiles = state[RADIX_STATE_TILES];
-    uint entries = (1u << pc.bits) * tiles;
-    uint blocks = (entries + SCAN_BLOCK - 1u) / SCAN_BLOCK;
-    uint t = gl_LocalInvocationID.x;
     uint carry = 0u;
-    for (uint base = 0u; base < blocks; base += SCAN_BLOCK) {
+    for (uint base = 0u; base < entries; base += SCAN_BLOCK) {
         uint first = base + t * SCAN_K;
         uint v[SCAN_K];
         uint sum = 0u;
         for (uint j = 0u; j < SCAN_K; ++j) {
             uint i = first + j;
-            uint x = i < blocks ? partials[i] : 0u;
+            uint x = i < entries ? hist[i] : 0u;
             v[j] = sum;
             sum += x;
         }
@@ -271,7 +243,7 @@ void main() {
         uint off = carry + sScan[sIdx(0u, t)];
         for (uint j = 0u; j < SCAN_K; ++j) {
             uint i = first + j;
-            if (i < blocks) partials[i] = off + v[j];
+            if (i < entries) hist[i] = off + v[j];
         }
         carry += sTotal[0];
     }
@@ -289,7 +261,7 @@ void main() {
     uint t = gl_LocalInvocationID.x;
     if (t < (1u << pc.bits)) {
         uint e = t * tiles + tile;
-        sDigitBase[t] = hist[e] + partials[e / SCAN_BLOCK];
+        sDigitBase[t] = hist[e];
     }
     uint keys[K];
     uint valid = loadRun(tile, n, keys);
@@ -335,7 +307,7 @@ void main() {
     uint bins = 1u << pc.bits;
     if (t < bins) {
         uint e = t * tiles + tile;
-        sDigitBase[t] = hist[e] + partials[e / SCAN_BLOCK];
+        sDigitBase[t] = hist[e];
     }
     uint keys[K];
     uint valid = loadRun(tile, n, keys);

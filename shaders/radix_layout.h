@@ -8,16 +8,17 @@
 #define RADIX_DIGIT_BITS 4       // bits per pass (<= 4: 16 packed 4-bit counters in a uint64)
 #define RADIX_MAX_BINS 16        // 1 << RADIX_DIGIT_BITS
 #define RADIX_SCAN_PER_THREAD 16
-#define RADIX_SCAN_BLOCK (RADIX_THREADS * RADIX_SCAN_PER_THREAD)  // histogram entries per scanLocal workgroup
+#define RADIX_SCAN_BLOCK (RADIX_THREADS * RADIX_SCAN_PER_THREAD)  // histogram entries per round of the last tile's scan
+#define RADIX_MAX_PASSES 8       // 32 bits / RADIX_DIGIT_BITS
 
-// The state buffer (8 uints, written only by `args`): two indirect dispatches, the clamped count, the tiles.
-// The block totals of the histogram scan live in their own buffer (partials), so no later pass writes the
-// buffer the indirect dispatches read.
+// The state buffer (16 uints, written by `args`): two indirect dispatches, the clamped count, the tiles,
+// and one done counter per pass (zeroed by `args`, counted up by the pass's hist tiles).
 #define RADIX_STATE_TILE_ARGS 0      // VkDispatchIndirectCommand for hist/scatter (tiles, split over x and y)
 #define RADIX_STATE_SCAN_ARGS 3      // VkDispatchIndirectCommand for scanLocal (blocks of the 16-bin histogram)
 #define RADIX_STATE_N 6              // min(count, capacity)
 #define RADIX_STATE_TILES 7          // ceil(n / RADIX_TILE)
-#define RADIX_STATE_WORDS 8
+#define RADIX_STATE_DONE 8           // RADIX_MAX_PASSES counters of finished hist tiles
+#define RADIX_STATE_WORDS 16
 
 // Descriptor bindings (all storage buffers, one set).
 #define RADIX_BIND_KEYS_SRC 0
@@ -27,8 +28,7 @@
 #define RADIX_BIND_HIST 4
 #define RADIX_BIND_STATE 5
 #define RADIX_BIND_COUNT 6
-#define RADIX_BIND_PARTIALS 7        // one total per scan block, scanned in place by scanTop
-#define RADIX_BINDINGS 8
+#define RADIX_BINDINGS 7
 
 #define RADIX_FLAG_COPY 1u           // hist also copies the tile's pairs src -> dst
 

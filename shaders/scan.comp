@@ -1,12 +1,15 @@
 #version 450
-// Exclusive scan of n uints (reduce-then-scan; no inter-workgroup forward-progress assumption).
-// mode 0 `reduce`: partials[g] = sum of chunk g (1024 elements per workgroup).
-// mode 1 `partials`: one workgroup scans partials in place (any count) and writes the total to out[n].
-// mode 2 `apply`: out[i] = partials[g] + exclusive scan of chunk g.
+// Exclusive scan of n uints in two dependent passes, with no workgroup waiting on another:
+// mode 0 `reduce`: partials[base + g] = sum of chunk g (1024 elements per workgroup); the last
+//   workgroup to finish (a counter in FrameInfo's done words, zeroed every frame) then scans the
+//   partials in place and writes the total to out[n] (and counters[totalSlot]). Nobody spins: the
+//   workgroups that finish earlier just leave, so this is safe under any scheduling.
+// mode 2 `apply`: out[i] = partials[base + g] + exclusive scan of chunk g.
 // n is an upper bound (it sizes the dispatch); with countSlot != ~0 the scan covers only
 // min(n, counters[countSlot] * countScale) elements, a count produced earlier on the GPU, so a
 // frame costs what it holds, not what the buffers can hold. totalSlot != ~0 also stores the total
-// in counters[totalSlot] for the host.
+// in counters[totalSlot] for the host. Scans with distinct partialsBase and doneSlot may run in
+// the same dependent step.
 // BVX_SCAN_MASKS (the variant scan_masks): the input holds uvec2 sub-cell masks, element i is
 // their popcount (bitCount of words 2i and 2i + 1): the occupied sub-cells per brick.
 #extension GL_GOOGLE_include_directive : require
@@ -16,8 +19,8 @@ layout(local_size_x = 256) in;
 #include "brickvox_frame.h"
 layout(scalar, binding = 0) readonly buffer In { uint inData[]; };
 layout(scalar, binding = 1) buffer Out { uint outData[]; };
-layout(scalar, binding = 2) buffer Partials { uint partials[]; };
-layout(scalar, binding = 3) buffer Counters { uint counters[]; };
+layout(scalar, binding = 2) coherent buffer Partials { uint partials[]; };
+layout(scalar, binding = 3) coherent buffer Counters { uint counters[]; };
 layout(push_constant, scalar) uniform Push { ScanPush pc; };
 
 #ifdef BVX_SCAN_MASKS
@@ -34,9 +37,10 @@ uint elementCount() {
 const uint PER_THREAD = 4u;
 const uint CHUNK = 256u * PER_THREAD;
 shared uint sums[256];
+shared bool sLast;
 
-// Exclusive scan of one value per thread over the workgroup; returns this thread's prefix and
-// leaves the workgroup total in sums[255] + last value... returned through `total`.
+// Exclusive scan of one value per thread over the workgroup; returns this thread's prefix and the
+// workgroup's total through `total`.
 uint workgroupScan(uint v, out uint total) {
     uint lid = gl_LocalInvocationID.x;
     sums[lid] = v;
@@ -53,29 +57,35 @@ uint workgroupScan(uint v, out uint total) {
     return r;
 }
 
+// The last reduce workgroup: the chunk totals, scanned in place; the total after them.
+void scanPartials(uint n, uint groups) {
+    uint lid = gl_LocalInvocationID.x;
+    uint carry = 0u;
+    for (uint base = 0u; base < groups; base += 256u) {
+        uint i = base + lid;
+        uint v = i < groups ? partials[pc.partialsBase + i] : 0u;
+        uint total;
+        uint ex = workgroupScan(v, total);
+        if (i < groups) partials[pc.partialsBase + i] = carry + ex;
+        carry += total;
+    }
+    if (lid == 0u) {
+        outData[n] = carry;
+        if (pc.totalSlot != 0xFFFFFFFFu) counters[pc.totalSlot] = carry;
+    }
+}
+
 void main() {
     uint g = gl_WorkGroupID.x + gl_WorkGroupID.y * gl_NumWorkGroups.x;
     uint lid = gl_LocalInvocationID.x;
     const uint n = elementCount();
-    if (pc.mode == 1u) {
-        uint groups = (n + CHUNK - 1u) / CHUNK;
-        uint carry = 0u;
-        for (uint base = 0u; base < groups; base += 256u) {
-            uint i = base + lid;
-            uint v = i < groups ? partials[i] : 0u;
-            uint total;
-            uint ex = workgroupScan(v, total);
-            if (i < groups) partials[i] = carry + ex;
-            carry += total;
-        }
-        if (lid == 0u) {
-            outData[n] = carry;
-            if (pc.totalSlot != 0xFFFFFFFFu) counters[pc.totalSlot] = carry;
-        }
+    const uint groups = (n + CHUNK - 1u) / CHUNK;
+    if (n == 0u) {  // nothing to scan: the first workgroup writes the total
+        if (pc.mode == 0u && g == 0u) scanPartials(0u, 0u);
         return;
     }
     uint first = g * CHUNK + lid * PER_THREAD;
-    if (g * CHUNK >= n) return;  // whole workgroup: uniform exit
+    if (g >= groups) return;  // whole workgroup: uniform exit
     uint v[PER_THREAD];
     uint local = 0u;
     for (uint k = 0u; k < PER_THREAD; ++k) {
@@ -85,10 +95,18 @@ void main() {
     uint total;
     uint ex = workgroupScan(local, total);
     if (pc.mode == 0u) {
-        if (lid == 0u) partials[g] = total;
+        if (lid == 0u) {
+            partials[pc.partialsBase + g] = total;
+            memoryBarrierBuffer();
+            sLast = atomicAdd(counters[pc.doneSlot], 1u) == groups - 1u;
+        }
+        barrier();
+        if (!sLast) return;
+        memoryBarrierBuffer();
+        scanPartials(n, groups);
         return;
     }
-    uint run = partials[g] + ex;
+    uint run = partials[pc.partialsBase + g] + ex;
     for (uint k = 0u; k < PER_THREAD; ++k) {
         if (first + k < n) outData[first + k] = run;
         run += v[k];

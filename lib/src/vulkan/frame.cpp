@@ -87,10 +87,12 @@ Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescrip
     }
     const VkDeviceSize chunks =
         (std::max({s.brickCap * kBrickCells + 1, s.triangles + 1, s.cellCap + 1}) + kScanChunk - 1) / kScanChunk;
-    if (!partials.buffer || partials.size < chunks * 4) {
+    // One region of chunk totals per scan set, so that scans of different sets may share a step.
+    if (!partials.buffer || partialsStride < chunks) {
         descriptorsStale = true;
         destroyBuffer(ctx, partials);
-        auto r = createBuffer(ctx, std::max<VkDeviceSize>(16, chunks * 4), MemoryKind::Device);
+        partialsStride = chunks;
+        auto r = createBuffer(ctx, std::max<VkDeviceSize>(16, kScanSets * chunks * 4), MemoryKind::Device);
         if (!r) return r.status();
         partials = *r;
     }
@@ -201,6 +203,7 @@ void FrameResources::destroy(const Context& ctx) {
     gatherSets.clear();
     for (auto& b : buffers) destroyBuffer(ctx, b);
     for (Buffer* b : {&partials, &readback, &upload}) destroyBuffer(ctx, *b);
+    partialsStride = 0;
     coarseSort.destroy(ctx);
     fineSort.destroy(ctx);
     frameSet = VK_NULL_HANDLE;  // freed with the pool

@@ -75,6 +75,7 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     f.gridMode = push.gridMode;
     f.memoryBudget = push.gridMode == BVX_GRID_AUTO ? budget : 0;
 
+    std::uint32_t done = 0;  // done words used (each scan takes one)
     const std::uint32_t q0 = slot * kStamps;
     auto stamp = [&](std::uint32_t i) {
         if (queries) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, queries, q0 + i);
@@ -183,12 +184,13 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
         const Pipeline& sp0 = pipe ? *pipe : P.scan;
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, sp0.pipeline);
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, sp0.layout, 0, 1, &f.scanSets[set], 0, nullptr);
-        for (std::uint32_t mode = 0; mode < 3; ++mode) {
-            ScanPush sp{std::uint32_t(bound), mode, countSlot, countScale, totalSlot};
+        const std::uint32_t doneSlot = BVX_DONE_FIRST + done++;
+        for (std::uint32_t mode : {0u, 2u}) {
+            ScanPush sp{std::uint32_t(bound), mode, countSlot, countScale, totalSlot, std::uint32_t(set * f.partialsStride), doneSlot, 0};
             vkCmdPushConstants(cmd, sp0.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof sp, &sp);
-            if (mode == 1) vkCmdDispatch(cmd, 1, 1, 1);
-            else if (indirect >= 0) vkCmdDispatchIndirect(cmd, info, VkDeviceSize(indirect));
-            else dispatchLinear(cmd, groupsFor(bound, 1024));
+            // At least one workgroup: the reduce pass's last one writes the total.
+            if (indirect >= 0) vkCmdDispatchIndirect(cmd, info, VkDeviceSize(indirect));
+            else dispatchLinear(cmd, std::max<std::uint64_t>(1, groupsFor(bound, 1024)));
             passBarrier(cmd);
         }
     };
@@ -243,7 +245,7 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     args(4);
     // The compact sub-cell index: the masks' popcounts scanned into brickSubBegin (the total,
     // occupiedSubCells, at [bricks]); subTriBegin's last entry and its capacity check (args 6).
-    scan(4, cap.brickCap, BVX_INFO_SLOT(occupiedSubCells), BVX_INFO_SLOT(bricks), 1, offsetof(FrameInfo, brickArgs), &P.scanMasks);
+    scan(4, cap.brickCap, BVX_INFO_SLOT(occupiedSubCells), BVX_INFO_SLOT(bricks), 1, offsetof(FrameInfo, brickScanArgs), &P.scanMasks);
     args(6);
     stamp(9);
     // The fine pairs, and the occupied sub-cells' list offsets compacted from the per-sub-cell scan
@@ -266,6 +268,7 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     stamp(11);
     f.fineSort.record(cmd, keyBitsFor(cap.brickCap * kBrickCells));
     stamp(12);
+    if (done > BVX_DONE_WORDS) return Status(ErrorCode::DeviceError, "frame recording: more scans than done words (BVX_DONE_WORDS)");
     // The result for whoever reads it next on this queue, and FrameInfo for the host a frame later.
     memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                   consumerStages | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,

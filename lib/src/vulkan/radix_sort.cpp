@@ -9,8 +9,6 @@
 // glslangValidator output; it does not include <cstdint> itself.
 #include "radix_args_spv.h"
 #include "radix_hist_spv.h"
-#include "radix_scan_local_spv.h"
-#include "radix_scan_top_spv.h"
 #include "radix_scatter_reorder_spv.h"
 #include "radix_scatter_spv.h"
 
@@ -38,7 +36,6 @@ std::uint64_t ceilDiv(std::uint64_t a, std::uint64_t b) { return (a + b - 1) / b
 std::uint64_t histEntries(std::uint64_t capacity) {
     return std::max<std::uint64_t>(1, ceilDiv(capacity, RADIX_TILE)) * RADIX_MAX_BINS;
 }
-std::uint64_t partialWords(std::uint64_t capacity) { return ceilDiv(histEntries(capacity), RADIX_SCAN_BLOCK); }
 
 Status invalid(const std::string& what) { return Status(ErrorCode::InvalidArgument, "radix sort: " + what); }
 
@@ -67,8 +64,6 @@ Status RadixSortPipelines::create(const Context& ctx, RadixScatter scatterKind) 
     const Item items[] = {
         {&args, spv(radix_args_spv), "radix_args"},
         {&hist, spv(radix_hist_spv), "radix_hist"},
-        {&scanLocal, spv(radix_scan_local_spv), "radix_scan_local"},
-        {&scanTop, spv(radix_scan_top_spv), "radix_scan_top"},
         {&scatter, reordered ? spv(radix_scatter_reorder_spv) : spv(radix_scatter_spv),
          reordered ? "radix_scatter_reorder" : "radix_scatter"},
     };
@@ -84,7 +79,7 @@ Status RadixSortPipelines::create(const Context& ctx, RadixScatter scatterKind) 
 }
 
 void RadixSortPipelines::destroy(const Context& ctx) {
-    for (Pipeline* p : {&args, &hist, &scanLocal, &scanTop, &scatter}) destroyPipeline(ctx, *p);
+    for (Pipeline* p : {&args, &hist, &scatter}) destroyPipeline(ctx, *p);
 }
 
 // ---- RadixSorter
@@ -118,12 +113,6 @@ Status RadixSorter::bind(const Context& ctx, const RadixSortPipelines& pipelines
         auto h = createBuffer(ctx, histEntries(capacity) * 4, MemoryKind::Device);
         if (!h) return fail(h.status());
         mHist = *h;
-        auto pt = createBuffer(ctx, partialWords(capacity) * 4, MemoryKind::Device);
-        if (!pt) {
-            destroyScratch(ctx);
-            return fail(pt.status());
-        }
-        mPartials = *pt;
         auto s = createBuffer(ctx, RADIX_STATE_WORDS * 4, MemoryKind::Device, VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
         if (!s) {
             destroyScratch(ctx);
@@ -185,7 +174,6 @@ Status RadixSorter::bind(const Context& ctx, const RadixSortPipelines& pipelines
         info[s][RADIX_BIND_HIST] = {mHist.buffer, 0, VK_WHOLE_SIZE};
         info[s][RADIX_BIND_STATE] = {mState.buffer, 0, VK_WHOLE_SIZE};
         info[s][RADIX_BIND_COUNT] = {countBuffer, countBase, countOffset - countBase + 4};
-        info[s][RADIX_BIND_PARTIALS] = {mPartials.buffer, 0, VK_WHOLE_SIZE};
         for (std::uint32_t b = 0; b < RADIX_BINDINGS; ++b) {
             VkWriteDescriptorSet w{};
             w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
@@ -236,13 +224,9 @@ void RadixSorter::record(VkCommandBuffer cmd, std::uint32_t keyBits) const {
         VkDescriptorSet set = mSets[evenPasses ? (~pass & 1u) : (pass & 1u)];
         const bool copy = evenPasses && pass == 0;
         push.flags = copy ? RADIX_FLAG_COPY : 0;
-        dispatch(p.hist, copy ? mSets[0] : set, true, RADIX_STATE_TILE_ARGS);
+        dispatch(p.hist, copy ? mSets[0] : set, true, RADIX_STATE_TILE_ARGS);  // and its last tile's scan
         computeToCompute();
         push.flags = 0;
-        dispatch(p.scanLocal, set, true, RADIX_STATE_SCAN_ARGS);
-        computeToCompute();
-        dispatch(p.scanTop, set, false, 0);
-        computeToCompute();
         dispatch(p.scatter, set, true, RADIX_STATE_TILE_ARGS);
         if (pass + 1 < passes) computeToCompute();
     }
@@ -252,7 +236,6 @@ void RadixSorter::record(VkCommandBuffer cmd, std::uint32_t keyBits) const {
 
 void RadixSorter::destroyScratch(const Context& ctx) {
     destroyBuffer(ctx, mHist);
-    destroyBuffer(ctx, mPartials);
     destroyBuffer(ctx, mState);
     mScratchCapacity = 0;
 }

@@ -1,6 +1,6 @@
 // A deterministic, stable GPU radix sort of (uint32 key, uint32 value) pairs whose count lives on the GPU
-// (shaders/radix.comp). LSD, 4-bit digits, reduce-then-scan: per pass a tile histogram, a two-level scan of
-// the digit-major histograms and a scatter by stable in-tile rank; O(n * ceil(keyBits / 4)) whatever the
+// (shaders/radix.comp). LSD, 4-bit digits, reduce-then-scan: per pass a tile histogram (whose last tile to
+// finish scans the digit-major histograms) and a scatter by stable in-tile rank, two dependent steps; O(n * ceil(keyBits / 4)) whatever the
 // key distribution, no readback, no wait, no inter-workgroup forward-progress assumption. Everything is
 // recorded into the caller's command buffer; the dispatches are sized on the GPU (indirect) from the count.
 //
@@ -22,7 +22,7 @@ enum class RadixScatter { Auto, Direct, Reordered };
 
 // Pipelines shared by every sorter of one device.
 struct RadixSortPipelines {
-    Pipeline args, hist, scanLocal, scanTop, scatter;
+    Pipeline args, hist, scatter;
     bool reordered = false;  // the scatter variant in use
     Status create(const Context& ctx, RadixScatter scatterKind = RadixScatter::Auto);
     void destroy(const Context& ctx);
@@ -72,15 +72,15 @@ public:
 
     bool bound() const { return mPipelines != nullptr; }
     std::uint64_t capacity() const { return mCapacity; }
-    // Device memory of the scratch buffers: hist (16 uints per tile of the scratch capacity), partials
-    // (one uint per 4096 hist entries) and state (8 uints): about capacity / 64 bytes.
-    VkDeviceSize scratchBytes() const { return mHist.size + mPartials.size + mState.size; }
+    // Device memory of the scratch buffers: hist (16 uints per tile of the scratch capacity) and
+    // state (16 uints): about capacity / 64 bytes.
+    VkDeviceSize scratchBytes() const { return mHist.size + mState.size; }
 
 private:
     const RadixSortPipelines* mPipelines = nullptr;
     void destroyScratch(const Context& ctx);
 
-    Buffer mHist, mPartials, mState;        // tile digit histograms; scan block totals; indirect args + n
+    Buffer mHist, mState;                   // tile digit histograms; indirect args, n and the done counters
     std::uint64_t mScratchCapacity = 0;     // pairs the scratch is sized for (only grows)
     std::uint64_t mCapacity = 0;            // pairs of the current binding
     VkDescriptorPool mPool = VK_NULL_HANDLE;
