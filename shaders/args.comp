@@ -5,7 +5,7 @@
 // that follow, so every pass costs what the frame holds, not what the buffers can hold.
 // mode 1: after the coarse count (big and many-cell
 // triangles); 2: after the triangle scan (entries); 3: after the run scan (bricks, sub-cells; cellTriBegin's
-// last entry); 4: after the fine scans; 7: after a tree level (its nodes added to FrameInfo::nodes);
+// last entry); 4: after the fine scans;
 // 5: after setup (triangles to clip); 6: after the mask scan (brickSubBegin): checks the occupied
 // sub-cells against subTriBegin's capacity and writes its last entry, the sub-cell entries' total.
 layout(local_size_x = 1) in;
@@ -36,11 +36,9 @@ void main() {
         info.subScanArgs = scanArgsFor(brickCount() * 64u);
         info.brickArgs = argsFor(brickCount(), 64u);
         info.brickScanArgs = scanArgsFor(brickCount());
+        info.treeFlags = brickCount() * (treeLevels() - 1u);
+        info.treeScanArgs = scanArgsFor(info.treeFlags);
         if (info.bricks <= pc.brickCap) cellTriBegin[info.bricks] = entryCount();
-    } else if (pc.mode == 7u) {
-        info.nodes += info.levelNodes;
-        info.levelNodes = 0u;
-        if (info.nodes > pc.nodeCap) info.status |= BVX_STATUS_NODES;
     } else if (pc.mode == 5u) {
         info.clipArgs = argsFor(info.clipCount, 64u);
     } else if (pc.mode == 6u) {

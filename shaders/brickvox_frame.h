@@ -126,7 +126,7 @@ struct FrameInfo {
     uint subEntriesValid;    // 136: 1 when subCellEntries counted every entry (cells and bricks fitted)
     uint manyTriangles;      // 140: triangles with more cells than the count keeps (filled by rasterizing again)
     DispatchArgs bigArgs;    // 144: one workgroup per big triangle
-    DispatchArgs reservedArgs;   // 156: unused (the dense cell passes' before the sparse top level)
+    DispatchArgs treeScanArgs;   // 156: 1024 per group over treeFlags (at least one group)
     DispatchArgs brickScanArgs;  // 168: 1024 elements per group over bricks
     DispatchArgs entryArgs;      // 180: 64 threads per group over coarse entries
     DispatchArgs entryScanArgs;  // 192: 1024 per group over coarse entries
@@ -141,8 +141,8 @@ struct FrameInfo {
     uint autoDoublings;          // 260: doublings of the coarse cell size from 2 * medianEdge
     uint autoEstimateLo;         // 264: uint64(estimateGridBytes) of the chosen grid, low and high words
     uint autoEstimateHi;         // 268
-    uint nodes;                  // 272: tree nodes (after the tree passes; while building: the levels done)
-    uint levelNodes;             // 276: nodes of the level being built (its scan's total)
+    uint nodes;                  // 272: tree nodes (the total of the tree's flag scan)
+    uint treeFlags;              // 276: bricks * (tree levels - 1): the node-start flags of every level below the top
 };
 
 // Push constants of the frame's stage shaders.

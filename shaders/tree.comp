@@ -1,17 +1,17 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Stage `bricks`, the tree over the bricks (brickvox_layout.h: TreeNode), bottom-up, one level per
-// round: the twin of bvx::detail::buildTree (lib/src/core/tree.cpp). One thread per brick, indirect
-// over FrameInfo::brickArgs; the brick's key is its first entry's. pc.mode = 2 * k + phase, k the
-// level (levels past this frame's treeLevels() do nothing):
-// phase 0 `flags`: runFlags[b] = 1 where a level-k node starts (key >> 6k differs from the previous
-// brick's), scanned into runScan (total: FrameInfo::levelNodes); and this level's node slots cleared;
-// phase 1 `nodes`: brick b lies in node n = FrameInfo::nodes (the lower levels' nodes) + its inclusive
-// scan - 1: sets its level-k digit in n's mask; the first brick of n also writes n's child, the
-// brick itself (k = 1) or its level-(k-1) node (brickNode[b], from the round before).
-// brickNode[b] = n for the next round. The args pass then adds levelNodes to FrameInfo::nodes.
-// The top level (k = L) goes to the dense topNodes instead (cleared by the host each frame): node
-// key >> 6L, no flags to count (phase 0 writes runFlags = 0).
+// Stage `bricks`, the tree over the bricks (brickvox_layout.h: TreeNode), every level at once: the
+// twin of bvx::detail::buildTree (lib/src/core/tree.cpp). One thread per brick, indirect over
+// FrameInfo::brickArgs; the brick's key is its first entry's. L = treeLevels(), B = the bricks.
+// mode 0 `flags`: for each level k in 1 .. L - 1, runFlags[(k - 1) * B + b] = 1 where a level-k
+//   node starts (key >> 6k differs from the previous brick's), and node slot (k - 1) * B + b
+//   cleared (a level has at most one node per brick, so the slots cover every node). The flags of
+//   all levels, level-major, are one scan (FrameInfo::treeFlags elements) into runScan: its
+//   inclusive value - 1 is the node's index in `nodes` (level 1 first, each level in key order,
+//   as on the CPU), its total the node count (FrameInfo::nodes).
+// mode 1 `nodes`: brick b sets its level-k digit in the mask of its level-k node for every k; the
+//   first brick of a node also writes the node's child, the brick itself (k = 1) or its level-(k-1)
+//   node. The top level (k = L) goes to the dense topNodes (cleared by the host each frame).
 // The workgroup size comes first: frame.glsl reads gl_WorkGroupSize.
 layout(local_size_x = 64) in;
 #include "frame.glsl"
@@ -20,38 +20,38 @@ uint brickKey(uint b) { return entryKey[cellTriBegin[b]]; }
 
 void main() {
     uint b = linearThread();
-    uint k = pc.mode >> 1u;
     uint levels = treeLevels();
-    if (b >= brickCount()) return;
-    if (k > levels) {  // no such level this frame: nothing to count
-        if ((pc.mode & 1u) == 0u) runFlags[b] = 0u;
+    uint bricks = brickCount();
+    if (b >= bricks) return;
+    uint key = brickKey(b);
+    uint prev = b == 0u ? 0u : brickKey(b - 1u);
+    if (pc.mode == 0u) {
+        for (uint k = 1u; k < levels; ++k) {
+            uint i = (k - 1u) * bricks + b;
+            runFlags[i] = b == 0u || (key >> (6u * k)) != (prev >> (6u * k)) ? 1u : 0u;
+            if (i < pc.nodeCap) nodes[i] = TreeNode(0u, 0u, 0u);
+        }
         return;
     }
-    uint key = brickKey(b);
-    bool start = b == 0u || (key >> (6u * k)) != (brickKey(b - 1u) >> (6u * k));
-    uint digit = (key >> (6u * (k - 1u))) & 63u;
-    if (k == levels) {  // the dense top
-        if ((pc.mode & 1u) == 0u) {
-            runFlags[b] = 0u;
+    if (b == 0u && info.nodes > pc.nodeCap) atomicOr(info.status, BVX_STATUS_NODES);
+    uint below = b;  // the child a node starting at this brick names: this brick, then its node
+    for (uint k = 1u; k <= levels; ++k) {
+        bool start = b == 0u || (key >> (6u * k)) != (prev >> (6u * k));
+        uint digit = (key >> (6u * (k - 1u))) & 63u;
+        if (k == levels) {  // the dense top
+            uint t = key >> (6u * levels);
+            if (digit < 32u) atomicOr(topNodes[t].maskLo, 1u << digit);
+            else atomicOr(topNodes[t].maskHi, 1u << (digit - 32u));
+            if (start) topNodes[t].child = below;
             return;
         }
-        uint t = key >> (6u * levels);
-        if (digit < 32u) atomicOr(topNodes[t].maskLo, 1u << digit);
-        else atomicOr(topNodes[t].maskHi, 1u << (digit - 32u));
-        if (start) topNodes[t].child = k == 1u ? b : brickNode[b];
-        return;
+        uint i = (k - 1u) * bricks + b;
+        uint n = runScan[i] + runFlags[i] - 1u;
+        if (n < pc.nodeCap) {
+            if (digit < 32u) atomicOr(nodes[n].maskLo, 1u << digit);
+            else atomicOr(nodes[n].maskHi, 1u << (digit - 32u));
+            if (start) nodes[n].child = below;
+        }
+        below = n;
     }
-    if ((pc.mode & 1u) == 0u) {
-        runFlags[b] = start ? 1u : 0u;
-        uint slot = info.nodes + b;  // a level has at most one node per brick
-        if (slot < pc.nodeCap) nodes[slot] = TreeNode(0u, 0u, 0u);
-        return;
-    }
-    uint n = info.nodes + runScan[b] + runFlags[b] - 1u;
-    uint below = k == 1u ? b : brickNode[b];
-    brickNode[b] = n;
-    if (n >= pc.nodeCap) return;
-    if (digit < 32u) atomicOr(nodes[n].maskLo, 1u << digit);
-    else atomicOr(nodes[n].maskHi, 1u << (digit - 32u));
-    if (start) nodes[n].child = below;
 }

@@ -1,5 +1,7 @@
 #include "vulkan/frame.h"
 
+#include "vulkan/frame_record.h"
+
 #include <string>
 #include <vector>
 
@@ -26,6 +28,9 @@ constexpr std::uint32_t kScanIo[kScanSets][2] = {{BVX_B_TRI_ENTRIES, BVX_B_TRI_E
 
 const char* bindingName(std::uint32_t b) { return b < BVX_FRAME_BINDINGS ? kBindingNames[b] : "?"; }
 
+// The tree's node-start flags: one per brick and level below the top (tree.comp).
+static std::uint64_t treeFlagCap(const FrameSizes& s) { return std::uint64_t(maxTreeLevels() - 1) * s.brickCap; }
+
 VkDeviceSize bindingBytes(std::uint32_t b, const FrameSizes& s) {
     const VkDeviceSize u = 4, subs = s.brickCap * kBrickCells;
     switch (b) {
@@ -39,8 +44,9 @@ VkDeviceSize bindingBytes(std::uint32_t b, const FrameSizes& s) {
         case BVX_B_TREE: return kTopBytes + s.nodeCap * sizeof(TreeNode);
         case BVX_B_BRICK_NODE: return s.brickCap * u;
         case BVX_B_CELL_TRI_BEGIN: return (s.brickCap + 1) * u;
-        case BVX_B_RUN_SCAN: return (std::max(s.cellCap, s.brickCap) + 1) * u;  // over entries, then over bricks
-        case BVX_B_RUN_FLAGS: return std::max(s.cellCap, s.brickCap) * u;
+        // Over entries, then over the bricks of every tree level below the top.
+        case BVX_B_RUN_SCAN: return (std::max(s.cellCap, treeFlagCap(s)) + 1) * u;
+        case BVX_B_RUN_FLAGS: return std::max(s.cellCap, treeFlagCap(s)) * u;
         case BVX_B_CELL_TRIS: case BVX_B_ENTRY_KEY: case BVX_B_PAIR_KEYS: case BVX_B_PAIR_VALUES: case BVX_B_ENTRY_SUBS:
             return s.cellCap * u;
         case BVX_B_ENTRY_SUB_BEGIN: return (s.cellCap + 1) * u;
@@ -86,7 +92,7 @@ Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescrip
         buffers[b] = *r;
     }
     const VkDeviceSize chunks =
-        (std::max({s.brickCap * kBrickCells + 1, s.triangles + 1, s.cellCap + 1}) + kScanChunk - 1) / kScanChunk;
+        (std::max({s.brickCap * kBrickCells + 1, s.triangles + 1, s.cellCap + 1, treeFlagCap(s) + 1}) + kScanChunk - 1) / kScanChunk;
     // One region of chunk totals per scan set, so that scans of different sets may share a step.
     if (!partials.buffer || partialsStride < chunks) {
         descriptorsStale = true;

@@ -254,17 +254,15 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     run(P.bricksCompact, 0, 0, offsetof(FrameInfo, brickArgs));
     passBarrier(cmd);
     stamp(10);
-    // The tree over the bricks, level by level (after the fine fill: it reuses runFlags / runScan,
-    // which gave the entries their bricks); levels past the frame's do nothing.
-    const std::uint32_t levels = maxTreeLevels();
-    for (std::uint32_t k = 1; k <= levels; ++k) {
-        run(P.tree, 2 * k, 0, offsetof(FrameInfo, brickArgs));
-        passBarrier(cmd);
-        scan(1, cap.brickCap, BVX_INFO_SLOT(levelNodes), BVX_INFO_SLOT(bricks), 1, offsetof(FrameInfo, brickScanArgs));
-        run(P.tree, 2 * k + 1, 0, offsetof(FrameInfo, brickArgs));
-        passBarrier(cmd);
-        args(7);
-    }
+    // The tree over the bricks, every level at once: the node-start flags of all levels -> one scan
+    // (node ids, and the node count) -> the nodes (after the fine fill: it reuses runFlags / runScan,
+    // which gave the entries their bricks).
+    run(P.tree, 0, 0, offsetof(FrameInfo, brickArgs));
+    passBarrier(cmd);
+    scan(1, std::uint64_t(maxTreeLevels() - 1) * cap.brickCap, BVX_INFO_SLOT(nodes), BVX_INFO_SLOT(treeFlags), 1,
+         offsetof(FrameInfo, treeScanArgs));
+    run(P.tree, 1, 0, offsetof(FrameInfo, brickArgs));
+    passBarrier(cmd);
     stamp(11);
     f.fineSort.record(cmd, keyBitsFor(cap.brickCap * kBrickCells));
     stamp(12);
