@@ -5,9 +5,8 @@
 // that follow, so every pass costs what the frame holds, not what the buffers can hold.
 // mode 1: after the coarse count (big and many-cell
 // triangles); 2: after the triangle scan (entries); 3: after the run scan (bricks, sub-cells; cellTriBegin's
-// last entry); 4: after the fine scans;
-// 5: after setup (triangles to clip); 6: after the mask scan (brickSubBegin): checks the occupied
-// sub-cells against subTriBegin's capacity and writes its last entry, the sub-cell entries' total.
+// last entry; the tree's flag count); 4: after the fine fill (the sub-cell and node counts checked,
+// subTriBegin's last entry); 5: after setup (triangles to clip).
 layout(local_size_x = 1) in;
 #include "frame.glsl"
 
@@ -33,20 +32,20 @@ void main() {
         info.entryScanArgs = scanArgsFor(entryCount());
     } else if (pc.mode == 3u) {
         if (info.bricks > pc.brickCap) info.status |= BVX_STATUS_BRICKS;
-        info.subScanArgs = scanArgsFor(brickCount() * 64u);
         info.brickArgs = argsFor(brickCount(), 64u);
         info.brickScanArgs = scanArgsFor(brickCount());
+        info.brickGroupArgs = argsFor(max(brickCount(), 1u), 1u);
         info.treeFlags = brickCount() * (treeLevels() - 1u);
         info.treeScanArgs = scanArgsFor(info.treeFlags);
         if (info.bricks <= pc.brickCap) cellTriBegin[info.bricks] = entryCount();
-    } else if (pc.mode == 5u) {
-        info.clipArgs = argsFor(info.clipCount, 64u);
-    } else if (pc.mode == 6u) {
+    } else if (pc.mode == 4u) {  // after the fine fill and the tree's nodes
+        if (info.subCellEntries > pc.subCap) info.status |= BVX_STATUS_SUB_ENTRIES;
         // occupiedSubCells <= subCellEntries: an overflow here means the entries overflowed too.
         if (info.occupiedSubCells > subCellCap()) info.status |= BVX_STATUS_SUB_ENTRIES;
-        else subTriBegin[info.occupiedSubCells] = brickTriBegin[brickCount() * 64u];
-    } else {
-        if (info.subCellEntries > pc.subCap) info.status |= BVX_STATUS_SUB_ENTRIES;
+        else subTriBegin[info.occupiedSubCells] = info.subCellEntries;
+        if (info.nodes > pc.nodeCap) info.status |= BVX_STATUS_NODES;
         info.subEntriesValid = (info.status & (BVX_STATUS_CELLS | BVX_STATUS_CELL_ENTRIES | BVX_STATUS_BRICKS | BVX_STATUS_CLIPPED)) == 0u ? 1u : 0u;
+    } else if (pc.mode == 5u) {
+        info.clipArgs = argsFor(info.clipCount, 64u);
     }
 }

@@ -21,7 +21,7 @@ BVX_CONST uint BVX_B_SNAPPED = 1u;          // SnapRec per triangle
 BVX_CONST uint BVX_B_TRIANGLES = 2u;        // TriRecord per triangle (result)
 BVX_CONST uint BVX_B_INFO = 3u;             // FrameInfo
 BVX_CONST uint BVX_B_BIG_LIST = 4u;         // big triangles from the front, many-cell triangles from the back
-BVX_CONST uint BVX_B_BRICK_NODE = 5u;       // per brick: its tree node at the level being built (tree passes)
+BVX_CONST uint BVX_B_SPARE5 = 5u;           // unused (16 bytes): free for a later pass
 BVX_CONST uint BVX_B_CELL_TRI_BEGIN = 6u;   // CSR offsets of the bricks' coarse lists, bricks + 1 (result)
 BVX_CONST uint BVX_B_TRI_ENTRIES = 7u;      // coarse entries per triangle
 BVX_CONST uint BVX_B_CELL_TRIS = 8u;        // sorted coarse lists (result)
@@ -31,18 +31,18 @@ BVX_CONST uint BVX_B_TREE = 11u;            // topNodes (BVX_TOP_MAX TreeNodes),
 BVX_CONST uint BVX_B_BRICK_CELL = 12u;      // result
 BVX_CONST uint BVX_B_BRICK_MASK = 13u;      // result
 BVX_CONST uint BVX_B_ENTRY_MASK = 14u;      // sub-cell mask of each coarse entry
-BVX_CONST uint BVX_B_SUB_COUNT = 15u;       // entries per sub-cell
-BVX_CONST uint BVX_B_BRICK_TRI_BEGIN = 16u; // CSR offsets over all bricks * 64 sub-cells (scratch: compacted into subTriBegin)
+BVX_CONST uint BVX_B_BRICK_SUBS = 15u;      // sub-cell list entries per brick (the popcounts of its entries' masks)
+BVX_CONST uint BVX_B_BRICK_ENTRY_BEGIN = 16u; // exclusive scan of brickSubs: each brick's first sub-cell list entry, bricks + 1
 BVX_CONST uint BVX_B_BRICK_TRIS = 17u;      // sorted sub-cell lists (result)
 BVX_CONST uint BVX_B_PAIR_KEYS = 18u;       // coarse (cell, triangle) pairs in triangle order, before the sort
 BVX_CONST uint BVX_B_PAIR_VALUES = 19u;
 BVX_CONST uint BVX_B_TRI_ENTRY_BEGIN = 20u; // exclusive scan of triEntries
-BVX_CONST uint BVX_B_ENTRY_SUBS = 21u;      // sub-cells of each coarse entry (popcount of its mask)
-BVX_CONST uint BVX_B_ENTRY_SUB_BEGIN = 22u; // exclusive scan of entrySubs
-BVX_CONST uint BVX_B_FINE_KEYS = 23u;       // fine (sub-cell, triangle) pairs in coarse-entry order, before the sort
-BVX_CONST uint BVX_B_FINE_VALUES = 24u;
-BVX_CONST uint BVX_B_FINE_KEYS_SORTED = 25u;
-BVX_CONST uint BVX_B_RUN_FLAGS = 26u;       // 1 where a run of equal keys starts: over entries (bricks), then over bricks (nodes)
+BVX_CONST uint BVX_B_TREE_FLAGS = 21u;      // node-start flags of every tree level below the top, level-major (tree.comp)
+BVX_CONST uint BVX_B_TREE_SCAN = 22u;       // exclusive scan of treeFlags (node ids)
+BVX_CONST uint BVX_B_SPARE23 = 23u;         // unused (16 bytes), as are the next two
+BVX_CONST uint BVX_B_SPARE24 = 24u;
+BVX_CONST uint BVX_B_SPARE25 = 25u;
+BVX_CONST uint BVX_B_RUN_FLAGS = 26u;       // 1 where a run of equal keys starts among the sorted entries (bricks)
 BVX_CONST uint BVX_B_TRI_CELLS = 27u;       // BVX_TRI_CELL_CACHE cells per triangle, kept by the coarse count
 BVX_CONST uint BVX_B_CLIP_LIST = 28u;       // triangles reaching past the clip box (setup -> setup_clip)
 BVX_CONST uint BVX_B_CLIP_PIECES = 29u;     // MAX_PIECES pieces (9 int32) per clipped triangle
@@ -130,7 +130,7 @@ struct FrameInfo {
     DispatchArgs brickScanArgs;  // 168: 1024 elements per group over bricks
     DispatchArgs entryArgs;      // 180: 64 threads per group over coarse entries
     DispatchArgs entryScanArgs;  // 192: 1024 per group over coarse entries
-    DispatchArgs subScanArgs;    // 204: 1024 per group over bricks * 64 sub-cells
+    DispatchArgs brickGroupArgs; // 204: one workgroup per brick (at least one)
     DispatchArgs brickArgs;      // 216: 64 threads per group over bricks
     DispatchArgs manyArgs;       // 228: 64 threads per group over manyTriangles
     uint clipCount;              // 240: triangles reaching past the clip box (to clip)

@@ -37,7 +37,6 @@ layout(scalar, binding = BVX_B_INFO) buffer Info {
     uint doneWords[BVX_DONE_WORDS];  // brickvox_frame.h: BVX_DONE_WORDS
 };
 layout(scalar, binding = BVX_B_BIG_LIST) buffer BigList { uint bigList[]; };
-layout(scalar, binding = BVX_B_BRICK_NODE) buffer BrickNode { uint brickNode[]; };
 layout(scalar, binding = BVX_B_CELL_TRI_BEGIN) buffer CellTriBegin { uint cellTriBegin[]; };
 layout(scalar, binding = BVX_B_TRI_ENTRIES) buffer TriEntries { uint triEntries[]; };
 layout(scalar, binding = BVX_B_CELL_TRIS) buffer CellTris { uint cellTris[]; };
@@ -50,16 +49,14 @@ layout(scalar, binding = BVX_B_TREE) buffer Tree {
 layout(scalar, binding = BVX_B_BRICK_CELL) buffer BrickCell { uint brickCell[]; };
 layout(scalar, binding = BVX_B_BRICK_MASK) buffer BrickMask { uvec2 brickMask[]; };
 layout(scalar, binding = BVX_B_ENTRY_MASK) buffer EntryMask { uvec2 entryMask[]; };
-layout(scalar, binding = BVX_B_SUB_COUNT) buffer SubCount { uint subCount[]; };
-layout(scalar, binding = BVX_B_BRICK_TRI_BEGIN) buffer BrickTriBegin { uint brickTriBegin[]; };
+layout(scalar, binding = BVX_B_BRICK_SUBS) buffer BrickSubs { uint brickSubs[]; };
+layout(scalar, binding = BVX_B_BRICK_ENTRY_BEGIN) buffer BrickEntryBegin { uint brickEntryBegin[]; };
 layout(scalar, binding = BVX_B_BRICK_TRIS) buffer BrickTris { uint brickTris[]; };
 layout(scalar, binding = BVX_B_PAIR_KEYS) buffer PairKeys { uint pairKeys[]; };
 layout(scalar, binding = BVX_B_PAIR_VALUES) buffer PairValues { uint pairValues[]; };
 layout(scalar, binding = BVX_B_TRI_ENTRY_BEGIN) buffer TriEntryBegin { uint triEntryBegin[]; };
-layout(scalar, binding = BVX_B_ENTRY_SUBS) buffer EntrySubs { uint entrySubs[]; };
-layout(scalar, binding = BVX_B_ENTRY_SUB_BEGIN) buffer EntrySubBegin { uint entrySubBegin[]; };
-layout(scalar, binding = BVX_B_FINE_KEYS) buffer FineKeys { uint fineKeys[]; };
-layout(scalar, binding = BVX_B_FINE_VALUES) buffer FineValues { uint fineValues[]; };
+layout(scalar, binding = BVX_B_TREE_FLAGS) buffer TreeFlags { uint treeFlags[]; };
+layout(scalar, binding = BVX_B_TREE_SCAN) buffer TreeScan { uint treeScan[]; };
 layout(scalar, binding = BVX_B_RUN_FLAGS) buffer RunFlags { uint runFlags[]; };
 layout(scalar, binding = BVX_B_TRI_CELLS) buffer TriCells { uint triCells[]; };
 layout(scalar, binding = BVX_B_CLIP_LIST) buffer ClipList { uint clipList[]; };
@@ -83,6 +80,5 @@ uint brickCount() { return min(info.bricks, pc.brickCap); }
 uint subCellCap() { return min(pc.brickCap * BVX_BRICK_CELLS, pc.subCap); }
 // Levels of this frame's tree (brickvox_layout.h).
 uint treeLevels() { return bvxTreeLevels(info.grid.dims); }
-// The brick of sorted coarse entry e: the inclusive scan of the run flags, minus one (valid from the
-// bricks pass to the tree passes, which reuse runFlags and runScan).
+// The brick of sorted coarse entry e: the inclusive scan of the run flags, minus one.
 uint entryBrick(uint e) { return runScan[e] + runFlags[e] - 1u; }

@@ -35,7 +35,7 @@ struct BuildStats {
     std::uint64_t subCellEntries = 0;
     std::uint64_t bytes = 0;
     std::vector<StageTime> stages;  // CPU: wall time per stage; Vulkan: GPU timestamps per stage
-    std::vector<StageTime> passes;  // Vulkan: GPU time of each pass (grid, setup, coarse.count, ..., fine.sort)
+    std::vector<StageTime> passes;  // Vulkan: GPU time of each pass (grid, setup, coarse.count, ..., fine.fill)
     double totalMs = 0.0;           // sum of `stages`
     double hostMs = 0.0;            // wall time of the whole build() call
     std::uint32_t capacityRebuilds = 0;  // frames built again after growing a buffer

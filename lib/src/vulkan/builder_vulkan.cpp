@@ -376,10 +376,9 @@ private:
                 VK_SUCCESS) {
                 const double period = mCtx->limits().timestampPeriod * 1e-6;  // ns -> ms
                 auto span = [&](std::uint32_t a, std::uint32_t b) { return double(ts[b] - ts[a]) * period; };
-                // The four stages (grid fitting counts to setup), then every pass.
-                // The tree (between the fine fill and sort) counts to its stage, bricks.
-                st.stages = {{"setup", span(0, 2)}, {"coarse", span(2, 6)}, {"bricks", span(6, 7) + span(10, 11)},
-                             {"fine", span(7, 10) + span(11, 12)}};
+                // The four stages (grid fitting counts to setup), then every pass. The tree's passes
+                // run beside the fine ones and count to fine.
+                st.stages = {{"setup", span(0, 2)}, {"coarse", span(2, 6)}, {"bricks", span(6, 7)}, {"fine", span(7, 10)}};
                 for (std::uint32_t i = 0; i + 1 < kStamps; ++i) st.passes.push_back({kPassNames[i], span(i, i + 1)});
             }
         }

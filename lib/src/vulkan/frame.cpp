@@ -11,18 +11,18 @@ using namespace layout;
 
 namespace {
 constexpr const char* kBindingNames[BVX_FRAME_BINDINGS] = {
-    "inTris", "snapped", "triangles", "frameInfo", "bigList", "brickNode", "cellTriBegin", "triEntries", "cellTris",
-    "entryKey", "runScan", "tree", "brickCell", "brickMask", "entryMask", "subCount", "brickTriBegin", "brickTris",
-    "pairKeys", "pairValues", "triEntryBegin", "entrySubs", "entrySubBegin", "fineKeys", "fineValues", "fineKeysSorted",
+    "inTris", "snapped", "triangles", "frameInfo", "bigList", "spare5", "cellTriBegin", "triEntries", "cellTris",
+    "entryKey", "runScan", "tree", "brickCell", "brickMask", "entryMask", "brickSubs", "brickEntryBegin", "brickTris",
+    "pairKeys", "pairValues", "triEntryBegin", "treeFlags", "treeScan", "spare23", "spare24", "spare25",
     "runFlags", "triCells", "clipList", "clipPieces", "brickSubBegin", "subTriBegin"};
 constexpr VkDeviceSize kScanChunk = 1024;
-// (input, output) of the scans: triangles -> pair offsets, run flags -> brick ids (then tree node
-// ids per level), sub-cells -> list offsets (scratch), entries -> fine pair offsets, brick masks
-// (their popcounts, pipeline scanMasks) -> the bricks' first occupied sub-cells.
+// (input, output) of the scans: triangles -> pair offsets, run flags -> brick ids, the bricks'
+// sub-cell entries -> their first list entries, tree flags -> node ids, brick masks (their
+// popcounts, pipeline scanMasks) -> the bricks' first occupied sub-cells.
 constexpr std::uint32_t kScanIo[kScanSets][2] = {{BVX_B_TRI_ENTRIES, BVX_B_TRI_ENTRY_BEGIN},
                                                  {BVX_B_RUN_FLAGS, BVX_B_RUN_SCAN},
-                                                 {BVX_B_SUB_COUNT, BVX_B_BRICK_TRI_BEGIN},
-                                                 {BVX_B_ENTRY_SUBS, BVX_B_ENTRY_SUB_BEGIN},
+                                                 {BVX_B_BRICK_SUBS, BVX_B_BRICK_ENTRY_BEGIN},
+                                                 {BVX_B_TREE_FLAGS, BVX_B_TREE_SCAN},
                                                  {BVX_B_BRICK_MASK, BVX_B_BRICK_SUB_BEGIN}};
 }  // namespace
 
@@ -42,23 +42,21 @@ VkDeviceSize bindingBytes(std::uint32_t b, const FrameSizes& s) {
         case BVX_B_CLIP_LIST: return s.triangles * u;
         case BVX_B_CLIP_PIECES: return s.clipCap * BVX_MAX_PIECES * 36;
         case BVX_B_TREE: return kTopBytes + s.nodeCap * sizeof(TreeNode);
-        case BVX_B_BRICK_NODE: return s.brickCap * u;
         case BVX_B_CELL_TRI_BEGIN: return (s.brickCap + 1) * u;
-        // Over entries, then over the bricks of every tree level below the top.
-        case BVX_B_RUN_SCAN: return (std::max(s.cellCap, treeFlagCap(s)) + 1) * u;
-        case BVX_B_RUN_FLAGS: return std::max(s.cellCap, treeFlagCap(s)) * u;
-        case BVX_B_CELL_TRIS: case BVX_B_ENTRY_KEY: case BVX_B_PAIR_KEYS: case BVX_B_PAIR_VALUES: case BVX_B_ENTRY_SUBS:
-            return s.cellCap * u;
-        case BVX_B_ENTRY_SUB_BEGIN: return (s.cellCap + 1) * u;
+        case BVX_B_RUN_SCAN: return (s.cellCap + 1) * u;
+        case BVX_B_RUN_FLAGS: return s.cellCap * u;
+        case BVX_B_TREE_FLAGS: return treeFlagCap(s) * u;
+        case BVX_B_TREE_SCAN: return (treeFlagCap(s) + 1) * u;
+        case BVX_B_CELL_TRIS: case BVX_B_ENTRY_KEY: case BVX_B_PAIR_KEYS: case BVX_B_PAIR_VALUES: return s.cellCap * u;
         case BVX_B_ENTRY_MASK: return s.cellCap * 8;
         case BVX_B_BRICK_CELL: return s.brickCap * u;
         case BVX_B_BRICK_MASK: return s.brickCap * 8;
-        case BVX_B_SUB_COUNT: return subs * u;
-        case BVX_B_BRICK_TRI_BEGIN: return (subs + 1) * u;
+        case BVX_B_BRICK_SUBS: return s.brickCap * u;
+        case BVX_B_BRICK_ENTRY_BEGIN: return (s.brickCap + 1) * u;
         case BVX_B_BRICK_SUB_BEGIN: return (s.brickCap + 1) * u;
         // Occupied sub-cells are at most bricks * 64 and at most the sub-cell entries (the shaders' subCellCap()).
         case BVX_B_SUB_TRI_BEGIN: return (std::min(subs, s.subCap) + 1) * u;
-        case BVX_B_BRICK_TRIS: case BVX_B_FINE_KEYS: case BVX_B_FINE_VALUES: case BVX_B_FINE_KEYS_SORTED: return s.subCap * u;
+        case BVX_B_BRICK_TRIS: return s.subCap * u;
         default: return 0;
     }
 }
@@ -92,7 +90,7 @@ Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescrip
         buffers[b] = *r;
     }
     const VkDeviceSize chunks =
-        (std::max({s.brickCap * kBrickCells + 1, s.triangles + 1, s.cellCap + 1, treeFlagCap(s) + 1}) + kScanChunk - 1) / kScanChunk;
+        (std::max({s.brickCap + 1, s.triangles + 1, s.cellCap + 1, treeFlagCap(s) + 1}) + kScanChunk - 1) / kScanChunk;
     // One region of chunk totals per scan set, so that scans of different sets may share a step.
     if (!partials.buffer || partialsStride < chunks) {
         descriptorsStale = true;
@@ -151,10 +149,6 @@ Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescrip
                                     B[BVX_B_CELL_TRIS].buffer, info, offsetof(FrameInfo, cellEntries), s.cellCap);
         !st)
         return st;
-    if (Status st = fineSort.bind(ctx, pl.radix, B[BVX_B_FINE_KEYS].buffer, B[BVX_B_FINE_VALUES].buffer, B[BVX_B_FINE_KEYS_SORTED].buffer,
-                                  B[BVX_B_BRICK_TRIS].buffer, info, offsetof(FrameInfo, subCellEntries), s.subCap);
-        !st)
-        return st;
     descriptorsStale = false;
     return Status::ok();
 }
@@ -211,7 +205,6 @@ void FrameResources::destroy(const Context& ctx) {
     for (Buffer* b : {&partials, &readback, &upload}) destroyBuffer(ctx, *b);
     partialsStride = 0;
     coarseSort.destroy(ctx);
-    fineSort.destroy(ctx);
     frameSet = VK_NULL_HANDLE;  // freed with the pool
 }
 

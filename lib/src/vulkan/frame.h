@@ -26,10 +26,10 @@ struct FrameSizes {
 };
 
 // Timestamps of a frame: start, then after grid, setup, coarse count / scans / fill / sort, bricks,
-// fine count / scans / fill, the tree (stage bricks), fine sort (kPassNames).
-inline constexpr std::uint32_t kStamps = 13;
+// fine count (with the tree's flags) / scans (with the tree's) / fill (with the tree's nodes) (kPassNames).
+inline constexpr std::uint32_t kStamps = 11;
 inline constexpr const char* kPassNames[kStamps - 1] = {"grid", "setup", "coarse.count", "coarse.scan", "coarse.fill", "coarse.sort",
-                                                       "bricks", "fine.count", "fine.scan", "fine.fill", "bricks.tree", "fine.sort"};
+                                                       "bricks", "fine.count", "fine.scan", "fine.fill"};
 // Every frame buffer has this many bytes past its capacity, filled with kGuardWord when the buffer
 // is made: a guard band that no pass may touch (checked by the tests after overflowing frames).
 inline constexpr VkDeviceSize kGuardBytes = 64;
@@ -59,7 +59,7 @@ public:
     Buffer upload;     // host-visible InTri staging for host meshes
     VkDescriptorSet frameSet = VK_NULL_HANDLE;
     VkDescriptorSet scanSets[kScanSets] = {};
-    RadixSorter coarseSort, fineSort;
+    RadixSorter coarseSort;
     FrameSizes capacity;  // what the buffers hold now
     VkBuffer boundInput = VK_NULL_HANDLE;
     bool guardsPending = false;  // guard bands to fill at the next recorded frame

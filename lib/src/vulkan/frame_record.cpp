@@ -179,18 +179,34 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     // Exclusive scan of up to `bound` elements (count from FrameInfo word countSlot when given),
     // with the chunk passes sized by the DispatchArgs at `indirect` when given (at least one group
     // per 1024 elements; surplus groups return at once); `pipe`: a variant of scan.comp (scanMasks).
-    auto scan = [&](std::uint32_t set, std::uint64_t bound, std::uint32_t totalSlot, std::uint32_t countSlot,
-                    std::uint32_t countScale, long indirect, const Pipeline* pipe = nullptr) {
-        const Pipeline& sp0 = pipe ? *pipe : P.scan;
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, sp0.pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, sp0.layout, 0, 1, &f.scanSets[set], 0, nullptr);
-        const std::uint32_t doneSlot = BVX_DONE_FIRST + done++;
+    // Scans that share their two dependent steps (their reduce passes, a barrier, their apply
+    // passes, a barrier): exclusive scans of up to `bound` elements (count from FrameInfo word
+    // countSlot times countScale when given), the passes sized by the DispatchArgs at `indirect`
+    // when given (at least one group per 1024 elements, and one group at least: the last reduce
+    // workgroup writes the total; surplus groups return at once); `pipe`: a variant of scan.comp.
+    struct Scan {
+        std::uint32_t set;
+        std::uint64_t bound;
+        std::uint32_t totalSlot, countSlot, countScale;
+        long indirect;
+        const Pipeline* pipe = nullptr;
+    };
+    auto scans = [&](std::initializer_list<Scan> list) {
+        std::uint32_t doneSlot[kScanSets];
+        std::uint32_t i = 0;
+        for (std::size_t k = 0; k < list.size(); ++k) doneSlot[i++] = BVX_DONE_FIRST + done++;
         for (std::uint32_t mode : {0u, 2u}) {
-            ScanPush sp{std::uint32_t(bound), mode, countSlot, countScale, totalSlot, std::uint32_t(set * f.partialsStride), doneSlot, 0};
-            vkCmdPushConstants(cmd, sp0.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof sp, &sp);
-            // At least one workgroup: the reduce pass's last one writes the total.
-            if (indirect >= 0) vkCmdDispatchIndirect(cmd, info, VkDeviceSize(indirect));
-            else dispatchLinear(cmd, std::max<std::uint64_t>(1, groupsFor(bound, 1024)));
+            i = 0;
+            for (const Scan& s : list) {
+                const Pipeline& sp = s.pipe ? *s.pipe : P.scan;
+                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, sp.pipeline);
+                vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, sp.layout, 0, 1, &f.scanSets[s.set], 0, nullptr);
+                ScanPush push{std::uint32_t(s.bound), mode, s.countSlot, s.countScale, s.totalSlot,
+                              std::uint32_t(s.set * f.partialsStride), doneSlot[i++], 0};
+                vkCmdPushConstants(cmd, sp.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+                if (s.indirect >= 0) vkCmdDispatchIndirect(cmd, info, VkDeviceSize(s.indirect));
+                else dispatchLinear(cmd, std::max<std::uint64_t>(1, groupsFor(s.bound, 1024)));
+            }
             passBarrier(cmd);
         }
     };
@@ -217,7 +233,7 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     run(P.coarseCountBig, 0, 0, offsetof(FrameInfo, bigArgs));
     passBarrier(cmd);
     stamp(3);
-    scan(0, n, BVX_INFO_SLOT(cellEntries), kNoSlot, 1, -1);
+    scans({{0, n, BVX_INFO_SLOT(cellEntries), kNoSlot, 1, -1}});
     args(2);
     stamp(4);
     run(P.coarseCopy, 0, triGroups);  // the three fills write other triangles' slots: no barrier between
@@ -230,42 +246,32 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     // bricks: run flags over the sorted entries -> scan -> ids (and the bricks' masks and counts cleared)
     run(P.bricks, 1, 0, offsetof(FrameInfo, entryArgs));
     passBarrier(cmd);
-    scan(1, cap.cellCap, BVX_INFO_SLOT(bricks), BVX_INFO_SLOT(cellEntries), 1, offsetof(FrameInfo, entryScanArgs));
+    scans({{1, cap.cellCap, BVX_INFO_SLOT(bricks), BVX_INFO_SLOT(cellEntries), 1, offsetof(FrameInfo, entryScanArgs)}});
     args(3);
     run(P.bricks, 2, 0, offsetof(FrameInfo, entryArgs));
     passBarrier(cmd);
     stamp(7);
-    // fine: masks and counts -> scans -> pairs in entry order -> sort by sub-cell
+    // fine: each entry's sub-cell mask (and per brick: the mask, its sub-cell entries), beside the
+    // tree's node-start flags of every level
     run(P.fineCount, 0, 0, offsetof(FrameInfo, entryArgs));
-    passBarrier(cmd);
-    stamp(8);
-    scan(2, cap.brickCap * kBrickCells, BVX_INFO_SLOT(subCellEntries), BVX_INFO_SLOT(bricks), kBrickCells,
-         offsetof(FrameInfo, subScanArgs));
-    scan(3, cap.cellCap, kNoSlot, BVX_INFO_SLOT(cellEntries), 1, offsetof(FrameInfo, entryScanArgs));
-    args(4);
-    // The compact sub-cell index: the masks' popcounts scanned into brickSubBegin (the total,
-    // occupiedSubCells, at [bricks]); subTriBegin's last entry and its capacity check (args 6).
-    scan(4, cap.brickCap, BVX_INFO_SLOT(occupiedSubCells), BVX_INFO_SLOT(bricks), 1, offsetof(FrameInfo, brickScanArgs), &P.scanMasks);
-    args(6);
-    stamp(9);
-    // The fine pairs, and the occupied sub-cells' list offsets compacted from the per-sub-cell scan
-    // into subTriBegin (independent: one barrier).
-    run(P.fineFill, 0, 0, offsetof(FrameInfo, entryArgs));
-    run(P.bricksCompact, 0, 0, offsetof(FrameInfo, brickArgs));
-    passBarrier(cmd);
-    stamp(10);
-    // The tree over the bricks, every level at once: the node-start flags of all levels -> one scan
-    // (node ids, and the node count) -> the nodes (after the fine fill: it reuses runFlags / runScan,
-    // which gave the entries their bricks).
     run(P.tree, 0, 0, offsetof(FrameInfo, brickArgs));
     passBarrier(cmd);
-    scan(1, std::uint64_t(maxTreeLevels() - 1) * cap.brickCap, BVX_INFO_SLOT(nodes), BVX_INFO_SLOT(treeFlags), 1,
-         offsetof(FrameInfo, treeScanArgs));
+    stamp(8);
+    // Three scans: the bricks' sub-cell entries (-> each brick's first list entry; the total,
+    // subCellEntries), their masks' popcounts (-> each brick's first occupied sub-cell;
+    // occupiedSubCells) and the tree's flags (-> node ids; the node count). One after another: each
+    // writes its total into FrameInfo, which the others read (as synchronization validation sees it).
+    scans({{2, cap.brickCap, BVX_INFO_SLOT(subCellEntries), BVX_INFO_SLOT(bricks), 1, offsetof(FrameInfo, brickScanArgs)}});
+    scans({{4, cap.brickCap, BVX_INFO_SLOT(occupiedSubCells), BVX_INFO_SLOT(bricks), 1, offsetof(FrameInfo, brickScanArgs), &P.scanMasks}});
+    scans({{3, std::uint64_t(maxTreeLevels() - 1) * cap.brickCap, BVX_INFO_SLOT(nodes), BVX_INFO_SLOT(treeFlags), 1,
+            offsetof(FrameInfo, treeScanArgs)}});
+    stamp(9);
+    // The sub-cell lists, a workgroup per brick, and the tree's nodes (independent: one barrier).
+    run(P.fineFill, 0, 0, offsetof(FrameInfo, brickGroupArgs));
     run(P.tree, 1, 0, offsetof(FrameInfo, brickArgs));
     passBarrier(cmd);
-    stamp(11);
-    f.fineSort.record(cmd, keyBitsFor(cap.brickCap * kBrickCells));
-    stamp(12);
+    args(4);
+    stamp(10);
     if (done > BVX_DONE_WORDS) return Status(ErrorCode::DeviceError, "frame recording: more scans than done words (BVX_DONE_WORDS)");
     // The result for whoever reads it next on this queue, and FrameInfo for the host a frame later.
     memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,

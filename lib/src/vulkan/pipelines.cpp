@@ -4,7 +4,6 @@
 
 #include "args_spv.h"
 #include "bounds_spv.h"
-#include "bricks_compact_spv.h"
 #include "bricks_spv.h"
 #include "coarse_count_big_spv.h"
 #include "coarse_copy_spv.h"
@@ -42,7 +41,6 @@ Status Pipelines::create(const Context& ctx) {
         {&coarseFillBig, coarse_fill_big_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "coarse_fill_big"},
         {&coarseCopy, coarse_copy_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "coarse_copy"},
         {&bricks, bricks_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "bricks"},
-        {&bricksCompact, bricks_compact_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "bricks_compact"},
         {&tree, tree_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "tree"},
         {&fineCount, fine_count_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "fine_count"},
         {&fineFill, fine_fill_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "fine_fill"},
@@ -69,7 +67,7 @@ Status Pipelines::create(const Context& ctx) {
 }
 
 void Pipelines::destroy(const Context& ctx) {
-    for (Pipeline* p : {&setup, &setupClip, &coarseCount, &coarseFill, &coarseCountBig, &coarseFillBig, &coarseCopy, &bricks, &bricksCompact, &tree, &fineCount, &fineFill, &scan, &scanMasks, &bounds, &grid, &args, &gather})
+    for (Pipeline* p : {&setup, &setupClip, &coarseCount, &coarseFill, &coarseCountBig, &coarseFillBig, &coarseCopy, &bricks, &tree, &fineCount, &fineFill, &scan, &scanMasks, &bounds, &grid, &args, &gather})
         destroyPipeline(ctx, *p);
     radix.destroy(ctx);
 }
