@@ -134,6 +134,77 @@ void rakeScan(uint rows, bool exclusive) {
 }
 
 #if RADIX_MODE == 1 || RADIX_MODE == 4
+// Histogram half `h` (passes alternate between the two halves of the hist buffer): entry (digit d,
+// tile) of the digit-major layout.
+uint histAt(uint h, uint d, uint tiles, uint tile) { return h * pc.histStride + d * tiles + tile; }
+
+shared bool sLast;
+
+// Called by every workgroup of a pass once its histogram work is written: the last one to arrive
+// (done counter `done`, zeroed by `args`) scans half h's first `entries` entries in place. Nobody
+// waits: the others leave. Call from uniform control flow.
+void lastTileScans(uint done, uint tiles, uint h, uint entries) {
+    uint t = gl_LocalInvocationID.x;
+    memoryBarrierBuffer();
+    barrier();
+    if (t == 0u) sLast = atomicAdd(state[RADIX_STATE_DONE + done], 1u) == tiles - 1u;
+    barrier();
+    if (!sLast) return;
+    memoryBarrierBuffer();
+    uint base0 = h * pc.histStride;
+    uint carry = 0u;
+    for (uint base = 0u; base < entries; base += SCAN_BLOCK) {
+        uint first = base + t * SCAN_K;
+        uint v[SCAN_K];
+        uint sum = 0u;
+        for (uint j = 0u; j < SCAN_K; ++j) {
+            uint i = first + j;
+            uint x = i < entries ? hist[base0 + i] : 0u;
+            v[j] = sum;
+            sum += x;
+        }
+        sScan[sIdx(0u, t)] = sum;
+        rakeScan(1u, true);
+        uint off = carry + sScan[sIdx(0u, t)];
+        for (uint j = 0u; j < SCAN_K; ++j) {
+            uint i = first + j;
+            if (i < entries) hist[base0 + i] = off + v[j];
+        }
+        carry += sTotal[0];
+    }
+}
+
+// The next pass's tile histogram, counted while scattering (so that pass needs no hist pass of its
+// own): a pair of digit d goes to output tile dst / TILE, and this tile's pairs of one digit fill a
+// contiguous run of at most TILE outputs, so at most two output tiles per digit: sNext counts
+// (digit, which of its two tiles, next digit) in shared memory, flushed with one atomic per
+// nonzero count into the other half of hist (zeroed by the tiles that read it in the pass before).
+shared uint sNext[MAX_BINS * 2u * MAX_BINS];
+shared uint sFirstTile[MAX_BINS];
+
+void clearNext() {
+    for (uint i = gl_LocalInvocationID.x; i < MAX_BINS * 2u * MAX_BINS; i += THREADS) sNext[i] = 0u;
+}
+void countNext(uint key, uint d, uint dst) {
+    if (pc.nextBits == 0u) return;
+    uint nd = (key >> (pc.shift + pc.bits)) & ((1u << pc.nextBits) - 1u);
+    uint slot = dst / TILE - sFirstTile[d];
+    atomicAdd(sNext[(d * 2u + slot) * MAX_BINS + nd], 1u);
+}
+// After every pair was counted (call from uniform control flow): the counts into half h, then the
+// last tile scans it.
+void flushNext(uint tiles, uint h) {
+    if (pc.nextBits == 0u) return;
+    barrier();
+    for (uint i = gl_LocalInvocationID.x; i < MAX_BINS * 2u * MAX_BINS; i += THREADS) {
+        uint c = sNext[i];
+        if (c == 0u) continue;
+        uint d = i / (2u * MAX_BINS), slot = (i / MAX_BINS) & 1u, nd = i % MAX_BINS;
+        atomicAdd(hist[histAt(h, nd, tiles, sFirstTile[d] + slot)], c);
+    }
+    lastTileScans(pc.shift / RADIX_DIGIT_BITS + 1u, tiles, h, (1u << pc.nextBits) * tiles);
+}
+
 // ---- per-tile digit counting, shared by hist and scatter. Invocation t owns the run of K consecutive pairs
 // at tile * TILE + t * K; a whole tile is read as uvec4s, the last one pair by pair up to n.
 
@@ -189,9 +260,7 @@ uint packedCount(uint word, uint d) { return (word >> ((d & 1u) * 16u)) & 0xFFFF
 #endif
 
 #if RADIX_MODE == 1
-// ---- hist
-
-shared bool sLast;
+// ---- hist (the first pass only: later passes' histograms are counted by the scatter before them)
 
 void main() {
     uint n = state[RADIX_STATE_N], tiles = state[RADIX_STATE_TILES];
@@ -218,35 +287,9 @@ void main() {
         }
     }
     scanCounts(counts, last, false);
-    if (t < (1u << pc.bits)) hist[t * tiles + tile] = packedCount(sTotal[t >> 1u], t);
-    memoryBarrierBuffer();
-    barrier();
-    if (t == 0u) sLast = atomicAdd(state[RADIX_STATE_DONE + pc.shift / RADIX_DIGIT_BITS], 1u) == tiles - 1u;
-    barrier();
-    if (!sLast) return;  // uniform: the last tile scans
-    memoryBarrierBuffer();
-    // Exclusive scan of the digit-major histogram, SCAN_BLOCK entries per round.
-    uint entries = (1u << pc.bits) * tiles;
-    uint carry = 0u;
-    for (uint base = 0u; base < entries; base += SCAN_BLOCK) {
-        uint first = base + t * SCAN_K;
-        uint v[SCAN_K];
-        uint sum = 0u;
-        for (uint j = 0u; j < SCAN_K; ++j) {
-            uint i = first + j;
-            uint x = i < entries ? hist[i] : 0u;
-            v[j] = sum;
-            sum += x;
-        }
-        sScan[sIdx(0u, t)] = sum;
-        rakeScan(1u, true);
-        uint off = carry + sScan[sIdx(0u, t)];
-        for (uint j = 0u; j < SCAN_K; ++j) {
-            uint i = first + j;
-            if (i < entries) hist[i] = off + v[j];
-        }
-        carry += sTotal[0];
-    }
+    if (t < (1u << pc.bits)) hist[histAt(0u, t, tiles, tile)] = packedCount(sTotal[t >> 1u], t);
+    if (t < MAX_BINS) hist[histAt(1u, t, tiles, tile)] = 0u;  // the first scatter counts into half 1
+    lastTileScans(0u, tiles, 0u, (1u << pc.bits) * tiles);
 }
 
 #elif RADIX_MODE == 4 && !RADIX_REORDER
@@ -259,19 +302,25 @@ void main() {
     uint tile = groupIndex();
     if (tile >= tiles) return;  // whole workgroup
     uint t = gl_LocalInvocationID.x;
-    if (t < (1u << pc.bits)) {
-        uint e = t * tiles + tile;
-        sDigitBase[t] = hist[e];
+    uint h = (pc.shift / RADIX_DIGIT_BITS) & 1u;
+    if (t < MAX_BINS) {
+        uint e = histAt(h, t, tiles, tile);
+        uint base = t < (1u << pc.bits) ? hist[e] : 0u;
+        sDigitBase[t] = base;
+        sFirstTile[t] = base / TILE;
+        hist[e] = 0u;  // this tile's column, read: zero for the pass after next to count into
     }
+    clearNext();
     uint keys[K];
     uint valid = loadRun(tile, n, keys);
     uint before[(K + 7u) / 8u], last;
     uint64_t counts = countRun(keys, valid, before, last);
-    scanCounts(counts, last, true);  // its barriers also publish sDigitBase
+    scanCounts(counts, last, true);  // its barriers also publish sDigitBase, sFirstTile and sNext
     uint dst[K];
     for (uint j = 0u; j < K; ++j) {
         uint d = digitOf(keys[j]);
         dst[j] = sDigitBase[d] + packedCount(sScan[sIdx(d >> 1u, t)], d) + ((before[j / 8u] >> (4u * (j % 8u))) & 0xFu);
+        if (j < valid) countNext(keys[j], d, dst[j]);
     }
     uint first = tile * TILE + t * K;
     if (valid == K) {
@@ -289,6 +338,7 @@ void main() {
             valuesDst[dst[j]] = valuesSrc[first + j];
         }
     }
+    flushNext(tiles, h ^ 1u);
 }
 
 #elif RADIX_MODE == 4
@@ -305,10 +355,13 @@ void main() {
     if (tile >= tiles) return;  // whole workgroup
     uint t = gl_LocalInvocationID.x;
     uint bins = 1u << pc.bits;
-    if (t < bins) {
-        uint e = t * tiles + tile;
-        sDigitBase[t] = hist[e];
+    uint h = (pc.shift / RADIX_DIGIT_BITS) & 1u;
+    if (t < MAX_BINS) {
+        uint e = histAt(h, t, tiles, tile);
+        sDigitBase[t] = t < bins ? hist[e] : 0u;
+        hist[e] = 0u;  // this tile's column, read: zero for the pass after next to count into
     }
+    clearNext();
     uint keys[K];
     uint valid = loadRun(tile, n, keys);
     uint first = tile * TILE + t * K;
@@ -328,6 +381,7 @@ void main() {
         uint start = 0u;
         for (uint d = 0u; d < t; ++d) start += packedCount(sTotal[d >> 1u], d);
         sTileStart[t] = start;
+        sFirstTile[t] = sDigitBase[t] / TILE;  // the digit's first output
         sDigitBase[t] -= start;
     }
     barrier();
@@ -344,8 +398,10 @@ void main() {
         uint p = j * THREADS + t;
         if (p < inTile) {
             uint key = sReorder[p];
-            dst[j] = sDigitBase[digitOf(key)] + p;
+            uint d = digitOf(key);
+            dst[j] = sDigitBase[d] + p;
             keysDst[dst[j]] = key;
+            countNext(key, d, dst[j]);
         }
     }
     barrier();
@@ -356,6 +412,7 @@ void main() {
         uint p = j * THREADS + t;
         if (p < inTile) valuesDst[dst[j]] = sReorder[p];
     }
+    flushNext(tiles, h ^ 1u);
 }
 #endif
 #endif

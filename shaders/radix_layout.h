@@ -45,6 +45,8 @@ struct RadixPush {
     uint capacity;    // pairs the buffers hold: the count is clamped to it
     uint countIndex;  // uint index of the count in countBuf
     uint maxGroupsX;  // maxComputeWorkGroupCount[0]
+    uint histStride;  // words of one half of the hist buffer (passes alternate between the halves)
+    uint nextBits;    // digit width of the next pass (its histogram counted by this scatter), 0 after the last
 };
 #ifdef __cplusplus
 }  // namespace bvx::vk::radix

@@ -98,7 +98,9 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     }
     // Writes of earlier commands (the previous use of this slot's buffers, the caller's input)
     // before this frame's transfers and shaders.
-    memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+    // (DRAW_INDIRECT: the sorter's state, read as indirect arguments by the slot's previous frame, is
+    // written again by this one's.)
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT,
                   VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT,
                   VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                   VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
@@ -239,9 +241,10 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     run(P.coarseCopy, 0, triGroups);  // the three fills write other triangles' slots: no barrier between
     run(P.coarseFill, 0, 0, offsetof(FrameInfo, manyArgs));
     run(P.coarseFillBig, 0, 0, offsetof(FrameInfo, bigArgs));
+    f.coarseSort.recordArgs(cmd);  // reads cellEntries, writes only the sorter's state: beside the fills
     passBarrier(cmd);
     stamp(5);
-    f.coarseSort.record(cmd, keyBitsFor(cap.cells));
+    f.coarseSort.record(cmd, keyBitsFor(cap.cells), true);
     stamp(6);
     // bricks: run flags over the sorted entries -> scan -> ids (and the bricks' masks and counts cleared)
     run(P.bricks, 1, 0, offsetof(FrameInfo, entryArgs));

@@ -45,9 +45,10 @@ Status invalid(const std::string& what) { return Status(ErrorCode::InvalidArgume
 
 Status RadixSortPipelines::create(const Context& ctx, RadixScatter scatterKind) {
     // Shared memory of the reordering scatter: the raking scan (8 rows of 16-bit counter pairs, padded), two
-    // 16-entry tables and the tile.
+    // 16-entry tables, the tile and the next digit's counts.
     constexpr std::uint32_t kReorderShared =
-        4 * (8 * (RADIX_THREADS + RADIX_THREADS / 8) + 8 * (RADIX_THREADS / 8 + 1) + 8 + 2 * RADIX_MAX_BINS + RADIX_TILE);
+        4 * (8 * (RADIX_THREADS + RADIX_THREADS / 8) + 8 * (RADIX_THREADS / 8 + 1) + 8 + 2 * RADIX_MAX_BINS + RADIX_TILE) +
+        4 * (2 * RADIX_MAX_BINS * RADIX_MAX_BINS + RADIX_MAX_BINS + 1);  // the next digit's counts
     const std::uint32_t shared = ctx.limits().maxComputeSharedMemorySize;
     if (scatterKind == RadixScatter::Reordered && shared < kReorderShared)
         return Status(ErrorCode::Unsupported, "radix sort: the reordering scatter needs " + std::to_string(kReorderShared) +
@@ -110,7 +111,7 @@ Status RadixSorter::bind(const Context& ctx, const RadixSortPipelines& pipelines
     bool rewrite = false;
     if (mHist.buffer == VK_NULL_HANDLE || capacity > mScratchCapacity) {
         destroyScratch(ctx);
-        auto h = createBuffer(ctx, histEntries(capacity) * 4, MemoryKind::Device);
+        auto h = createBuffer(ctx, 2 * histEntries(capacity) * 4, MemoryKind::Device);  // two halves
         if (!h) return fail(h.status());
         mHist = *h;
         auto s = createBuffer(ctx, RADIX_STATE_WORDS * 4, MemoryKind::Device, VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
@@ -189,7 +190,7 @@ Status RadixSorter::bind(const Context& ctx, const RadixSortPipelines& pipelines
     return Status::ok();
 }
 
-void RadixSorter::record(VkCommandBuffer cmd, std::uint32_t keyBits) const {
+void RadixSorter::record(VkCommandBuffer cmd, std::uint32_t keyBits, bool argsRecorded) const {
     if (!mPipelines) return;
     const RadixSortPipelines& p = *mPipelines;
     keyBits = std::clamp<std::uint32_t>(keyBits, 1, 32);
@@ -200,6 +201,7 @@ void RadixSorter::record(VkCommandBuffer cmd, std::uint32_t keyBits) const {
     push.capacity = static_cast<std::uint32_t>(mCapacity);
     push.countIndex = mCountIndex;
     push.maxGroupsX = mGroupsXCap > 0 ? std::min(mGroupsXCap, mMaxGroupsX) : mMaxGroupsX;
+    push.histStride = static_cast<std::uint32_t>(histEntries(mScratchCapacity));
     auto dispatch = [&](const Pipeline& pipe, VkDescriptorSet set, bool indirect, VkDeviceSize argsWord) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipe.pipeline);
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipe.layout, 0, 1, &set, 0, nullptr);
@@ -209,29 +211,48 @@ void RadixSorter::record(VkCommandBuffer cmd, std::uint32_t keyBits) const {
     };
     auto computeToCompute = [&] { memoryBarrier(cmd, kCompute, VK_ACCESS_SHADER_WRITE_BIT, kCompute, kReadWrite); };
 
-    // A sort recorded earlier in this command buffer may still read the state buffer as indirect args.
-    memoryBarrier(cmd, VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | kCompute, 0, kCompute, 0);
-    dispatch(p.args, mSets[0], false, 0);
-    memoryBarrier(cmd, kCompute, VK_ACCESS_SHADER_WRITE_BIT, kCompute | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT,
-                  kReadWrite | VK_ACCESS_INDIRECT_COMMAND_READ_BIT);
+    if (!argsRecorded) {
+        // A sort recorded earlier in this command buffer may still read the state buffer as indirect args.
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | kCompute, 0, kCompute, 0);
+        recordArgs(cmd);
+        memoryBarrier(cmd, kCompute, VK_ACCESS_SHADER_WRITE_BIT, kCompute | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT,
+                      kReadWrite | VK_ACCESS_INDIRECT_COMMAND_READ_BIT);
+    }
 
     // Set 0 reads the inputs and writes the outputs, set 1 the other way round. Pass k reads set (k & 1)
     // for an odd pass count, so the last (even) pass writes the outputs; for an even count the first
     // histogram also copies inputs -> outputs and pass k then reads set (~k & 1).
+    // One histogram pass (the first digit's); each scatter counts the next digit's histogram.
     for (std::uint32_t pass = 0; pass < passes; ++pass) {
         push.shift = pass * RADIX_DIGIT_BITS;
         push.bits = std::min<std::uint32_t>(RADIX_DIGIT_BITS, keyBits - push.shift);
+        push.nextBits = pass + 1 < passes ? std::min<std::uint32_t>(RADIX_DIGIT_BITS, keyBits - push.shift - push.bits) : 0;
         VkDescriptorSet set = mSets[evenPasses ? (~pass & 1u) : (pass & 1u)];
-        const bool copy = evenPasses && pass == 0;
-        push.flags = copy ? RADIX_FLAG_COPY : 0;
-        dispatch(p.hist, copy ? mSets[0] : set, true, RADIX_STATE_TILE_ARGS);  // and its last tile's scan
-        computeToCompute();
-        push.flags = 0;
-        dispatch(p.scatter, set, true, RADIX_STATE_TILE_ARGS);
+        if (pass == 0) {
+            const bool copy = evenPasses;
+            push.flags = copy ? RADIX_FLAG_COPY : 0;
+            dispatch(p.hist, copy ? mSets[0] : set, true, RADIX_STATE_TILE_ARGS);  // and its last tile's scan
+            computeToCompute();
+            push.flags = 0;
+        }
+        dispatch(p.scatter, set, true, RADIX_STATE_TILE_ARGS);  // and the next digit's histogram and scan
         if (pass + 1 < passes) computeToCompute();
     }
     memoryBarrier(cmd, kCompute, VK_ACCESS_SHADER_WRITE_BIT, kCompute | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT,
                   kReadWrite | VK_ACCESS_INDIRECT_COMMAND_READ_BIT);
+}
+
+void RadixSorter::recordArgs(VkCommandBuffer cmd) const {
+    if (!mPipelines) return;
+    RadixPush push{};
+    push.capacity = static_cast<std::uint32_t>(mCapacity);
+    push.countIndex = mCountIndex;
+    push.maxGroupsX = mGroupsXCap > 0 ? std::min(mGroupsXCap, mMaxGroupsX) : mMaxGroupsX;
+    const Pipeline& pipe = mPipelines->args;
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipe.pipeline);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipe.layout, 0, 1, &mSets[0], 0, nullptr);
+    vkCmdPushConstants(cmd, pipe.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
+    vkCmdDispatch(cmd, 1, 1, 1);
 }
 
 void RadixSorter::destroyScratch(const Context& ctx) {

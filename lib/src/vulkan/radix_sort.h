@@ -1,6 +1,8 @@
 // A deterministic, stable GPU radix sort of (uint32 key, uint32 value) pairs whose count lives on the GPU
-// (shaders/radix.comp). LSD, 4-bit digits, reduce-then-scan: per pass a tile histogram (whose last tile to
-// finish scans the digit-major histograms) and a scatter by stable in-tile rank, two dependent steps; O(n * ceil(keyBits / 4)) whatever the
+// (shaders/radix.comp). LSD, 4-bit digits, reduce-then-scan: one tile histogram pass for the first digit
+// (whose last tile to finish scans the digit-major histogram), then per digit one scatter by stable in-tile
+// rank that also counts the next digit's tile histogram (and its last tile scans it): 1 + passes dependent
+// steps; O(n * ceil(keyBits / 4)) whatever the
 // key distribution, no readback, no wait, no inter-workgroup forward-progress assumption. Everything is
 // recorded into the caller's command buffer; the dispatches are sized on the GPU (indirect) from the count.
 //
@@ -30,7 +32,7 @@ struct RadixSortPipelines {
 
 // Push constants of shaders/radix.comp.
 using RadixPush = radix::RadixPush;  // shaders/radix_layout.h
-static_assert(sizeof(RadixPush) == 24);
+static_assert(sizeof(RadixPush) == 32);
 
 // One sort site: scratch buffers and descriptor sets bound to the caller's buffers.
 class RadixSorter {
@@ -62,7 +64,15 @@ public:
     // < 2^keyBits. Only [0, n) of keysOut/valuesOut is written; keysIn/valuesIn [0, n) are clobbered when
     // keyBits > 4. Several sorts (of one or several sorters) may follow one another in one command buffer.
     // Recordings of one sorter share its scratch: they must not run concurrently. A no-op while unbound.
-    void record(VkCommandBuffer cmd, std::uint32_t keyBits) const;
+    // argsRecorded: the caller recorded recordArgs() itself, so the sort starts with its first pass.
+    void record(VkCommandBuffer cmd, std::uint32_t keyBits, bool argsRecorded = false) const;
+    // The sort's first dispatch (one invocation: the clamped count, the tiles, the indirect sizes, the
+    // done counters), for a caller that folds it into a step of its own: after the count is written
+    // and visible and after every earlier indirect read of this sorter's state (an execution
+    // dependency from VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT), beside passes that write neither the
+    // count's buffer nor this sorter's; then a compute-write -> compute + indirect-read barrier and
+    // record(cmd, keyBits, true). Writes only the sorter's state buffer.
+    void recordArgs(VkCommandBuffer cmd) const;
 
     void destroy(const Context& ctx);
 
@@ -72,8 +82,8 @@ public:
 
     bool bound() const { return mPipelines != nullptr; }
     std::uint64_t capacity() const { return mCapacity; }
-    // Device memory of the scratch buffers: hist (16 uints per tile of the scratch capacity) and
-    // state (16 uints): about capacity / 64 bytes.
+    // Device memory of the scratch buffers: hist (two halves of 16 uints per tile of the scratch capacity) and
+    // state (16 uints): about capacity / 32 bytes.
     VkDeviceSize scratchBytes() const { return mHist.size + mState.size; }
 
 private:
