@@ -38,7 +38,10 @@ void main() {
         info.treeFlags = brickCount() * (treeLevels() - 1u);
         info.treeScanArgs = scanArgsFor(info.treeFlags);
         if (info.bricks <= pc.brickCap) cellTriBegin[info.bricks] = entryCount();
-    } else if (pc.mode == 4u) {  // after the fine fill and the tree's nodes
+    } else if (pc.mode == 4u) {  // after the fine fill and the tree's nodes: the three scans' totals
+        info.subCellEntries = brickEntryBegin[brickCount()];
+        info.occupiedSubCells = brickSubBegin[brickCount()];
+        info.nodes = treeScan[info.treeFlags];
         if (info.subCellEntries > pc.subCap) info.status |= BVX_STATUS_SUB_ENTRIES;
         // occupiedSubCells <= subCellEntries: an overflow here means the entries overflowed too.
         if (info.occupiedSubCells > subCellCap()) info.status |= BVX_STATUS_SUB_ENTRIES;

@@ -56,12 +56,11 @@ BVX_CONST uint BVX_FRAME_BINDINGS = 32u;
 // pass, read by the grid pass. (Not a binding of their own: lavapipe allows 32 storage buffers
 // per stage.)
 BVX_CONST uint BVX_EDGE_BINS = 256u;
-// After the histograms: BVX_DONE_WORDS counters, zeroed every frame, each counting the finished
-// workgroups of one pass whose last workgroup finishes the pass's work (a scan's partials, the
-// next dispatch's size): a step that needs no barrier and no workgroup waiting on another.
-// Word BVX_DONE_FIRST + i of the buffer is done word i (BVX_DONE_* below).
+// The scans' partials buffer starts with BVX_DONE_WORDS counters, zeroed every frame, each counting
+// the finished workgroups of one scan's reduce pass, whose last workgroup finishes the scan: a step
+// that needs no barrier and no workgroup waiting on another (kept out of FrameInfo, so that scans
+// that share a step write nothing another one reads).
 BVX_CONST uint BVX_DONE_WORDS = 64u;
-BVX_CONST uint BVX_DONE_FIRST = 70u + 2u * 256u;  // sizeof(FrameInfo) / 4 + 2 * BVX_EDGE_BINS (checked below)
 BVX_CONST uint BVX_MAX_PIECES = 7u;         // pieces of a clipped triangle (snap_flags.glsl MAX_PIECES)
 
 // The coarse count keeps each triangle's first cells for the fill; a first entry of
@@ -164,8 +163,8 @@ struct FramePush {
 // Push constants of scan.comp: exclusive scan of up to n uints (a count produced on the GPU, at
 // FrameInfo word countSlot times countScale, when countSlot != ~0u); totalSlot: FrameInfo word
 // that receives the total (~0u: none); partialsBase: its chunk totals' first word in the partials
-// buffer; doneSlot: the FrameInfo buffer word that counts its finished reduce workgroups (one of
-// the done words, zero at the start of the frame, one per scan of the frame).
+// buffer; doneSlot: the partials buffer word that counts its finished reduce workgroups (one of the
+// BVX_DONE_WORDS done words, zero at the start of the frame, one per scan of the frame).
 struct ScanPush {
     uint n;
     uint mode;
@@ -193,7 +192,6 @@ static_assert(offsetof(FrameInfo, cellEntries) == 80 && offsetof(FrameInfo, boun
 static_assert(offsetof(FrameInfo, brickArgs) == 216 && offsetof(FrameInfo, clipArgs) == 244);
 static_assert(offsetof(FrameInfo, autoMedianBin) == 256 && offsetof(FrameInfo, autoEstimateHi) == 268 && sizeof(FrameInfo) == 280);
 static_assert(sizeof(FramePush) == 48);
-static_assert(BVX_DONE_FIRST * 4 == sizeof(FrameInfo) + 2 * BVX_EDGE_BINS * 4);
 // Word index of a FrameInfo field, for passes that address FrameInfo as uint[] (the scan).
 #define BVX_INFO_SLOT(field) std::uint32_t(offsetof(::bvx::layout::FrameInfo, field) / 4)
 }  // namespace bvx::layout

@@ -34,7 +34,6 @@ layout(scalar, binding = BVX_B_INFO) buffer Info {
     FrameInfo info;
     uint edgeShortest[BVX_EDGE_BINS];  // the automatic grid's edge histograms (brickvox_frame.h)
     uint edgeLongest[BVX_EDGE_BINS];
-    uint doneWords[BVX_DONE_WORDS];  // brickvox_frame.h: BVX_DONE_WORDS
 };
 layout(scalar, binding = BVX_B_BIG_LIST) buffer BigList { uint bigList[]; };
 layout(scalar, binding = BVX_B_CELL_TRI_BEGIN) buffer CellTriBegin { uint cellTriBegin[]; };

@@ -1,15 +1,19 @@
 #version 450
 // Exclusive scan of n uints in two dependent passes, with no workgroup waiting on another:
 // mode 0 `reduce`: partials[base + g] = sum of chunk g (1024 elements per workgroup); the last
-//   workgroup to finish (a counter in FrameInfo's done words, zeroed every frame) then scans the
-//   partials in place and writes the total to out[n] (and counters[totalSlot]). Nobody spins: the
-//   workgroups that finish earlier just leave, so this is safe under any scheduling.
+//   workgroup to finish (counted by partials[doneSlot], one of the partials buffer's first
+//   BVX_DONE_WORDS words, zeroed every frame) then scans the partials in place and writes the
+//   total to out[n] (and counters[totalSlot]). Nobody spins: the workgroups that finish earlier
+//   just leave, so this is safe under any scheduling.
 // mode 2 `apply`: out[i] = partials[base + g] + exclusive scan of chunk g.
 // n is an upper bound (it sizes the dispatch); with countSlot != ~0 the scan covers only
 // min(n, counters[countSlot] * countScale) elements, a count produced earlier on the GPU, so a
 // frame costs what it holds, not what the buffers can hold. totalSlot != ~0 also stores the total
-// in counters[totalSlot] for the host. Scans with distinct partialsBase and doneSlot may run in
-// the same dependent step.
+// in counters[totalSlot] for the host. Scans with distinct partialsBase and doneSlot and no
+// totalSlot (they write nothing in FrameInfo, which the others read) may run in the same step.
+// BVX_SCAN_SHARED (the variants scan_shared and scan_masks): no totalSlot, and FrameInfo bound
+// read-only, so the scan can share a step with others that read FrameInfo (synchronization
+// validation judges a binding by whether the shader can write it).
 // BVX_SCAN_MASKS (the variant scan_masks): the input holds uvec2 sub-cell masks, element i is
 // their popcount (bitCount of words 2i and 2i + 1): the occupied sub-cells per brick.
 #extension GL_GOOGLE_include_directive : require
@@ -20,7 +24,11 @@ layout(local_size_x = 256) in;
 layout(scalar, binding = 0) readonly buffer In { uint inData[]; };
 layout(scalar, binding = 1) buffer Out { uint outData[]; };
 layout(scalar, binding = 2) coherent buffer Partials { uint partials[]; };
-layout(scalar, binding = 3) coherent buffer Counters { uint counters[]; };
+#ifdef BVX_SCAN_SHARED
+layout(scalar, binding = 3) readonly buffer Counters { uint counters[]; };
+#else
+layout(scalar, binding = 3) buffer Counters { uint counters[]; };
+#endif
 layout(push_constant, scalar) uniform Push { ScanPush pc; };
 
 #ifdef BVX_SCAN_MASKS
@@ -71,7 +79,9 @@ void scanPartials(uint n, uint groups) {
     }
     if (lid == 0u) {
         outData[n] = carry;
+#ifndef BVX_SCAN_SHARED
         if (pc.totalSlot != 0xFFFFFFFFu) counters[pc.totalSlot] = carry;
+#endif
     }
 }
 
@@ -98,7 +108,7 @@ void main() {
         if (lid == 0u) {
             partials[pc.partialsBase + g] = total;
             memoryBarrierBuffer();
-            sLast = atomicAdd(counters[pc.doneSlot], 1u) == groups - 1u;
+            sLast = atomicAdd(partials[pc.doneSlot], 1u) == groups - 1u;
         }
         barrier();
         if (!sLast) return;

@@ -96,7 +96,7 @@ Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescrip
         descriptorsStale = true;
         destroyBuffer(ctx, partials);
         partialsStride = chunks;
-        auto r = createBuffer(ctx, std::max<VkDeviceSize>(16, kScanSets * chunks * 4), MemoryKind::Device);
+        auto r = createBuffer(ctx, (BVX_DONE_WORDS + kScanSets * chunks) * 4, MemoryKind::Device);
         if (!r) return r.status();
         partials = *r;
     }

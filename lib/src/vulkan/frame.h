@@ -37,8 +37,8 @@ inline constexpr std::uint32_t kGuardWord = 0xB0B0B0B0u;  // start, after setup,
 inline constexpr std::uint32_t kScanSets = 5;
 // The tree binding (BVX_B_TREE) holds topNodes (BVX_TOP_MAX TreeNodes), then the lower levels'.
 inline constexpr VkDeviceSize kTopBytes = VkDeviceSize(layout::BVX_TOP_MAX) * sizeof(layout::TreeNode);  // kScanIo in frame.cpp; the last runs scanMasks
-// The FrameInfo buffer: FrameInfo, the automatic grid's two edge histograms, the done words (brickvox_frame.h).
-inline constexpr VkDeviceSize kInfoBytes = (layout::BVX_DONE_FIRST + layout::BVX_DONE_WORDS) * VkDeviceSize(4);
+// The FrameInfo buffer: FrameInfo, then the automatic grid's two edge histograms (brickvox_frame.h).
+inline constexpr VkDeviceSize kInfoBytes = sizeof(layout::FrameInfo) + 2 * VkDeviceSize(layout::BVX_EDGE_BINS) * 4;
 
 class FrameResources {
 public:
@@ -53,7 +53,7 @@ public:
     void destroy(const Context& ctx);
 
     std::array<Buffer, layout::BVX_FRAME_BINDINGS> buffers{};
-    Buffer partials;   // scan partial sums: kScanSets regions of partialsStride words
+    Buffer partials;   // the scans' done words (BVX_DONE_WORDS), then kScanSets regions of partialsStride chunk totals
     std::uint64_t partialsStride = 0;
     Buffer readback;   // host-visible copy of FrameInfo, written at the end of the frame
     Buffer upload;     // host-visible InTri staging for host meshes

@@ -107,7 +107,8 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     vkCmdUpdateBuffer(cmd, info, 0, sizeof init, &init);
     // The edge histograms after it start every frame at zero (the bounds pass counts into them in automatic mode).
     vkCmdFillBuffer(cmd, info, sizeof init, kInfoBytes - sizeof init, 0);
-    vkCmdFillBuffer(cmd, B[BVX_B_TREE].buffer, 0, kTopBytes, 0);  // topNodes: empty (the top level's round fills them)
+    vkCmdFillBuffer(cmd, B[BVX_B_TREE].buffer, 0, kTopBytes, 0);  // topNodes: empty (the tree's nodes pass fills them)
+    vkCmdFillBuffer(cmd, f.partials.buffer, 0, BVX_DONE_WORDS * 4, 0);  // the scans' done words
     if (f.guardsPending) {  // new buffers: fill their guard bands (see kGuardBytes)
         for (std::uint32_t b = 0; b < BVX_FRAME_BINDINGS; ++b)
             vkCmdFillBuffer(cmd, B[b].buffer, std::max<VkDeviceSize>(16, bindingBytes(b, cap)), VK_WHOLE_SIZE, kGuardWord);
@@ -196,7 +197,7 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     auto scans = [&](std::initializer_list<Scan> list) {
         std::uint32_t doneSlot[kScanSets];
         std::uint32_t i = 0;
-        for (std::size_t k = 0; k < list.size(); ++k) doneSlot[i++] = BVX_DONE_FIRST + done++;
+        for (std::size_t k = 0; k < list.size(); ++k) doneSlot[i++] = done++;
         for (std::uint32_t mode : {0u, 2u}) {
             i = 0;
             for (const Scan& s : list) {
@@ -204,7 +205,7 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
                 vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, sp.pipeline);
                 vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, sp.layout, 0, 1, &f.scanSets[s.set], 0, nullptr);
                 ScanPush push{std::uint32_t(s.bound), mode, s.countSlot, s.countScale, s.totalSlot,
-                              std::uint32_t(s.set * f.partialsStride), doneSlot[i++], 0};
+                              std::uint32_t(BVX_DONE_WORDS + s.set * f.partialsStride), doneSlot[i++], 0};
                 vkCmdPushConstants(cmd, sp.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
                 if (s.indirect >= 0) vkCmdDispatchIndirect(cmd, info, VkDeviceSize(s.indirect));
                 else dispatchLinear(cmd, std::max<std::uint64_t>(1, groupsFor(s.bound, 1024)));
@@ -260,20 +261,20 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     run(P.tree, 0, 0, offsetof(FrameInfo, brickArgs));
     passBarrier(cmd);
     stamp(8);
-    // Three scans: the bricks' sub-cell entries (-> each brick's first list entry; the total,
-    // subCellEntries), their masks' popcounts (-> each brick's first occupied sub-cell;
-    // occupiedSubCells) and the tree's flags (-> node ids; the node count). One after another: each
-    // writes its total into FrameInfo, which the others read (as synchronization validation sees it).
-    scans({{2, cap.brickCap, BVX_INFO_SLOT(subCellEntries), BVX_INFO_SLOT(bricks), 1, offsetof(FrameInfo, brickScanArgs)}});
-    scans({{4, cap.brickCap, BVX_INFO_SLOT(occupiedSubCells), BVX_INFO_SLOT(bricks), 1, offsetof(FrameInfo, brickScanArgs), &P.scanMasks}});
-    scans({{3, std::uint64_t(maxTreeLevels() - 1) * cap.brickCap, BVX_INFO_SLOT(nodes), BVX_INFO_SLOT(treeFlags), 1,
-            offsetof(FrameInfo, treeScanArgs)}});
+    // Three scans in the same two steps: the bricks' sub-cell entries (-> each brick's first list
+    // entry), their masks' popcounts (-> each brick's first occupied sub-cell) and the tree's flags
+    // (-> node ids). They write nothing in FrameInfo, which the others read; their totals, at the end
+    // of their outputs, go into FrameInfo in args 4 (subCellEntries, occupiedSubCells, nodes).
+    scans({{2, cap.brickCap, kNoSlot, BVX_INFO_SLOT(bricks), 1, offsetof(FrameInfo, brickScanArgs), &P.scanShared},
+           {4, cap.brickCap, kNoSlot, BVX_INFO_SLOT(bricks), 1, offsetof(FrameInfo, brickScanArgs), &P.scanMasks},
+           {3, std::uint64_t(maxTreeLevels() - 1) * cap.brickCap, kNoSlot, BVX_INFO_SLOT(treeFlags), 1, offsetof(FrameInfo, treeScanArgs),
+            &P.scanShared}});
     stamp(9);
     // The sub-cell lists, a workgroup per brick, and the tree's nodes (independent: one barrier).
     run(P.fineFill, 0, 0, offsetof(FrameInfo, brickGroupArgs));
     run(P.tree, 1, 0, offsetof(FrameInfo, brickArgs));
     passBarrier(cmd);
-    args(4);
+    run(P.args, 4, 1);  // (the closing barrier below orders it for every reader)
     stamp(10);
     if (done > BVX_DONE_WORDS) return Status(ErrorCode::DeviceError, "frame recording: more scans than done words (BVX_DONE_WORDS)");
     // The result for whoever reads it next on this queue, and FrameInfo for the host a frame later.

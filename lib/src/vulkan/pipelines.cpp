@@ -16,6 +16,7 @@
 #include "gather_spv.h"
 #include "grid_spv.h"
 #include "scan_masks_spv.h"
+#include "scan_shared_spv.h"
 #include "scan_spv.h"
 #include "setup_clip_spv.h"
 #include "setup_spv.h"
@@ -45,7 +46,8 @@ Status Pipelines::create(const Context& ctx) {
         {&fineCount, fine_count_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "fine_count"},
         {&fineFill, fine_fill_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "fine_fill"},
         {&scan, scan_spv, 4, sizeof(ScanPush), "scan"},
-        {&scanMasks, scan_masks_spv, 4, sizeof(ScanPush), "scan_masks"},  // scan's set layout (scan set 4)
+        {&scanShared, scan_shared_spv, 4, sizeof(ScanPush), "scan_shared"},  // scan's set layout
+        {&scanMasks, scan_masks_spv, 4, sizeof(ScanPush), "scan_masks"},    // scan's set layout (scan set 4)
         {&bounds, bounds_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "bounds"},
         {&grid, grid_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "grid"},
         {&args, args_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "args"},
@@ -67,7 +69,7 @@ Status Pipelines::create(const Context& ctx) {
 }
 
 void Pipelines::destroy(const Context& ctx) {
-    for (Pipeline* p : {&setup, &setupClip, &coarseCount, &coarseFill, &coarseCountBig, &coarseFillBig, &coarseCopy, &bricks, &tree, &fineCount, &fineFill, &scan, &scanMasks, &bounds, &grid, &args, &gather})
+    for (Pipeline* p : {&setup, &setupClip, &coarseCount, &coarseFill, &coarseCountBig, &coarseFillBig, &coarseCopy, &bricks, &tree, &fineCount, &fineFill, &scan, &scanShared, &scanMasks, &bounds, &grid, &args, &gather})
         destroyPipeline(ctx, *p);
     radix.destroy(ctx);
 }
