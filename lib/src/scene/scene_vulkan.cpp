@@ -209,16 +209,21 @@ public:
                         in.jointMatrices.data(), in.jointMatrices.size() * 64);
             in.jointsDirty = false;
         }
-        auto pre = [&](VkCommandBuffer cmd) {
-            for (const GpuMesh* g : refine) g->subdiv->record(cmd);  // ends with a barrier for later reads
+        // Copies beside the frame's own: the cages and this frame's joint matrices (the frame's first
+        // barrier ordered earlier reads of their targets).
+        vk::ExternalPasses passes;
+        passes.transfers = [&](VkCommandBuffer cmd) {
+            for (const GpuMesh* g : refine) g->subdiv->recordCopy(cmd);
+            for (std::size_t i : skin) {
+                const VkDeviceSize bytes = VkDeviceSize(meshes[instances[i].mesh].jointCount) * 64;
+                const VkBufferCopy c{bytes * slot, 0, bytes};
+                vkCmdCopyBuffer(cmd, mSkinned[instances[i].gpu].staging.buffer, mSkinned[instances[i].gpu].matrices.buffer, 1, &c);
+            }
+        };
+        // Two steps whatever the scene: subdivision and skinning (independent), then instancing.
+        passes.compute = [&](VkCommandBuffer cmd) {
+            for (const GpuMesh* g : refine) g->subdiv->recordDispatch(cmd);
             if (!skin.empty()) {
-                for (std::size_t i : skin) {  // this frame's matrices to the device (the build's first barrier ordered earlier reads)
-                    const VkDeviceSize bytes = VkDeviceSize(meshes[instances[i].mesh].jointCount) * 64;
-                    const VkBufferCopy c{bytes * slot, 0, bytes};
-                    vkCmdCopyBuffer(cmd, mSkinned[instances[i].gpu].staging.buffer, mSkinned[instances[i].gpu].matrices.buffer, 1, &c);
-                }
-                vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                                  VK_ACCESS_SHADER_READ_BIT);
                 vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mDeform.pipeline);
                 for (std::size_t i : skin) {
                     const GpuMesh& g = mMeshes[meshes[instances[i].mesh].gpu];
@@ -227,9 +232,10 @@ public:
                     vkCmdPushConstants(cmd, mDeform.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, 4, &g.vertices);
                     dispatch(cmd, g.vertices);
                 }
+            }
+            if (!refine.empty() || !skin.empty())
                 vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                                   VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
-            }
             if (!dirty.empty()) {
                 vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mAssemble.pipeline);
                 for (std::size_t i : dirty) {
@@ -247,11 +253,11 @@ public:
                     vkCmdPushConstants(cmd, mAssemble.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof p, &p);
                     dispatch(cmd, g.triangles);
                 }
-            }  // the build's first barrier makes mWorld visible to its passes
+            }  // the build's next barrier makes mWorld visible to its passes
         };
         Result<VulkanRecordedFrame> r = VulkanRecordedFrame{};
-        if (cmd) r = vk::recordFromBuffer(*mBuilder, cmd, triangles, mWorld.buffer, pre, spec);
-        else if (Status s = vk::buildFromBuffer(*mBuilder, triangles, mWorld.buffer, pre, spec); !s) r = s;
+        if (cmd) r = vk::recordFromBuffer(*mBuilder, cmd, triangles, mWorld.buffer, passes, spec);
+        else if (Status s = vk::buildFromBuffer(*mBuilder, triangles, mWorld.buffer, passes, spec); !s) r = s;
         if (r) {
             for (std::size_t i : dirty) instances[i].dirty = false;
             deformed = std::uint32_t(dirty.size());

@@ -37,6 +37,11 @@ public:
     // points visible to later compute-shader reads and transfers in submission order.
     // Precondition: setCagePoints succeeded at least once; `cmd` is recording on ctx's queue family.
     void record(VkCommandBuffer cmd) const;
+    // The same in two parts, for a caller that orders them itself (and many meshes' in one step):
+    // the staging -> cage copy, then (after a transfer -> compute barrier) the stencil dispatch,
+    // whose writes a later barrier of the caller's makes visible.
+    void recordCopy(VkCommandBuffer cmd) const;
+    void recordDispatch(VkCommandBuffer cmd) const;
 
     // Standalone: setCagePoints + record + submit + wait + download.
     Status evaluate(std::span<const glm::vec3> points, std::vector<glm::vec3>& refined);

@@ -113,19 +113,18 @@ public:
         return buildSync(in, spec, start, &meshes);
     }
 
-    // Device-side input written by `pre` into `external` (DynamicScene), built and waited for.
-    Status buildExternal(std::uint32_t triCount, VkBuffer external, const std::function<void(VkCommandBuffer)>& pre,
-                         const GridSpec& spec) {
-        return detail::guarded("Vulkan build", "; the previous result is kept", [&] { return buildExternalChecked(triCount, external, pre, spec); });
+    // Device-side input written by `passes` into `external` (DynamicScene), built and waited for.
+    Status buildExternal(std::uint32_t triCount, VkBuffer external, const ExternalPasses& passes, const GridSpec& spec) {
+        return detail::guarded("Vulkan build", "; the previous result is kept", [&] { return buildExternalChecked(triCount, external, passes, spec); });
     }
-    Status buildExternalChecked(std::uint32_t triCount, VkBuffer external, const std::function<void(VkCommandBuffer)>& pre,
-                                const GridSpec& spec) {
+    Status buildExternalChecked(std::uint32_t triCount, VkBuffer external, const ExternalPasses& passes, const GridSpec& spec) {
         const auto start = std::chrono::steady_clock::now();
         if (Status s = checkSpec(spec); !s) return s;
         FrameInput in;
         in.triangles = triCount;
         in.external = external;
-        in.pre = pre;
+        in.transfers = passes.transfers;
+        in.pre = passes.compute;
         return buildSync(in, spec, start, nullptr);
     }
 
@@ -563,21 +562,21 @@ std::shared_ptr<Context> builderContext(const Builder& b) {
     return vb ? vb->context() : nullptr;
 }
 
-Status buildFromBuffer(Builder& b, std::uint32_t triCount, VkBuffer input, const std::function<void(VkCommandBuffer)>& pre,
-                       const GridSpec& spec) {
+Status buildFromBuffer(Builder& b, std::uint32_t triCount, VkBuffer input, const ExternalPasses& passes, const GridSpec& spec) {
     VulkanBuilder* vb = asVulkan(b);
     if (!vb) return Status(ErrorCode::InvalidArgument, "buildFromBuffer needs a builder created with Backend::Vulkan");
-    return vb->buildExternal(triCount, input, pre, spec);
+    return vb->buildExternal(triCount, input, passes, spec);
 }
 
 Result<VulkanRecordedFrame> recordFromBuffer(Builder& b, VkCommandBuffer cmd, std::uint32_t triCount, VkBuffer input,
-                                             const std::function<void(VkCommandBuffer)>& pre, const GridSpec& spec) {
+                                             const ExternalPasses& passes, const GridSpec& spec) {
     VulkanBuilder* vb = asVulkan(b);
     if (!vb) return Status(ErrorCode::InvalidArgument, "recording a build needs a builder created with Backend::Vulkan");
     FrameInput in;
     in.triangles = triCount;
     in.external = input;
-    in.pre = pre;
+    in.transfers = passes.transfers;
+    in.pre = passes.compute;
     return vb->record(cmd, in, spec, nullptr);
 }
 

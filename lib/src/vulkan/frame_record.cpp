@@ -118,6 +118,7 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
         VkBufferCopy c{0, 0, VkDeviceSize(n) * 48};
         vkCmdCopyBuffer(cmd, f.upload.buffer, B[BVX_B_IN_TRIS].buffer, 1, &c);
     }
+    if (in.transfers) in.transfers(cmd);
     memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                   VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
     if (in.pre) {

@@ -18,7 +18,8 @@ struct FrameInput {
     bool upload = false;                          // host meshes already written to FrameResources::upload
     std::span<const VulkanMeshView> deviceMeshes; // gathered on the GPU
     VkBuffer external = VK_NULL_HANDLE;           // the caller's InTri buffer (DynamicScene)
-    std::function<void(VkCommandBuffer)> pre;     // recorded first (e.g. deformation writing `external`)
+    std::function<void(VkCommandBuffer)> transfers;  // copies beside the frame's own (ExternalPasses::transfers)
+    std::function<void(VkCommandBuffer)> pre;        // recorded first (e.g. deformation writing `external`)
 };
 
 struct FrameRecorder {
