@@ -23,7 +23,7 @@ void main() {
     if (v >= pc.vertexCount) return;
     uint base = inst * pc.jointCount;
     vec4 p = vec4(bindPos[v], 1.0);
-    vec3 r;
+    precise vec3 r;  // no contraction: the same rounding on every device
     if (pc.rigid != 0u) {
         r = (jointMats[base] * p).xyz;
     } else {

@@ -72,6 +72,15 @@ brickvox_test(test_snap_vulkan ${snap_test_spv})
 target_include_directories(test_snap_vulkan PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/spv ${BRICKVOX_SPV_DIR})
 brickvox_test(test_radix_sort)
 
+# Every shader the library embeds, and the test shaders over its public GLSL headers: no float
+# multiply feeding an add or subtract without NoContraction (`precise`), so real GPUs round as the
+# CPU does. The self-test first shows the check fails on an unprotected a * b + c.
+find_program(SPIRV_OPT spirv-opt REQUIRED)
+add_test(NAME Spirv.ContractionCheckFindsUnprotected
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/spirv_contraction.sh --self-test ${GLSLANG_VALIDATOR} ${PROJECT_SOURCE_DIR}/shaders)
+add_test(NAME Spirv.NoUnprotectedContraction
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/spirv_contraction.sh ${BRICKVOX_SPV_DIR} ${CMAKE_CURRENT_BINARY_DIR}/spv)
+
 # The installed package works for a consumer project (find_package(brickvox)).
 add_test(NAME Install.ConsumerFindsPackage
   COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
