@@ -201,6 +201,19 @@ void SubdivEvaluator::record(VkCommandBuffer cmd) const {
                   VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT);
 }
 
+void SubdivEvaluator::setOutput(VkBuffer buffer, VkDeviceSize offset) {
+    mOutput = buffer;
+    mOutputOffset = offset;
+    VkDescriptorBufferInfo info{buffer, offset, std::max<VkDeviceSize>(12, VkDeviceSize(mStencils) * 12)};
+    auto w = vkStruct<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET);
+    w.dstSet = mSet;
+    w.dstBinding = kRefined;
+    w.descriptorCount = 1;
+    w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    w.pBufferInfo = &info;
+    vkUpdateDescriptorSets(mCtx->device(), 1, &w, 0, nullptr);
+}
+
 void SubdivEvaluator::recordCopy(VkCommandBuffer cmd) const {
     const VkDeviceSize bytes = VkDeviceSize(mCagePoints) * sizeof(glm::vec3);
     VkBufferCopy region{bytes * mStagingSlot, 0, bytes};
@@ -226,8 +239,8 @@ Status SubdivEvaluator::evaluate(std::span<const glm::vec3> points, std::vector<
     VkCommandBuffer cmd = mSubmitter->begin();
     if (cmd == VK_NULL_HANDLE) return deviceError("cannot begin a command buffer");
     record(cmd);
-    VkBufferCopy region{0, 0, bytes};
-    vkCmdCopyBuffer(cmd, mRefined.buffer, mReadback.buffer, 1, &region);
+    VkBufferCopy region{mOutput ? mOutputOffset : 0, 0, bytes};
+    vkCmdCopyBuffer(cmd, mOutput ? mOutput : mRefined.buffer, mReadback.buffer, 1, &region);
     memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
                   VK_ACCESS_HOST_READ_BIT);
     if (Status s = mSubmitter->submitAndWait(); !s) return s;

@@ -43,7 +43,12 @@ public:
     void recordCopy(VkCommandBuffer cmd) const;
     void recordDispatch(VkCommandBuffer cmd) const;
 
-    // Standalone: setCagePoints + record + submit + wait + download.
+    // Writes the refined points to `buffer` from byte `offset` (a multiple of
+    // minStorageBufferOffsetAlignment; refinedPointCount() * 12 bytes) instead of refinedPoints():
+    // a caller's pool of points (DynamicScene). No recording of this evaluator may be pending.
+    void setOutput(VkBuffer buffer, VkDeviceSize offset);
+
+    // Standalone: setCagePoints + record + submit + wait + download (of the output).
     Status evaluate(std::span<const glm::vec3> points, std::vector<glm::vec3>& refined);
 
     // Device buffers: refined points (vec3, 12-byte stride, refinedPointCount()) and the
@@ -65,6 +70,8 @@ private:
     Buffer mStaging;  // host-visible cage points
     Buffer mCage, mSizes, mOffsets, mIndices, mWeights, mRefined, mTriangles;
     Buffer mReadback;  // host-visible, evaluate() only
+    VkBuffer mOutput = VK_NULL_HANDLE;  // setOutput's buffer (null: mRefined)
+    VkDeviceSize mOutputOffset = 0;
     std::unique_ptr<Submitter> mSubmitter;
     std::uint32_t mCagePoints = 0, mStencils = 0, mTriangleCount = 0;
     std::uint32_t mGroupsX = 1, mGroupsY = 1;
