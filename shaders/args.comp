@@ -3,10 +3,10 @@
 // Stage bookkeeping between passes (one thread): checks the counts the GPU just made against the
 // capacities, sets FrameInfo::status, and writes the indirect dispatch arguments of the passes
 // that follow, so every pass costs what the frame holds, not what the buffers can hold.
-// mode 1: after the coarse count (big and many-cell
-// triangles); 2: after the triangle scan (entries); 3: after the run scan (bricks, sub-cells; cellTriBegin's
+// mode 2: after the triangle scan (entries); 3: after the run scan (bricks, sub-cells; cellTriBegin's
 // last entry; the tree's flag count); 4: after the fine fill (the sub-cell and node counts checked,
-// subTriBegin's last entry); 5: after setup (triangles to clip).
+// subTriBegin's last entry). (The clip's and the big and many-cell triangles' dispatches are grown
+// by the passes that list them: BVX_GROW_DISPATCH.)
 layout(local_size_x = 1) in;
 #include "frame.glsl"
 
@@ -23,10 +23,7 @@ DispatchArgs argsFor(uint items, uint perGroup) {
 DispatchArgs scanArgsFor(uint items) { return argsFor(max(items, 1u), 1024u); }
 
 void main() {
-    if (pc.mode == 1u) {
-        info.bigArgs = argsFor(info.bigTriangles, 1u);
-        info.manyArgs = argsFor(info.manyTriangles, 64u);
-    } else if (pc.mode == 2u) {
+    if (pc.mode == 2u) {
         if (info.cellEntries > pc.cellCap) info.status |= BVX_STATUS_CELL_ENTRIES;
         info.entryArgs = argsFor(entryCount(), 64u);
         info.entryScanArgs = scanArgsFor(entryCount());
@@ -48,7 +45,5 @@ void main() {
         else subTriBegin[info.occupiedSubCells] = info.subCellEntries;
         if (info.nodes > pc.nodeCap) info.status |= BVX_STATUS_NODES;
         info.subEntriesValid = (info.status & (BVX_STATUS_CELLS | BVX_STATUS_CELL_ENTRIES | BVX_STATUS_BRICKS | BVX_STATUS_CLIPPED)) == 0u ? 1u : 0u;
-    } else if (pc.mode == 5u) {
-        info.clipArgs = argsFor(info.clipCount, 64u);
     }
 }

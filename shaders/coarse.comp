@@ -82,6 +82,7 @@ void main() {
 #if !BVX_FILL
             uint i = atomicAdd(info.bigTriangles, 1u);
             bigList[i] = t;
+            BVX_GROW_DISPATCH(info.bigArgs, i + 1u);  // one workgroup per big triangle
             triCells[BVX_TRI_CELL_CACHE * t] = BVX_TRI_CELLS_BIG;
 #endif
             return;
@@ -102,14 +103,17 @@ void main() {
         if (gEmitted == 0u) triCells[BVX_TRI_CELL_CACHE * t] = 0u;  // no sentinel: nothing to copy
         if (gEmitted > BVX_TRI_CELL_CACHE) {
             triCells[BVX_TRI_CELL_CACHE * t] = BVX_TRI_CELLS_MANY;
-            bigList[pc.triCount - 1u - atomicAdd(info.manyTriangles, 1u)] = t;
+            uint i = atomicAdd(info.manyTriangles, 1u);
+            bigList[pc.triCount - 1u - i] = t;
+            BVX_GROW_DISPATCH(info.manyArgs, i / 64u + 1u);  // the fill's 64 threads per group
         }
         if (gEmitted == 0u && snapped[t].flag != SNAP_REJECTED) atomicAdd(info.outside, 1u);
 #endif
         return;
     }
 #else
-    // BVX_BIG: this workgroup rasterizes one big triangle.
+    // BVX_BIG: this workgroup rasterizes one big triangle (surplus groups of the x/y split leave).
+    if (linearGroup() >= info.bigTriangles) return;
     uint t = bigList[linearGroup()];
     if (gl_LocalInvocationID.x == 0u) {
         sEmitted = 0u;

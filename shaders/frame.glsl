@@ -70,6 +70,17 @@ uint linearGroup() { return gl_WorkGroupID.x + gl_WorkGroupID.y * gl_NumWorkGrou
 // Include this file after the layout(local_size_x = ...) declaration: gl_WorkGroupSize is 1 before it.
 uint linearThread() { return linearGroup() * gl_WorkGroupSize.x + gl_LocalInvocationID.x; }
 
+// Grows an indirect dispatch (set to 0, 1, 1 by the host each frame) to cover `groups` workgroups,
+// split over x and y past 65535, by atomics from the invocations that append work: the pass that
+// lists the work sizes the pass that does it, with no bookkeeping pass and no barrier between.
+// The consumer skips the surplus groups of the split.
+#define BVX_GROW_DISPATCH(args, groups) \
+    {                                   \
+        uint g_ = (groups);             \
+        atomicMax(args.x, min(g_, 65535u)); \
+        atomicMax(args.y, (g_ + 65534u) / 65535u); \
+    }
+
 // Coarse entries of this frame that fit their buffers.
 uint entryCount() { return min(info.cellEntries, pc.cellCap); }
 // Bricks of this frame that fit their buffers.

@@ -49,7 +49,9 @@ void main() {
         for (int i = 0; i < 3; ++i) s.v[3 * k + i] = flag == SNAP_INSIDE ? int(piece.v[k][i]) : 0;
     if (flag == SNAP_CLIPPED) {
         flag = SNAP_PENDING;
-        clipList[atomicAdd(info.clipCount, 1u)] = t;
+        uint i = atomicAdd(info.clipCount, 1u);
+        clipList[i] = t;
+        BVX_GROW_DISPATCH(info.clipArgs, i / 64u + 1u);  // setup_clip: 64 threads per group
     }
     s.flag = flag;
     s.pad0 = 0u;

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Counts the commands engine_loop records per steady-state frame (frames 4 -> 6, from outside the
-# process with the LD_PRELOAD shim ../shared/tools/vkcount.c) at two grid sizes, and checks the
-# frame's dependency chain: at most MAX_BARRIERS pipeline barriers per frame, and the same count
-# within 4 at --resolution 128 and 1024 (the chain does not grow with the grid).
-# Usage: vkcount_chain_test.sh ENGINE_LOOP ASSETS_DIR VKCOUNT_C [MAX_BARRIERS]
+# process with the LD_PRELOAD shim ../shared/tools/vkcount.c) for three scenes: 2 characters at
+# --resolution 128 and at 1024 (about 47k triangles), and 200 characters at 128 (about 970k), and
+# checks the frame's dependency chain: at most MAX_BARRIERS pipeline barriers and MAX_DISPATCHES
+# dispatches per frame, and the same counts within 4 across the three (the chain does not grow
+# with the grid or the scene).
+# Usage: vkcount_chain_test.sh ENGINE_LOOP ASSETS_DIR VKCOUNT_C [MAX_BARRIERS [MAX_DISPATCHES]]
 set -euo pipefail
-engine=$1 assets=$2 shim=$3 max=${4:-52}
+engine=$1 assets=$2 shim=$3 maxb=${4:-32} maxd=${5:-48}
 if [ ! -f "$shim" ]; then
     echo "missing $shim"
     [ "${CI:-}" = true ] && exit 1
@@ -16,20 +18,22 @@ trap 'rm -rf "$out"' EXIT
 cc -O2 -shared -fPIC -o "$out/vkcount.so" "$shim" -ldl
 runtime=$(ldd "$engine" | awk '/lib[at]san\.so/ {print $3; exit}')
 get() { sed -n "s/.*\"$2\": \([0-9]*\).*/\1/p" "$out/$1.json" | tail -1; }
-status=0
-declare -A barriers
-for res in 128 1024; do
+status=0 bmin=999999 bmax=0 dmin=999999 dmax=0
+for config in "2 128" "2 1024" "200 128"; do
+    set -- $config
+    name="$1-$2"
     for n in 4 6; do
-        VKCOUNT_OUT="$out/$res-$n.json" LD_PRELOAD="${runtime:+$runtime:}$out/vkcount.so" "$engine" --backend vulkan --frames "$n" \
-            --instances 2 --resolution "$res" --assets "$assets" > "$out/$res-$n.log"
+        VKCOUNT_OUT="$out/$name-$n.json" LD_PRELOAD="${runtime:+$runtime:}$out/vkcount.so" "$engine" --backend vulkan --frames "$n" \
+            --instances "$1" --resolution "$2" --assets "$assets" > "$out/$name-$n.log"
     done
-    per() { echo $(( ($(get "$res-6" "$1") - $(get "$res-4" "$1")) / 2 )); }
+    per() { echo $(( ($(get "$name-6" "$1") - $(get "$name-4" "$1")) / 2 )); }
     b=$(per vkCmdPipelineBarrier) d=$(( $(per vkCmdDispatch) + $(per vkCmdDispatchIndirect) )) p=$(per vkCmdBindPipeline)
-    echo "--resolution $res: $b barriers, $d dispatches, $p pipeline binds per frame (at most $max barriers)"
-    [ "$b" -le "$max" ] || status=1
-    barriers[$res]=$b
+    tris=$(sed -n 's/.* \([0-9]*\) triangles.*/\1/p' "$out/$name-6.log" | head -1)
+    echo "--instances $1 --resolution $2 (${tris:-?} triangles): $b barriers, $d dispatches, $p pipeline binds per frame"
+    [ "$b" -le "$maxb" ] || { echo "  more than $maxb barriers"; status=1; }
+    [ "$d" -le "$maxd" ] || { echo "  more than $maxd dispatches"; status=1; }
+    bmin=$(( b < bmin ? b : bmin )) bmax=$(( b > bmax ? b : bmax )) dmin=$(( d < dmin ? d : dmin )) dmax=$(( d > dmax ? d : dmax ))
 done
-diff=$(( ${barriers[1024]} - ${barriers[128]} ))
-echo "barriers at 1024 - at 128: $diff (at most 4 either way)"
-[ "${diff#-}" -le 4 ] || status=1
+echo "spread: barriers $bmin..$bmax, dispatches $dmin..$dmax (at most 4 each)"
+[ $((bmax - bmin)) -le 4 ] && [ $((dmax - dmin)) -le 4 ] || status=1
 exit $status

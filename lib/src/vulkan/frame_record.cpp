@@ -92,6 +92,8 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
         init.anchor = spec.anchor;
     }
     init.frameIndex = std::uint32_t(frameIndex);
+    // Dispatches the passes that list the work grow (BVX_GROW_DISPATCH): empty until they do.
+    for (DispatchArgs* a : {&init.clipArgs, &init.bigArgs, &init.manyArgs}) *a = DispatchArgs{0, 1, 1};
     for (int i = 0; i < 3; ++i) {
         init.boundsKeys[i] = 0xFFFFFFFFu;
         init.boundsKeys[3 + i] = 0;
@@ -226,14 +228,12 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     stamp(1);
     run(P.setup, 0, triGroups);
     passBarrier(cmd);
-    args(5);
     run(P.setupClip, 0, 0, offsetof(FrameInfo, clipArgs));
     passBarrier(cmd);
     stamp(2);
     // coarse: count per triangle -> scan -> (key, triangle) pairs in triangle order -> sort by key
     run(P.coarseCount, 0, triGroups);
     passBarrier(cmd);
-    args(1);
     run(P.coarseCountBig, 0, 0, offsetof(FrameInfo, bigArgs));
     passBarrier(cmd);
     stamp(3);
