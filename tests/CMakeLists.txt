@@ -81,6 +81,14 @@ add_test(NAME Spirv.ContractionCheckFindsUnprotected
 add_test(NAME Spirv.NoUnprotectedContraction
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/spirv_contraction.sh ${BRICKVOX_SPV_DIR} ${CMAKE_CURRENT_BINARY_DIR}/spv)
 
+# bench/gpu-check.sh, the one-call check for a GPU machine, at lavapipe's sizes (so it keeps working).
+if(TARGET brickvox_cli AND TARGET brickvox_viewer)
+  add_test(NAME Bench.GpuCheckSmall
+           COMMAND ${PROJECT_SOURCE_DIR}/bench/gpu-check.sh --small --build ${PROJECT_BINARY_DIR} --assets ${BRICKVOX_ASSETS}
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/gpu-check-out)
+  set_tests_properties(Bench.GpuCheckSmall PROPERTIES TIMEOUT 900 COST 20)
+endif()
+
 # The installed package works for a consumer project (find_package(brickvox)).
 add_test(NAME Install.ConsumerFindsPackage
   COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
