@@ -10,7 +10,7 @@
 # binaries, their libraries, the Vulkan loader, the validation layer and the models; --bundle FILE
 # unpacks and uses it. What is still missing (a driver, glibc too old, perl) is named, exit 3.
 #
-# Usage: bench/gpu-check.sh [--small] [--bundle FILE.tar.xz] [--build DIR] [--assets DIR] [--out DIR]
+# Usage: bench/gpu-check.sh [--small] [--bundle FILE.tar.gz] [--build DIR] [--assets DIR] [--out DIR]
 #                           [--device N|NAME] [--help]
 # Exit: 0 every step passed; 1 a test or a check failed (the report says which); 2 bad usage;
 #       3 something the machine lacks.
@@ -42,9 +42,11 @@ command -v perl > /dev/null || lack "perl (Debian: perl-base), which reads the t
 # ---- the binaries: a bundle, or a build tree
 if [ -n "$bundle" ]; then
     [ -f "$bundle" ] || { echo "gpu-check: no bundle $bundle (make one with bench/gpu-bundle.sh)"; exit 2; }
-    command -v xz > /dev/null || lack "xz (Debian: xz-utils), to unpack $bundle"
     rm -rf "$out/bundle"
-    tar -C "$out" -xJf "$bundle" || { echo "gpu-check: cannot unpack $bundle"; exit 2; }
+    case "$bundle" in
+        *.xz) command -v xz > /dev/null || lack "xz (Debian: xz-utils), to unpack $bundle"; tar -C "$out" -xJf "$bundle" ;;
+        *) tar -C "$out" -xzf "$bundle" ;;
+    esac || { echo "gpu-check: cannot unpack $bundle"; exit 2; }
     root=$out/bundle
     tools=$root/bin tests=$root/bin
     [ "$assets" = ../shared/assets ] && assets=$root/assets
@@ -89,7 +91,8 @@ failed=""
 json=$out/gpu-check.json
 printf '{"device": "%s", "small": %s' "$name" "$([ $small = 1 ] && echo true || echo false)" > "$json"
 
-# ---- the Vulkan suites on this device (validation on: the suites enable it and fail on any message)
+# ---- the Vulkan suites on this device (validation on: the suites enable it and fail on any message;
+# synchronization validation too, but for --small, where lavapipe would take too long)
 say ""
 say "## tests"
 printf ', "tests": [' >> "$json"
@@ -97,7 +100,7 @@ first=1
 run_suite() {  # BINARY FILTER
     local bin=$tests/$1 filter=$2 start=$SECONDS
     [ -x "$bin" ] || { say "  $1: missing"; failed+=" $1"; return; }
-    CI=true "$bin" --gtest_filter="$filter" --gtest_brief=1 > "$out/$1.txt" 2>&1
+    CI=true BRICKVOX_TEST_SYNC_VALIDATION=$((1 - small)) "$bin" --gtest_filter="$filter" --gtest_brief=1 > "$out/$1.txt" 2>&1
     local rc=$? passed
     passed=$(sed -n 's/.*\[  PASSED  \] \([0-9]*\) test.*/\1/p' "$out/$1.txt" | tail -1)
     say "  $1: $([ $rc = 0 ] && echo ok || echo FAILED), ${passed:-0} passed, $((SECONDS - start)) s"
@@ -113,7 +116,7 @@ if [ $small = 1 ]; then
     run_suite test_vulkan_build '*CesiumMan*:*Box*'
     run_suite test_dynamic_scene '*Vulkan*'
 else
-    for s in test_vulkan_context test_radix_sort test_snap_vulkan test_vulkan_build test_vulkan_record test_trace_vulkan \
+    for s in test_vulkan_context test_radix_sort test_snap_vulkan test_vulkan_build test_vulkan_record test_trace_vulkan test_garbage test_stadium \
              test_dynamic_scene test_subdiv_vulkan; do
         run_suite "$s" '*'
     done
@@ -130,7 +133,7 @@ bench() {  # LABEL ARGS...
     shift
     benches=$((benches + 1))
     local file=$out/bench-$benches.json
-    "$brickvox" bench --backends vulkan --no-dense --json "$@" > "$file" 2> "$out/bench.err" ||
+    "$brickvox" bench --assets "$assets" --backends vulkan --no-dense --json "$@" > "$file" 2> "$out/bench.err" ||
         { say "  $label: bench failed: $(tail -1 "$out/bench.err")"; failed+=" bench"; return; }
     echo "$label" > "$file.label"
     [ $first = 1 ] || printf ', ' >> "$json"
@@ -141,7 +144,9 @@ bench() {  # LABEL ARGS...
                   my ($n, $t, $p, $s) = ($1, $2, $3, $4); $p =~ s/"//g; $p =~ s/: /=/g;
                   printf "  %s: %d CesiumMan, %d triangles: build %.3f ms (%s)\n", $ARGV[0] // "", $n, $t, $s, $p }
               if (/"animated": \{.*?"frame_ms": ([0-9.]+)/) { printf "  animated frame (deform + build, host): %.3f ms\n", $1 }' \
-        "$file" | sed "s/^  : /  $label: /" | tee -a "$log"
+        "$file" | sed "s/^  : /  $label: /" > "$out/bench.txt"
+    grep -q "CesiumMan" "$out/bench.txt" || { echo "  $label: no crowd in the bench's output (CesiumMan missing from $assets?)" >> "$out/bench.txt"; failed+=" bench"; }
+    tee -a "$log" < "$out/bench.txt"
 }
 benches=0
 if [ $small = 1 ]; then

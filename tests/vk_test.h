@@ -3,6 +3,7 @@
 #pragma once
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <vector>
 
@@ -19,10 +20,14 @@ inline std::atomic<int>& validationMessages() {
     return n;
 }
 
+// BRICKVOX_TEST_SYNC_VALIDATION=1 adds the synchronization checks to every such builder (slow on
+// lavapipe: bench/gpu-check.sh sets it on a GPU; test_vulkan_record turns it on for some frames).
 inline bvx::BuilderDesc vulkanDesc() {
     bvx::BuilderDesc d;
     d.backend = bvx::Backend::Vulkan;
     d.vulkan.validation = true;
+    const char* sync = std::getenv("BRICKVOX_TEST_SYNC_VALIDATION");
+    d.vulkan.synchronizationValidation = sync && sync[0] == '1';
     d.vulkan.onMessage = [](bvx::VulkanMessageSeverity, const char* msg) {
         ++validationMessages();
         std::fprintf(stderr, "[validation] %s\n", msg);
