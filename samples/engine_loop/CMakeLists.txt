@@ -10,10 +10,10 @@ if(BRICKVOX_BUILD_TESTS)
   add_test(NAME Sample.EngineLoopHostCalls
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vkcount_test.sh $<TARGET_FILE:engine_loop> ${BRICKVOX_ASSETS} ${BRICKVOX_ASSETS}/../tools/vkcount.c)
   set_tests_properties(Sample.EngineLoopHostCalls PROPERTIES SKIP_RETURN_CODE 77)
-  # The frame's dependency chain: pipeline barriers per frame, at two grid sizes.
+  # The frame's dependency chain: barriers and dispatches per frame, 9k and 1M triangles, grids 128 and 1024.
   add_test(NAME Sample.EngineLoopFrameChain
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vkcount_chain_test.sh $<TARGET_FILE:engine_loop> ${BRICKVOX_ASSETS} ${BRICKVOX_ASSETS}/../tools/vkcount.c)
-  set_tests_properties(Sample.EngineLoopFrameChain PROPERTIES SKIP_RETURN_CODE 77 COST 10)
+  set_tests_properties(Sample.EngineLoopFrameChain PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1500 COST 40)
   # Bad arguments: exit 2 and one line naming the option and its limits.
   add_test(NAME Sample.EngineLoopBadArguments COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_args_test.sh $<TARGET_FILE:engine_loop>)
 endif()

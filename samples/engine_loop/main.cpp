@@ -30,6 +30,7 @@ struct Options {
     bvx::Backend backend = bvx::Backend::Vulkan;
     int frames = 100;
     int instances = 8;
+    bool crowdOnly = false;  // no built-in static meshes and no pawn: only the characters
     unsigned resolution = 192;
     float cellSize = 0;  // > 0: a world-anchored grid of this coarse cell size
     unsigned framesInFlight = 2;
@@ -72,14 +73,15 @@ bool parse(int argc, char** argv, Options& o, std::string& error) {
         };
         if (a == "--help") {
             std::puts("usage: engine_loop [--backend cpu|vulkan] [--frames N] [--instances N] [--resolution N | --cell-size H]\n"
-                      "                   [--frames-in-flight N] [--assets DIR]\n"
+                      "                   [--frames-in-flight N] [--crowd-only] [--assets DIR]\n"
                       "Animates a crowd of skinned CesiumMan characters and a waving subdivided pawn (models from\n"
                       "DIR, default ../shared/assets) over the built-in scene and builds a brickmap per frame. On\n"
                       "Vulkan each frame is recorded into the sample's own command buffer and submitted with its\n"
                       "fence; with N frames in flight (default 2) it waits only for the fence of frame k - N.\n"
                       "--frames 1..100000 (default 100), --instances 0..256 (default 8), --resolution 16..2048\n"
                       "(default 192), --frames-in-flight 2..16.\n"
-                      "--cell-size H: a world-anchored grid of coarse cell size H (static voxels stay still).");
+                      "--cell-size H: a world-anchored grid of coarse cell size H (static voxels stay still).\n"
+                      "--crowd-only: only the characters (no built-in static meshes, no pawn).");
             std::exit(0);
         } else if (a == "--backend") {
             const std::string b = v ? v : "";
@@ -90,6 +92,8 @@ bool parse(int argc, char** argv, Options& o, std::string& error) {
             if (!integer(1, 100000, o.frames)) return false;
         } else if (a == "--instances") {
             if (!integer(0, 256, o.instances)) return false;
+        } else if (a == "--crowd-only") {
+            o.crowdOnly = true;
         } else if (a == "--assets") {
             if (!v) return error = "--assets: expected a folder", false;
             o.assets = argv[++i];
@@ -214,7 +218,7 @@ int main(int argc, char** argv) {
 
     // 2. Once: meshes and their instances. The built-in scene's static meshes...
     const bvx::Scene src = bvx::builtinScene();
-    for (std::size_t m = 0; m < src.meshes.size(); ++m) {
+    for (std::size_t m = 0; m < (opt.crowdOnly ? 0 : src.meshes.size()); ++m) {
         if (src.meshes[m].name.find("knot") != std::string::npos) continue;
         auto h = scene.addMesh(src.meshes[m].positions, src.meshes[m].indices, src.meshes[m].name);
         if (!h) return fail(h.status());
@@ -240,7 +244,8 @@ int main(int argc, char** argv) {
     }
     // ... and a subdivided object whose cage moves.
     WavingSurface wave;
-    if (auto cage = bvx::loadSubdivObj(opt.assets + "/opensubdiv/catmark_pawn.obj", bvx::SubdivScheme::CatmullClark)) {
+    auto cage = bvx::loadSubdivObj(opt.assets + "/opensubdiv/catmark_pawn.obj", bvx::SubdivScheme::CatmullClark);
+    if (cage && !opt.crowdOnly) {
         wave.cage = std::move(*cage);
         auto surface = bvx::SubdivSurface::create(wave.cage, 2);
         if (!surface) return fail(surface.status());
