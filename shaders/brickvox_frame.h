@@ -26,7 +26,7 @@ BVX_CONST uint BVX_B_CELL_TRI_BEGIN = 6u;   // CSR offsets of the bricks' coarse
 BVX_CONST uint BVX_B_TRI_ENTRIES = 7u;      // coarse entries per triangle
 BVX_CONST uint BVX_B_CELL_TRIS = 8u;        // sorted coarse lists (result)
 BVX_CONST uint BVX_B_ENTRY_KEY = 9u;        // cell key (bvxCellKey) of each sorted coarse entry
-BVX_CONST uint BVX_B_RUN_SCAN = 10u;        // exclusive scan of runFlags
+BVX_CONST uint BVX_B_RUN_SCAN = 10u;        // exclusive scan of the sorted entries' run starts (brick ids)
 BVX_CONST uint BVX_B_TREE = 11u;            // topNodes (BVX_TOP_MAX TreeNodes), then the lower levels' (result)
 BVX_CONST uint BVX_B_BRICK_CELL = 12u;      // result
 BVX_CONST uint BVX_B_BRICK_MASK = 13u;      // result
@@ -42,7 +42,7 @@ BVX_CONST uint BVX_B_TREE_SCAN = 22u;       // exclusive scan of treeFlags (node
 BVX_CONST uint BVX_B_SPARE23 = 23u;         // unused (16 bytes), as are the next two
 BVX_CONST uint BVX_B_SPARE24 = 24u;
 BVX_CONST uint BVX_B_SPARE25 = 25u;
-BVX_CONST uint BVX_B_RUN_FLAGS = 26u;       // 1 where a run of equal keys starts among the sorted entries (bricks)
+BVX_CONST uint BVX_B_SPARE26 = 26u;         // unused (16 bytes)
 BVX_CONST uint BVX_B_TRI_CELLS = 27u;       // BVX_TRI_CELL_CACHE cells per triangle, kept by the coarse count
 BVX_CONST uint BVX_B_CLIP_LIST = 28u;       // triangles reaching past the clip box (setup -> setup_clip)
 BVX_CONST uint BVX_B_CLIP_PIECES = 29u;     // MAX_PIECES pieces (9 int32) per clipped triangle
@@ -144,6 +144,9 @@ struct FrameInfo {
     uint treeFlags;              // 276: bricks * (tree levels - 1): the node-start flags of every level below the top
 };
 
+// FrameInfo word of cellEntries (the count scan_runs covers; checked below).
+BVX_CONST uint BVX_SLOT_CELL_ENTRIES = 20u;
+
 // Push constants of the frame's stage shaders.
 struct FramePush {
     uint triCount;   // input triangles
@@ -173,7 +176,7 @@ struct ScanPush {
     uint totalSlot;
     uint partialsBase;
     uint doneSlot;
-    uint pad0;
+    uint cap;  // scan_entries: cellCap; scan_runs: brickCap (their bookkeeping, frame_args.glsl); else 0
 };
 
 // Push constants of gather.comp (a VulkanMeshView into InTri records).
@@ -186,6 +189,7 @@ struct GatherPush {
 
 #ifdef __cplusplus
 static_assert(sizeof(DispatchArgs) == 12);
+static_assert(BVX_SLOT_CELL_ENTRIES * 4 == offsetof(FrameInfo, cellEntries));
 static_assert(sizeof(ScanPush) == 32 && sizeof(GatherPush) == 48);
 static_assert(offsetof(FrameInfo, scale) == 32 && offsetof(FrameInfo, anchor) == 48 && offsetof(FrameInfo, anchorCells) == 64);
 static_assert(offsetof(FrameInfo, cellEntries) == 80 && offsetof(FrameInfo, boundsKeys) == 112 && offsetof(FrameInfo, bigArgs) == 144);

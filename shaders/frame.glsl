@@ -56,7 +56,6 @@ layout(scalar, binding = BVX_B_PAIR_VALUES) buffer PairValues { uint pairValues[
 layout(scalar, binding = BVX_B_TRI_ENTRY_BEGIN) buffer TriEntryBegin { uint triEntryBegin[]; };
 layout(scalar, binding = BVX_B_TREE_FLAGS) buffer TreeFlags { uint treeFlags[]; };
 layout(scalar, binding = BVX_B_TREE_SCAN) buffer TreeScan { uint treeScan[]; };
-layout(scalar, binding = BVX_B_RUN_FLAGS) buffer RunFlags { uint runFlags[]; };
 layout(scalar, binding = BVX_B_TRI_CELLS) buffer TriCells { uint triCells[]; };
 layout(scalar, binding = BVX_B_CLIP_LIST) buffer ClipList { uint clipList[]; };
 layout(scalar, binding = BVX_B_CLIP_PIECES) buffer ClipPieces { ClipPiece clipPieces[]; };
@@ -90,5 +89,7 @@ uint brickCount() { return min(info.bricks, pc.brickCap); }
 uint subCellCap() { return min(pc.brickCap * BVX_BRICK_CELLS, pc.subCap); }
 // Levels of this frame's tree (brickvox_layout.h).
 uint treeLevels() { return bvxTreeLevels(info.grid.dims); }
-// The brick of sorted coarse entry e: the inclusive scan of the run flags, minus one.
-uint entryBrick(uint e) { return runScan[e] + runFlags[e] - 1u; }
+// Whether sorted coarse entry e starts a run of equal keys (a brick), and its brick: the scan of
+// the run starts (scan_runs) before it, plus its own start, minus one.
+bool entryStarts(uint e) { return e == 0u || entryKey[e] != entryKey[e - 1u]; }
+uint entryBrick(uint e) { return runScan[e] + (entryStarts(e) ? 1u : 0u) - 1u; }

@@ -16,6 +16,11 @@
 // validation judges a binding by whether the shader can write it).
 // BVX_SCAN_MASKS (the variant scan_masks): the input holds uvec2 sub-cell masks, element i is
 // their popcount (bitCount of words 2i and 2i + 1): the occupied sub-cells per brick.
+// BVX_SCAN_RUNS (scan_runs): the input holds the sorted entries' keys, element i is 1 where a run
+// of equal keys starts; the last workgroup then does the bookkeeping of the bricks (afterBricks,
+// frame_args.glsl, pc.cap = brickCap) instead of writing totalSlot.
+// BVX_SCAN_ENTRIES (scan_entries): the triangles' entry counts, and the last workgroup does the
+// entries' bookkeeping (afterEntries, pc.cap = cellCap).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_scalar_block_layout : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
@@ -26,6 +31,12 @@ layout(scalar, binding = 1) buffer Out { uint outData[]; };
 layout(scalar, binding = 2) coherent buffer Partials { uint partials[]; };
 #ifdef BVX_SCAN_SHARED
 layout(scalar, binding = 3) readonly buffer Counters { uint counters[]; };
+#elif defined(BVX_SCAN_RUNS) || defined(BVX_SCAN_ENTRIES)
+// FrameInfo as a struct: the counts are read through it too (one view of the binding, so nothing
+// read or written through another can be reordered against it).
+layout(scalar, binding = 3) buffer Counters { FrameInfo info; };
+#define BVX_INFO_VIEW 1
+#include "frame_args.glsl"
 #else
 layout(scalar, binding = 3) buffer Counters { uint counters[]; };
 #endif
@@ -33,13 +44,23 @@ layout(push_constant, scalar) uniform Push { ScanPush pc; };
 
 #ifdef BVX_SCAN_MASKS
 uint load(uint i) { return bitCount(inData[2u * i]) + bitCount(inData[2u * i + 1u]); }
+#elif defined(BVX_SCAN_RUNS)
+uint load(uint i) { return i == 0u || inData[i] != inData[i - 1u] ? 1u : 0u; }
 #else
 uint load(uint i) { return inData[i]; }
 #endif
 
+#ifdef BVX_INFO_VIEW
+uint counterAt(uint slot) {  // FrameInfo word `slot`: the counts these variants are given
+    return slot == BVX_SLOT_CELL_ENTRIES ? info.cellEntries : 0u;
+}
+#else
+uint counterAt(uint slot) { return counters[slot]; }
+#endif
+
 uint elementCount() {
     if (pc.countSlot == 0xFFFFFFFFu) return pc.n;
-    return uint(min(uint64_t(pc.n), uint64_t(counters[pc.countSlot]) * uint64_t(pc.countScale)));
+    return uint(min(uint64_t(pc.n), uint64_t(counterAt(pc.countSlot)) * uint64_t(pc.countScale)));
 }
 
 const uint PER_THREAD = 4u;
@@ -79,7 +100,11 @@ void scanPartials(uint n, uint groups) {
     }
     if (lid == 0u) {
         outData[n] = carry;
-#ifndef BVX_SCAN_SHARED
+#if defined(BVX_SCAN_RUNS)
+        afterBricks(carry, pc.cap);
+#elif defined(BVX_SCAN_ENTRIES)
+        afterEntries(carry, pc.cap);
+#elif !defined(BVX_SCAN_SHARED)
         if (pc.totalSlot != 0xFFFFFFFFu) counters[pc.totalSlot] = carry;
 #endif
     }

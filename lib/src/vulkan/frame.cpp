@@ -14,13 +14,13 @@ constexpr const char* kBindingNames[BVX_FRAME_BINDINGS] = {
     "inTris", "snapped", "triangles", "frameInfo", "bigList", "spare5", "cellTriBegin", "triEntries", "cellTris",
     "entryKey", "runScan", "tree", "brickCell", "brickMask", "entryMask", "brickSubs", "brickEntryBegin", "brickTris",
     "pairKeys", "pairValues", "triEntryBegin", "treeFlags", "treeScan", "spare23", "spare24", "spare25",
-    "runFlags", "triCells", "clipList", "clipPieces", "brickSubBegin", "subTriBegin"};
+    "spare26", "triCells", "clipList", "clipPieces", "brickSubBegin", "subTriBegin"};
 constexpr VkDeviceSize kScanChunk = 1024;
-// (input, output) of the scans: triangles -> pair offsets, run flags -> brick ids, the bricks'
+// (input, output) of the scans: triangles -> pair offsets, sorted keys' run starts -> brick ids, the bricks'
 // sub-cell entries -> their first list entries, tree flags -> node ids, brick masks (their
 // popcounts, pipeline scanMasks) -> the bricks' first occupied sub-cells.
 constexpr std::uint32_t kScanIo[kScanSets][2] = {{BVX_B_TRI_ENTRIES, BVX_B_TRI_ENTRY_BEGIN},
-                                                 {BVX_B_RUN_FLAGS, BVX_B_RUN_SCAN},
+                                                 {BVX_B_ENTRY_KEY, BVX_B_RUN_SCAN},
                                                  {BVX_B_BRICK_SUBS, BVX_B_BRICK_ENTRY_BEGIN},
                                                  {BVX_B_TREE_FLAGS, BVX_B_TREE_SCAN},
                                                  {BVX_B_BRICK_MASK, BVX_B_BRICK_SUB_BEGIN}};
@@ -44,7 +44,6 @@ VkDeviceSize bindingBytes(std::uint32_t b, const FrameSizes& s) {
         case BVX_B_TREE: return kTopBytes + s.nodeCap * sizeof(TreeNode);
         case BVX_B_CELL_TRI_BEGIN: return (s.brickCap + 1) * u;
         case BVX_B_RUN_SCAN: return (s.cellCap + 1) * u;
-        case BVX_B_RUN_FLAGS: return s.cellCap * u;
         case BVX_B_TREE_FLAGS: return treeFlagCap(s) * u;
         case BVX_B_TREE_SCAN: return (treeFlagCap(s) + 1) * u;
         case BVX_B_CELL_TRIS: case BVX_B_ENTRY_KEY: case BVX_B_PAIR_KEYS: case BVX_B_PAIR_VALUES: return s.cellCap * u;

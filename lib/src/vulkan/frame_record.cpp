@@ -178,13 +178,6 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
         if (indirect >= 0) vkCmdDispatchIndirect(cmd, info, VkDeviceSize(indirect));
         else dispatchLinear(cmd, groups);
     };
-    auto args = [&](std::uint32_t mode) {
-        run(P.args, mode, 1);
-        passBarrier(cmd);
-    };
-    // Exclusive scan of up to `bound` elements (count from FrameInfo word countSlot when given),
-    // with the chunk passes sized by the DispatchArgs at `indirect` when given (at least one group
-    // per 1024 elements; surplus groups return at once); `pipe`: a variant of scan.comp (scanMasks).
     // Scans that share their two dependent steps (their reduce passes, a barrier, their apply
     // passes, a barrier): exclusive scans of up to `bound` elements (count from FrameInfo word
     // countSlot times countScale when given), the passes sized by the DispatchArgs at `indirect`
@@ -196,6 +189,7 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
         std::uint32_t totalSlot, countSlot, countScale;
         long indirect;
         const Pipeline* pipe = nullptr;
+        std::uint32_t cap = 0;  // scan_entries / scan_runs: the capacity their bookkeeping checks
     };
     auto scans = [&](std::initializer_list<Scan> list) {
         std::uint32_t doneSlot[kScanSets];
@@ -208,7 +202,7 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
                 vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, sp.pipeline);
                 vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, sp.layout, 0, 1, &f.scanSets[s.set], 0, nullptr);
                 ScanPush push{std::uint32_t(s.bound), mode, s.countSlot, s.countScale, s.totalSlot,
-                              std::uint32_t(BVX_DONE_WORDS + s.set * f.partialsStride), doneSlot[i++], 0};
+                              std::uint32_t(BVX_DONE_WORDS + s.set * f.partialsStride), doneSlot[i++], s.cap};
                 vkCmdPushConstants(cmd, sp.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
                 if (s.indirect >= 0) vkCmdDispatchIndirect(cmd, info, VkDeviceSize(s.indirect));
                 else dispatchLinear(cmd, std::max<std::uint64_t>(1, groupsFor(s.bound, 1024)));
@@ -237,8 +231,8 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     run(P.coarseCountBig, 0, 0, offsetof(FrameInfo, bigArgs));
     passBarrier(cmd);
     stamp(3);
-    scans({{0, n, BVX_INFO_SLOT(cellEntries), kNoSlot, 1, -1}});
-    args(2);
+    // (its last workgroup: the entries' count, checks and the entry passes' sizes)
+    scans({{0, n, kNoSlot, kNoSlot, 1, -1, &P.scanEntries, push.cellCap}});
     stamp(4);
     run(P.coarseCopy, 0, triGroups);  // the three fills write other triangles' slots: no barrier between
     run(P.coarseFill, 0, 0, offsetof(FrameInfo, manyArgs));
@@ -248,12 +242,10 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     stamp(5);
     f.coarseSort.record(cmd, keyBitsFor(cap.cells), true);
     stamp(6);
-    // bricks: run flags over the sorted entries -> scan -> ids (and the bricks' masks and counts cleared)
-    run(P.bricks, 1, 0, offsetof(FrameInfo, entryArgs));
-    passBarrier(cmd);
-    scans({{1, cap.cellCap, BVX_INFO_SLOT(bricks), BVX_INFO_SLOT(cellEntries), 1, offsetof(FrameInfo, entryScanArgs)}});
-    args(3);
-    run(P.bricks, 2, 0, offsetof(FrameInfo, entryArgs));
+    // bricks: the sorted entries' run starts scanned (its last workgroup: the bricks' count, checks
+    // and the brick passes' sizes) -> ids (and the bricks' masks and counts cleared)
+    scans({{1, cap.cellCap, kNoSlot, BVX_INFO_SLOT(cellEntries), 1, offsetof(FrameInfo, entryScanArgs), &P.scanRuns, push.brickCap}});
+    run(P.bricks, 0, 0, offsetof(FrameInfo, entryArgs));
     passBarrier(cmd);
     stamp(7);
     // fine: each entry's sub-cell mask (and per brick: the mask, its sub-cell entries), beside the

@@ -17,6 +17,8 @@
 #include "grid_spv.h"
 #include "scan_masks_spv.h"
 #include "scan_shared_spv.h"
+#include "scan_entries_spv.h"
+#include "scan_runs_spv.h"
 #include "scan_spv.h"
 #include "setup_clip_spv.h"
 #include "setup_spv.h"
@@ -47,6 +49,8 @@ Status Pipelines::create(const Context& ctx) {
         {&fineFill, fine_fill_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "fine_fill"},
         {&scan, scan_spv, 4, sizeof(ScanPush), "scan"},
         {&scanShared, scan_shared_spv, 4, sizeof(ScanPush), "scan_shared"},  // scan's set layout
+        {&scanEntries, scan_entries_spv, 4, sizeof(ScanPush), "scan_entries"},
+        {&scanRuns, scan_runs_spv, 4, sizeof(ScanPush), "scan_runs"},
         {&scanMasks, scan_masks_spv, 4, sizeof(ScanPush), "scan_masks"},    // scan's set layout (scan set 4)
         {&bounds, bounds_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "bounds"},
         {&grid, grid_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "grid"},
@@ -69,7 +73,7 @@ Status Pipelines::create(const Context& ctx) {
 }
 
 void Pipelines::destroy(const Context& ctx) {
-    for (Pipeline* p : {&setup, &setupClip, &coarseCount, &coarseFill, &coarseCountBig, &coarseFillBig, &coarseCopy, &bricks, &tree, &fineCount, &fineFill, &scan, &scanShared, &scanMasks, &bounds, &grid, &args, &gather})
+    for (Pipeline* p : {&setup, &setupClip, &coarseCount, &coarseFill, &coarseCountBig, &coarseFillBig, &coarseCopy, &bricks, &tree, &fineCount, &fineFill, &scan, &scanShared, &scanEntries, &scanRuns, &scanMasks, &bounds, &grid, &args, &gather})
         destroyPipeline(ctx, *p);
     radix.destroy(ctx);
 }

@@ -15,7 +15,7 @@ using layout::ScanPush;
 inline constexpr std::uint32_t kNoSlot = 0xFFFFFFFFu;
 
 struct Pipelines {
-    Pipeline setup, setupClip, coarseCount, coarseFill, coarseCountBig, coarseFillBig, coarseCopy, bricks, tree, fineCount, fineFill, scan, scanShared, scanMasks, bounds,
+    Pipeline setup, setupClip, coarseCount, coarseFill, coarseCountBig, coarseFillBig, coarseCopy, bricks, tree, fineCount, fineFill, scan, scanShared, scanEntries, scanRuns, scanMasks, bounds,
         grid, args, gather;
     RadixSortPipelines radix;
     Status create(const Context& ctx);
