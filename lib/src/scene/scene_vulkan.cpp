@@ -111,9 +111,8 @@ public:
         g.indexBase = std::uint32_t(*idx);
         m.gpu = std::uint32_t(mMeshes.size());
         mMeshes.push_back(g);
-        bindSubdivOutputs();
-        mSetsDirty = true;
-        return Status::ok();
+        bindSubdivOutputs();  // (only the new evaluator, or all when the points pool moved)
+        return Status::ok();  // the passes' sets change only with a pool's buffer (reserve)
     }
 
     Status updatePositions(const SceneMesh& m) override {
@@ -137,8 +136,7 @@ public:
         if (Status st = ensureMatrixStaging(); !st) return st;
         in.gpu = std::uint32_t(mSkinned.size());
         mSkinned.push_back(s);
-        mSetsDirty = true;
-        return Status::ok();
+        return Status::ok();  // the passes' sets change only with a pool's buffer (reserve)
     }
 
     Status build(std::vector<SceneMesh>& meshes, std::vector<SceneInstance>& instances, std::uint32_t triangles,
@@ -330,7 +328,8 @@ private:
         return s;
     }
 
-    // The subdivision meshes write into the points pool (moved when it grows).
+    // The subdivision meshes write into the points pool (moved when it grows; setOutput skips an
+    // evaluator whose output is unchanged, so frames in flight keep valid sets).
     void bindSubdivOutputs() {
         for (const GpuMesh& g : mMeshes)
             if (g.subdiv) g.subdiv->setOutput(mPoints.buffer.buffer, VkDeviceSize(g.pointBase) * 12);

@@ -202,6 +202,7 @@ void SubdivEvaluator::record(VkCommandBuffer cmd) const {
 }
 
 void SubdivEvaluator::setOutput(VkBuffer buffer, VkDeviceSize offset) {
+    if (buffer == mOutput && offset == mOutputOffset) return;  // unchanged: the set may be in use
     mOutput = buffer;
     mOutputOffset = offset;
     VkDescriptorBufferInfo info{buffer, offset, std::max<VkDeviceSize>(12, VkDeviceSize(mStencils) * 12)};

@@ -45,7 +45,8 @@ public:
 
     // Writes the refined points to `buffer` from byte `offset` (a multiple of
     // minStorageBufferOffsetAlignment; refinedPointCount() * 12 bytes) instead of refinedPoints():
-    // a caller's pool of points (DynamicScene). No recording of this evaluator may be pending.
+    // a caller's pool of points (DynamicScene). No recording of this evaluator may be pending when
+    // the buffer or the offset changes (a call with the current ones does nothing).
     void setOutput(VkBuffer buffer, VkDeviceSize offset);
 
     // Standalone: setCagePoints + record + submit + wait + download (of the output).
