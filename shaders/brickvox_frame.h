@@ -179,18 +179,24 @@ struct ScanPush {
     uint cap;  // scan_entries: cellCap; scan_runs: brickCap (their bookkeeping, frame_args.glsl); else 0
 };
 
-// Push constants of gather.comp (a VulkanMeshView into InTri records).
-struct GatherPush {
+// One VulkanMeshView for gather.comp (into InTri records): the views that share their vertex and
+// index buffers are one dispatch over a table of these, each thread finding its view by `first`.
+struct GatherJob {
     uint vertexWord, strideWords, vertexCount, indexWord;
     uint indexType;  // 0 none, 1 uint16, 2 uint32
     uint triCount, firstTri, meshId, instanceId;
-    uint pad0, pad1, pad2;
+    uint first;      // its first thread: the triangles of the dispatch's views before it
+    uint pad0, pad1;
+};
+// Push constants of gather.comp: its views are jobs[jobBase .. jobBase + jobCount), `threads` triangles.
+struct GatherPush {
+    uint jobBase, jobCount, threads;
 };
 
 #ifdef __cplusplus
 static_assert(sizeof(DispatchArgs) == 12);
 static_assert(BVX_SLOT_CELL_ENTRIES * 4 == offsetof(FrameInfo, cellEntries));
-static_assert(sizeof(ScanPush) == 32 && sizeof(GatherPush) == 48);
+static_assert(sizeof(ScanPush) == 32 && sizeof(GatherJob) == 48 && sizeof(GatherPush) == 12);
 static_assert(offsetof(FrameInfo, scale) == 32 && offsetof(FrameInfo, anchor) == 48 && offsetof(FrameInfo, anchorCells) == 64);
 static_assert(offsetof(FrameInfo, cellEntries) == 80 && offsetof(FrameInfo, boundsKeys) == 112 && offsetof(FrameInfo, bigArgs) == 144);
 static_assert(offsetof(FrameInfo, brickArgs) == 216 && offsetof(FrameInfo, clipArgs) == 244);

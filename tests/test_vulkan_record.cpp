@@ -249,8 +249,9 @@ TEST_F(VulkanRecord, DeviceMeshViewsEqualCpu) {
         VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
         bi.size = words.size() * 4;
         bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-        VkBuffer buf;
+        VkBuffer buf, alias;  // two buffers over the same memory: views in runs of different buffers
         ASSERT_EQ(vkCreateBuffer(ext.device, &bi, nullptr, &buf), VK_SUCCESS);
+        ASSERT_EQ(vkCreateBuffer(ext.device, &bi, nullptr, &alias), VK_SUCCESS);
         VkMemoryRequirements req;
         vkGetBufferMemoryRequirements(ext.device, buf, &req);
         VkPhysicalDeviceMemoryProperties mp;
@@ -265,6 +266,7 @@ TEST_F(VulkanRecord, DeviceMeshViewsEqualCpu) {
         VkDeviceMemory mem;
         ASSERT_EQ(vkAllocateMemory(ext.device, &ai, nullptr, &mem), VK_SUCCESS);
         vkBindBufferMemory(ext.device, buf, mem, 0);
+        vkBindBufferMemory(ext.device, alias, mem, 0);
         void* p = nullptr;
         vkMapMemory(ext.device, mem, 0, VK_WHOLE_SIZE, 0, &p);
         std::memcpy(p, words.data(), words.size() * 4);
@@ -286,6 +288,21 @@ TEST_F(VulkanRecord, DeviceMeshViewsEqualCpu) {
                 EXPECT_EQ(firstDifference(cpu->result(), vk->result()), "");
                 EXPECT_EQ(vk->stats().rejectedTriangles, 1u);
             }
+            {  // Views over two buffers, alternating: one gather dispatch per run of shared buffers.
+                std::vector<VulkanMeshView> mixed = views;
+                for (std::size_t i = 0; i < mixed.size(); i += 2) {
+                    mixed[i].vertexBuffer = alias;
+                    if (mixed[i].indexBuffer) mixed[i].indexBuffer = alias;
+                }
+                mixed[1].indexBuffer = mixed[1].indexBuffer ? alias : VK_NULL_HANDLE;  // vertices and indices apart
+                VkCommandBuffer cmd = frames.begin(0);
+                auto rec = recordBuild(*vk, cmd, mixed, GridSpec::fit(128));
+                ASSERT_TRUE(rec.isOk()) << rec.status().message();
+                frames.submit(0);
+                frames.wait(0);
+                ASSERT_TRUE(cpu->build(host, GridSpec::fit(128)).isOk());
+                EXPECT_EQ(firstDifference(cpu->result(), vk->result()), "");
+            }
             // Bad views are errors that record nothing.
             std::vector<VulkanMeshView> bad = views;
             bad[0].vertexStride = 6;
@@ -297,6 +314,7 @@ TEST_F(VulkanRecord, DeviceMeshViewsEqualCpu) {
         }
         vk.reset();
         vkDestroyBuffer(ext.device, buf, nullptr);
+        vkDestroyBuffer(ext.device, alias, nullptr);
         vkFreeMemory(ext.device, mem, nullptr);
     }
     ext.destroy();

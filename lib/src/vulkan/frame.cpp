@@ -173,8 +173,9 @@ Status FrameResources::ensureGatherSets(const Context& ctx, const Pipelines& pl,
     if (gatherPool) vkDestroyDescriptorPool(ctx.device(), gatherPool, nullptr);
     gatherPool = VK_NULL_HANDLE;
     gatherSets.clear();
+    destroyBuffer(ctx, gatherJobs);
     const std::uint32_t n = std::uint32_t(std::max<std::size_t>(8, count + count / 2));
-    VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3 * n};
+    VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4 * n};
     VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pi.maxSets = n;
     pi.poolSizeCount = 1;
@@ -193,6 +194,12 @@ Status FrameResources::ensureGatherSets(const Context& ctx, const Pipelines& pl,
         gatherSets.clear();
         return vkStatus(r, "vkAllocateDescriptorSets");
     }
+    auto jobs = createBuffer(ctx, VkDeviceSize(n) * sizeof(GatherJob), MemoryKind::HostVisible);
+    if (!jobs) {
+        gatherSets.clear();
+        return jobs.status();
+    }
+    gatherJobs = *jobs;
     return Status::ok();
 }
 
@@ -200,6 +207,7 @@ void FrameResources::destroy(const Context& ctx) {
     if (gatherPool) vkDestroyDescriptorPool(ctx.device(), gatherPool, nullptr);
     gatherPool = VK_NULL_HANDLE;
     gatherSets.clear();
+    destroyBuffer(ctx, gatherJobs);
     for (auto& b : buffers) destroyBuffer(ctx, b);
     for (Buffer* b : {&partials, &readback, &upload}) destroyBuffer(ctx, *b);
     partialsStride = 0;

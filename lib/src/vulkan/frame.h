@@ -48,7 +48,8 @@ public:
     Status ensure(const Context& ctx, const Pipelines& pl, VkDescriptorPool pool, const FrameSizes& sizes);
     // Binds `input` (InTri records) to the input binding: the slot's own upload target when null.
     void bindInput(const Context& ctx, VkBuffer input);
-    // At least `count` gather descriptor sets (device mesh views), each (inTris, vertices, indices).
+    // At least `count` gather descriptor sets (device mesh views), each (inTris, vertices, indices,
+    // jobs), and room for `count` GatherJobs.
     Status ensureGatherSets(const Context& ctx, const Pipelines& pl, std::size_t count);
     void destroy(const Context& ctx);
 
@@ -65,7 +66,8 @@ public:
     bool guardsPending = false;  // guard bands to fill at the next recorded frame
     bool descriptorsStale = true;  // the sets do not hold the current buffers yet
     VkDescriptorPool gatherPool = VK_NULL_HANDLE;
-    std::vector<VkDescriptorSet> gatherSets;
+    std::vector<VkDescriptorSet> gatherSets;  // one per group of views sharing their buffers
+    Buffer gatherJobs;                        // host-visible GatherJobs, one per view (gatherSets.size() of room)
 
     // Ring bookkeeping.
     bool pending = false;          // recorded; its readback not harvested yet

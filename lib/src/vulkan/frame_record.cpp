@@ -128,16 +128,47 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
         passBarrier(cmd);
     }
     if (!in.deviceMeshes.empty()) {
-        std::vector<VkDescriptorBufferInfo> infos;
-        std::vector<VkWriteDescriptorSet> writes;
-        infos.reserve(3 * in.deviceMeshes.size());
+        // One dispatch per run of views that share their vertex and index buffers (an engine's
+        // pooled geometry: one), over their GatherJobs (the slot's own host-visible table: the
+        // frame that used it last is done, as the slot's reuse requires).
+        auto* jobs = static_cast<GatherJob*>(f.gatherJobs.mapped);
+        struct Group {
+            VkBuffer vertices, indices;
+            std::uint32_t jobBase, jobCount, threads;
+        };
+        std::vector<Group> groups;
+        std::uint32_t first = 0;
         for (std::size_t i = 0; i < in.deviceMeshes.size(); ++i) {
             const VulkanMeshView& m = in.deviceMeshes[i];
-            const VkBuffer bufs[3] = {B[BVX_B_IN_TRIS].buffer, m.vertexBuffer, m.indexBuffer ? m.indexBuffer : m.vertexBuffer};
-            for (std::uint32_t b = 0; b < 3; ++b) {
+            const VkBuffer indices = m.indexBuffer ? m.indexBuffer : m.vertexBuffer;
+            if (groups.empty() || groups.back().vertices != m.vertexBuffer || groups.back().indices != indices)
+                groups.push_back({m.vertexBuffer, indices, std::uint32_t(i), 0, 0});
+            Group& g = groups.back();
+            GatherJob& j = jobs[i];
+            j = GatherJob{};
+            j.vertexWord = std::uint32_t(m.vertexOffset / 4);
+            j.strideWords = m.vertexStride / 4;
+            j.vertexCount = m.vertexCount;
+            j.indexWord = std::uint32_t(m.indexOffset / 4);
+            j.indexType = !m.indexBuffer ? 0u : m.indexType == VK_INDEX_TYPE_UINT16 ? 1u : 2u;
+            j.triCount = m.triangleCount;
+            j.firstTri = first;
+            j.meshId = m.meshId;
+            j.instanceId = m.instanceId;
+            j.first = g.threads;
+            first += m.triangleCount;
+            g.threads += m.triangleCount;
+            ++g.jobCount;
+        }
+        std::vector<VkDescriptorBufferInfo> infos;
+        std::vector<VkWriteDescriptorSet> writes;
+        infos.reserve(4 * groups.size());
+        for (std::size_t k = 0; k < groups.size(); ++k) {
+            const VkBuffer bufs[4] = {B[BVX_B_IN_TRIS].buffer, groups[k].vertices, groups[k].indices, f.gatherJobs.buffer};
+            for (std::uint32_t b = 0; b < 4; ++b) {
                 infos.push_back({bufs[b], 0, VK_WHOLE_SIZE});
                 VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-                w.dstSet = f.gatherSets[i];
+                w.dstSet = f.gatherSets[k];
                 w.dstBinding = b;
                 w.descriptorCount = 1;
                 w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
@@ -147,23 +178,12 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
         }
         vkUpdateDescriptorSets(ctx->device(), std::uint32_t(writes.size()), writes.data(), 0, nullptr);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, P.gather.pipeline);
-        std::uint32_t first = 0;
-        for (std::size_t i = 0; i < in.deviceMeshes.size(); ++i) {
-            const VulkanMeshView& m = in.deviceMeshes[i];
-            GatherPush gp{};
-            gp.vertexWord = std::uint32_t(m.vertexOffset / 4);
-            gp.strideWords = m.vertexStride / 4;
-            gp.vertexCount = m.vertexCount;
-            gp.indexWord = std::uint32_t(m.indexOffset / 4);
-            gp.indexType = !m.indexBuffer ? 0u : m.indexType == VK_INDEX_TYPE_UINT16 ? 1u : 2u;
-            gp.triCount = m.triangleCount;
-            gp.firstTri = first;
-            gp.meshId = m.meshId;
-            gp.instanceId = m.instanceId;
-            first += m.triangleCount;
-            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, P.gather.layout, 0, 1, &f.gatherSets[i], 0, nullptr);
+        for (std::size_t k = 0; k < groups.size(); ++k) {
+            if (groups[k].threads == 0) continue;
+            const GatherPush gp{groups[k].jobBase, groups[k].jobCount, groups[k].threads};
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, P.gather.layout, 0, 1, &f.gatherSets[k], 0, nullptr);
             vkCmdPushConstants(cmd, P.gather.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof gp, &gp);
-            dispatchLinear(cmd, groupsFor(m.triangleCount, 64));
+            dispatchLinear(cmd, groupsFor(groups[k].threads, 64));
         }
         passBarrier(cmd);
     }

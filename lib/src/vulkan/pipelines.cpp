@@ -55,7 +55,7 @@ Status Pipelines::create(const Context& ctx) {
         {&bounds, bounds_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "bounds"},
         {&grid, grid_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "grid"},
         {&args, args_spv, BVX_FRAME_BINDINGS, sizeof(FramePush), "args"},
-        {&gather, gather_spv, 3, sizeof(GatherPush), "gather"},
+        {&gather, gather_spv, 4, sizeof(GatherPush), "gather"},
     };
     for (const Item& it : items) {
         auto p = createPipeline(ctx, it.code, it.bindings, it.push, it.name);

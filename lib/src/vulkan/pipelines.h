@@ -10,6 +10,7 @@
 
 namespace bvx::vk {
 
+using layout::GatherJob;
 using layout::GatherPush;
 using layout::ScanPush;
 inline constexpr std::uint32_t kNoSlot = 0xFFFFFFFFu;
