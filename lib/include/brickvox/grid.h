@@ -100,8 +100,10 @@ EdgeHistogram edgeHistogram(std::span<const MeshView> meshes);
 // with a fixed order, as grid.comp. Per triangle 176; per triangle whose longest edge is below 2^j
 // (its `longest` bin), with x = 2^j / H, (x + 1)^2 coarse entries of 40 bytes and (4x + 1)^2
 // sub-cell entries of 16, plus a sub-cell offset (4) per sub-cell entry, capped at 64 per cell;
-// bricks = min(cells, coarse entries) of 548 bytes (most of it the fine stage's per-sub-cell counts
-// and offsets). No term per cell: the top level is sparse. An over-estimate on the shared models.
+// bricks = min(cells, coarse entries) of 548 bytes (most of it the per-sub-cell counts and offsets
+// the fine stage had before its lists came without a sort; kept, so that the grids chosen stay the
+// same: the estimate is now further above the real size). No term per cell: the top level is
+// sparse. An over-estimate on the shared models.
 float estimateGridBytes(std::uint64_t cells, const EdgeHistogram& edges, int cellExp);
 
 // The automatic grid and why it was chosen. With e the unbiased exponent of the median bin of the

@@ -37,10 +37,10 @@ struct FrameRecorder {
 // Number of key bits needed for keys < n.
 std::uint32_t keyBitsFor(std::uint64_t n);
 // The memory budget an automatic grid gets on a device: the caller's, at most twice
-// maxStorageBufferRange, so that the largest per-brick buffer (the fine stage's per-sub-cell
-// counts, 256 of the 548 bytes estimateGridBytes counts per brick) fits the device's limit.
+// maxStorageBufferRange (chosen when the fine stage's per-sub-cell counts, 256 of the 548 bytes
+// estimateGridBytes counts per brick, had to fit one buffer; kept, so the grids chosen stay the same).
 std::uint64_t automaticBudget(std::uint64_t budget, std::uint64_t maxStorageBufferRange);
-// The most tree levels a valid grid has (the frame records this many tree rounds).
+// The most tree levels a valid grid has (the tree's flag buffers are sized for this many).
 std::uint32_t maxTreeLevels();
 
 }  // namespace bvx::vk
