@@ -144,9 +144,6 @@ struct FrameInfo {
     uint treeFlags;              // 276: bricks * (tree levels - 1): the node-start flags of every level below the top
 };
 
-// FrameInfo word of cellEntries (the count scan_runs covers; checked below).
-BVX_CONST uint BVX_SLOT_CELL_ENTRIES = 20u;
-
 // Push constants of the frame's stage shaders.
 struct FramePush {
     uint triCount;   // input triangles
@@ -195,7 +192,6 @@ struct GatherPush {
 
 #ifdef __cplusplus
 static_assert(sizeof(DispatchArgs) == 12);
-static_assert(BVX_SLOT_CELL_ENTRIES * 4 == offsetof(FrameInfo, cellEntries));
 static_assert(sizeof(ScanPush) == 32 && sizeof(GatherJob) == 48 && sizeof(GatherPush) == 12);
 static_assert(offsetof(FrameInfo, scale) == 32 && offsetof(FrameInfo, anchor) == 48 && offsetof(FrameInfo, anchorCells) == 64);
 static_assert(offsetof(FrameInfo, cellEntries) == 80 && offsetof(FrameInfo, boundsKeys) == 112 && offsetof(FrameInfo, bigArgs) == 144);

@@ -3,7 +3,7 @@
 // workgroup waits for another (no look-back, no spin), so it needs no forward-progress guarantee. The pair
 // count n lives on the GPU; every dispatch but scanTop is sized by an indirect dispatch from it, and every
 // pass costs O(n) whatever the keys are. One source, three variants (RADIX_MODE; the scatter in two kinds):
-//   0 args      one invocation: n = min(count, capacity), tiles, and the two indirect dispatch sizes.
+//   0 args      one invocation: n = min(count, capacity), tiles, the tiles' indirect dispatch size, the done counters.
 //   1 hist      per tile (RADIX_TILE pairs): digit histogram, stored digit-major hist[d * tiles + tile].
 //               With RADIX_FLAG_COPY it also copies the tile's pairs src -> dst (an even pass count then
 //               starts from dst and still ends in the caller's output). The last tile to finish (a done
@@ -70,14 +70,10 @@ uvec3 dispatchSize(uint groups) {
 void main() {
     uint n = min(countBuf[pc.countIndex], pc.capacity);
     uint tiles = n / TILE + (n % TILE != 0u ? 1u : 0u);
-    uint blocks = (tiles * MAX_BINS + SCAN_BLOCK - 1u) / SCAN_BLOCK;
-    uvec3 t = dispatchSize(tiles), s = dispatchSize(blocks);
+    uvec3 t = dispatchSize(tiles);
     state[RADIX_STATE_TILE_ARGS + 0] = t.x;
     state[RADIX_STATE_TILE_ARGS + 1] = t.y;
     state[RADIX_STATE_TILE_ARGS + 2] = t.z;
-    state[RADIX_STATE_SCAN_ARGS + 0] = s.x;
-    state[RADIX_STATE_SCAN_ARGS + 1] = s.y;
-    state[RADIX_STATE_SCAN_ARGS + 2] = s.z;
     state[RADIX_STATE_N] = n;
     state[RADIX_STATE_TILES] = tiles;
     for (uint p = 0u; p < RADIX_MAX_PASSES; ++p) state[RADIX_STATE_DONE + p] = 0u;

@@ -32,10 +32,10 @@ layout(scalar, binding = 2) coherent buffer Partials { uint partials[]; };
 #ifdef BVX_SCAN_SHARED
 layout(scalar, binding = 3) readonly buffer Counters { uint counters[]; };
 #elif defined(BVX_SCAN_RUNS) || defined(BVX_SCAN_ENTRIES)
-// FrameInfo as a struct: the counts are read through it too (one view of the binding, so nothing
-// read or written through another can be reordered against it).
-layout(scalar, binding = 3) buffer Counters { FrameInfo info; };
-#define BVX_INFO_VIEW 1
+// FrameInfo as a struct for the bookkeeping, and as words for the count: the count (cellEntries)
+// is read first and is none of the words the bookkeeping writes.
+layout(scalar, binding = 3) readonly buffer Counters { uint counters[]; };
+layout(scalar, binding = 3) buffer InfoView { FrameInfo info; };
 #include "frame_args.glsl"
 #else
 layout(scalar, binding = 3) buffer Counters { uint counters[]; };
@@ -50,17 +50,9 @@ uint load(uint i) { return i == 0u || inData[i] != inData[i - 1u] ? 1u : 0u; }
 uint load(uint i) { return inData[i]; }
 #endif
 
-#ifdef BVX_INFO_VIEW
-uint counterAt(uint slot) {  // FrameInfo word `slot`: the counts these variants are given
-    return slot == BVX_SLOT_CELL_ENTRIES ? info.cellEntries : 0u;
-}
-#else
-uint counterAt(uint slot) { return counters[slot]; }
-#endif
-
 uint elementCount() {
     if (pc.countSlot == 0xFFFFFFFFu) return pc.n;
-    return uint(min(uint64_t(pc.n), uint64_t(counterAt(pc.countSlot)) * uint64_t(pc.countScale)));
+    return uint(min(uint64_t(pc.n), uint64_t(counters[pc.countSlot]) * uint64_t(pc.countScale)));
 }
 
 const uint PER_THREAD = 4u;

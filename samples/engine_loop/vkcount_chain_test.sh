@@ -8,23 +8,14 @@
 # Usage: vkcount_chain_test.sh ENGINE_LOOP ASSETS_DIR VKCOUNT_C [MAX_BARRIERS [MAX_DISPATCHES]]
 set -euo pipefail
 engine=$1 assets=$2 shim=$3 maxb=${4:-32} maxd=${5:-48}
-if [ ! -f "$shim" ]; then
-    echo "missing $shim"
-    [ "${CI:-}" = true ] && exit 1
-    exit 77  # skipped outside CI
-fi
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
-cc -O2 -shared -fPIC -o "$out/vkcount.so" "$shim" -ldl
-runtime=$(ldd "$engine" | awk '/lib[at]san\.so/ {print $3; exit}')
-get() { sed -n "s/.*\"$2\": \([0-9]*\).*/\1/p" "$out/$1.json" | tail -1; }
+source "$(dirname "$0")/vkcount_lib.sh"
+get() { count_get "$out/$1.json" "$2"; }
 status=0 bmin=999999 bmax=0 dmin=999999 dmax=0
 for config in "2 128 --crowd-only" "2 1024 --crowd-only" "214 128 --crowd-only" "214 1024 --crowd-only" "2 128"; do
     set -- $config
     name="$1-$2${3:-}"
     for n in 4 6; do
-        VKCOUNT_OUT="$out/$name-$n.json" LD_PRELOAD="${runtime:+$runtime:}$out/vkcount.so" "$engine" --backend vulkan --frames "$n" \
-            --instances "$1" --resolution "$2" ${3:-} --assets "$assets" > "$out/$name-$n.log"
+        count_run "$out/$name-$n.json" --backend vulkan --frames "$n" --instances "$1" --resolution "$2" ${3:-} --assets "$assets"
     done
     per() { echo $(( ($(get "$name-6" "$1") - $(get "$name-4" "$1")) / 2 )); }
     b=$(per vkCmdPipelineBarrier) d=$(( $(per vkCmdDispatch) + $(per vkCmdDispatchIndirect) )) p=$(per vkCmdBindPipeline)

@@ -5,22 +5,11 @@
 # no vkAllocateMemory and no vkMapMemory. Usage: vkcount_test.sh ENGINE_LOOP ASSETS_DIR VKCOUNT_C
 set -euo pipefail
 engine=$1 assets=$2 shim=$3
-if [ ! -f "$shim" ]; then
-    echo "missing $shim"
-    [ "${CI:-}" = true ] && exit 1
-    exit 77  # skipped outside CI
-fi
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
-cc -O2 -shared -fPIC -o "$out/vkcount.so" "$shim" -ldl
-# A sanitizer build (BRICKVOX_SANITIZE) links the ASan/TSan runtime dynamically, and it must come
-# first among the loaded libraries: preload it ahead of the shim.
-runtime=$(ldd "$engine" | awk '/lib[at]san\.so/ {print $3; exit}')
+source "$(dirname "$0")/vkcount_lib.sh"
 for n in 4 12; do
-    VKCOUNT_OUT="$out/$n.json" LD_PRELOAD="${runtime:+$runtime:}$out/vkcount.so" "$engine" --backend vulkan --frames "$n" --instances 3 \
-        --resolution 96 --assets "$assets" > "$out/$n.log"
+    count_run "$out/$n.json" --backend vulkan --frames "$n" --instances 3 --resolution 96 --assets "$assets"
 done
-get() { sed -n "s/.*\"$2\": \([0-9]*\).*/\1/p" "$out/$1.json" | head -1; }
+get() { count_get "$out/$1.json" "$2"; }
 status=0
 for call in vkQueueSubmit vkWaitForFences vkQueueWaitIdle vkDeviceWaitIdle vkAllocateMemory vkMapMemory; do
     d=$(( $(get 12 $call) - $(get 4 $call) ))
