@@ -22,8 +22,9 @@ void main() {
     if (b > pc.brickCap) return;
     cellTriBegin[b] = e;
     if (b == pc.brickCap) return;
-    uvec3 c = bvxKeyCell(entryKey[e], info.grid.dims, treeLevels());
-    brickCell[b] = bvxCellIndex(c, info.grid.dims);
+    uvec3 c = bvxKeyCell(entryKeyAt(e), info.grid.dims, treeLevels());
+    uvec3 d = info.grid.dims;
+    brickCell[b] = uint64_t(c.x) + uint64_t(d.x) * (uint64_t(c.y) + uint64_t(d.y) * uint64_t(c.z));  // cellIndex64
     brickMask[b] = uvec2(0u);
     brickSubs[b] = 0u;
 }

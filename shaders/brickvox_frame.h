@@ -25,7 +25,7 @@ BVX_CONST uint BVX_B_SPARE5 = 5u;           // unused (16 bytes): free for a lat
 BVX_CONST uint BVX_B_CELL_TRI_BEGIN = 6u;   // CSR offsets of the bricks' coarse lists, bricks + 1 (result)
 BVX_CONST uint BVX_B_TRI_ENTRIES = 7u;      // coarse entries per triangle
 BVX_CONST uint BVX_B_CELL_TRIS = 8u;        // sorted coarse lists (result)
-BVX_CONST uint BVX_B_ENTRY_KEY = 9u;        // cell key (bvxCellKey) of each sorted coarse entry
+BVX_CONST uint BVX_B_ENTRY_KEY = 9u;        // cell key (bvxCellKey) of each sorted coarse entry (FrameInfo::keyWords uints each)
 BVX_CONST uint BVX_B_RUN_SCAN = 10u;        // exclusive scan of the sorted entries' run starts (brick ids)
 BVX_CONST uint BVX_B_TREE = 11u;            // topNodes (BVX_TOP_MAX TreeNodes), then the lower levels' (result)
 BVX_CONST uint BVX_B_BRICK_CELL = 12u;      // result
@@ -34,7 +34,7 @@ BVX_CONST uint BVX_B_ENTRY_MASK = 14u;      // sub-cell mask of each coarse entr
 BVX_CONST uint BVX_B_BRICK_SUBS = 15u;      // sub-cell list entries per brick (the popcounts of its entries' masks)
 BVX_CONST uint BVX_B_BRICK_ENTRY_BEGIN = 16u; // exclusive scan of brickSubs: each brick's first sub-cell list entry, bricks + 1
 BVX_CONST uint BVX_B_BRICK_TRIS = 17u;      // sorted sub-cell lists (result)
-BVX_CONST uint BVX_B_PAIR_KEYS = 18u;       // coarse (cell, triangle) pairs in triangle order, before the sort
+BVX_CONST uint BVX_B_PAIR_KEYS = 18u;       // coarse (cell, triangle) pairs in triangle order, before the sort (keyWords uints per key)
 BVX_CONST uint BVX_B_PAIR_VALUES = 19u;
 BVX_CONST uint BVX_B_TRI_ENTRY_BEGIN = 20u; // exclusive scan of triEntries
 BVX_CONST uint BVX_B_TREE_FLAGS = 21u;      // node-start flags of every tree level below the top, level-major (tree.comp)
@@ -63,15 +63,18 @@ BVX_CONST uint BVX_EDGE_BINS = 256u;
 BVX_CONST uint BVX_DONE_WORDS = 64u;
 BVX_CONST uint BVX_MAX_PIECES = 7u;         // pieces of a clipped triangle (snap_flags.glsl MAX_PIECES)
 
-// The coarse count keeps each triangle's first cells for the fill; a first entry of
-// BVX_TRI_CELLS_BIG marks a workgroup-rasterized triangle, BVX_TRI_CELLS_MANY one with more cells.
+// The coarse count keeps each triangle's first cells for the fill (BVX_TRI_CELL_CACHE words: as many
+// keys of one word, or half as many of two, high word first); a first word of BVX_TRI_CELLS_BIG
+// marks a workgroup-rasterized triangle, BVX_TRI_CELLS_MANY one with more cells. (A key of one word
+// is below 2^32 - 64, as the key space of a grid whose keys need 32 bits ends at a multiple of
+// 2^18 below 2^32, so no key is a marker; the high word of a wide key is below 2^16.)
 BVX_CONST uint BVX_TRI_CELL_CACHE = 4u;
 BVX_CONST uint BVX_TRI_CELLS_BIG = 0xFFFFFFFEu;
-BVX_CONST uint BVX_TRI_CELLS_MANY = 0xFFFFFFFFu;  // (keys stay below 2^32 - 64: validateGrid)
+BVX_CONST uint BVX_TRI_CELLS_MANY = 0xFFFFFFFFu;
 
 // FrameInfo::status bits. A frame is complete when status == 0. An incomplete frame is safe to
 // read (nothing was written out of bounds) but its lists or bricks are partial.
-BVX_CONST uint BVX_STATUS_CELLS = 1u;         // the grid needs more cell keys (bvxKeySpace) than the sort is recorded for (grid replaced by 1x1x1)
+BVX_CONST uint BVX_STATUS_CELLS = 1u;         // the grid's cell keys need more bits (bvxKeySpace) than the sort is recorded for (grid replaced by 1x1x1)
 BVX_CONST uint BVX_STATUS_CELL_ENTRIES = 2u;  // coarse list entries exceed their capacity
 BVX_CONST uint BVX_STATUS_BRICKS = 4u;        // occupied cells exceed the brick capacity
 BVX_CONST uint BVX_STATUS_SUB_ENTRIES = 8u;   // sub-cell list entries exceed their capacity (or the occupied sub-cells,
@@ -85,6 +88,26 @@ BVX_CONST uint BVX_STATUS_EXTENT = 128u;      // a triangle piece spans more tha
 // Largest extent of a triangle piece along an axis, in lattice units (4096 sub-cells): the raster's
 // plane test, a triple product of coordinates relative to the piece's corner cell, then fits int64.
 BVX_CONST int BVX_MAX_PIECE_EXTENT = 1048576;
+
+// Bits the coarse sort orders for a key space of `keys` (bvxKeySpace): 33 and more mean keys of two
+// words; one-word keys (up to 32 bits) need a key space of at most 2^32 - 64, so that no key is a
+// BVX_TRI_CELLS_* marker. bvxKeyCapacity(bits) is the largest key space sorted with `bits`.
+#if defined(__cplusplus) || defined(BVX_KEYS64)
+#ifdef __cplusplus
+inline
+#endif
+uint bvxKeyBits(uint64_t keys) {
+    uint bits = 1u;
+    while (bits < 63u && (uint64_t(1u) << bits) < keys) ++bits;
+    return keys > uint64_t(0xFFFFFFC0u) && bits < 33u ? 33u : bits;
+}
+#ifdef __cplusplus
+inline
+#endif
+uint64_t bvxKeyCapacity(uint bits) {
+    return bits == 32u ? uint64_t(0xFFFFFFC0u) : (uint64_t(1u) << (bits < 63u ? bits : 63u));
+}
+#endif
 
 // Indirect dispatch arguments (VkDispatchIndirectCommand: x, y, z).
 struct DispatchArgs {
@@ -106,13 +129,13 @@ BVX_CONST uint BVX_GRID_AUTO = 3u;      // automatic (bvx::autoGrid): cell size 
 struct FrameInfo {
     GridDesc grid;           // 0: this frame's grid
     float scale;             // 32: lattice units per world unit = 4 * BVX_LATTICE / cellSize, correctly rounded
-    uint cells;              // 36: dims.x * dims.y * dims.z
+    uint cells;              // 36: dims.x * dims.y * dims.z, at most 2^32 - 1 (a world grid has more)
     uint status;             // 40: BVX_STATUS_* bits
     uint triangles;          // 44: input triangles
     vec3 anchor;             // 48: snap anchor (the grid origin, or the anchored grid's anchor)
     uint frameIndex;         // 60: the builder's frame counter when it was recorded
     ivec3 anchorCells;       // 64: origin = anchor + anchorCells * cellSize (anchored grids; else 0)
-    uint cellsNeeded;        // 76: cell keys the grid asked for (bvxKeySpace; > capacity: BVX_STATUS_CELLS)
+    uint keyBits;            // 76: bits of the cell keys the grid asked for (bvxKeySpace; > FramePush::keyBits: BVX_STATUS_CELLS)
     uint cellEntries;        // 80: coarse list entries (the total, also when over capacity)
     uint bricks;             // 84: occupied cells = bricks
     uint subCellEntries;     // 88: sub-cell list entries
@@ -142,6 +165,7 @@ struct FrameInfo {
     uint autoEstimateHi;         // 268
     uint nodes;                  // 272: tree nodes (the total of the tree's flag scan)
     uint treeFlags;              // 276: bricks * (tree levels - 1): the node-start flags of every level below the top
+    uint keyWords;               // 280: uints per cell key in entryKey, pairKeys (1; 2 where FramePush::keyBits > 32)
 };
 
 // Push constants of the frame's stage shaders.
@@ -151,7 +175,7 @@ struct FramePush {
     uint cellCap;    // capacity of the coarse entry buffers
     uint brickCap;   // capacity of the brick buffers (brickCap * 64 sub-cells)
     uint subCap;     // capacity of the sub-cell entry buffers
-    uint cellsCap;   // capacity of the cell buffers
+    uint keyBits;    // bits of the cell keys the coarse sort is recorded for (> 32: keys of two words)
     uint gridMode;   // BVX_GRID_*
     uint resolution; // fitted: sub-cells along the longest axis; anchored: unused
     uint clipCap;    // clipped triangles clipPieces holds
@@ -196,7 +220,7 @@ static_assert(sizeof(ScanPush) == 32 && sizeof(GatherJob) == 48 && sizeof(Gather
 static_assert(offsetof(FrameInfo, scale) == 32 && offsetof(FrameInfo, anchor) == 48 && offsetof(FrameInfo, anchorCells) == 64);
 static_assert(offsetof(FrameInfo, cellEntries) == 80 && offsetof(FrameInfo, boundsKeys) == 112 && offsetof(FrameInfo, bigArgs) == 144);
 static_assert(offsetof(FrameInfo, brickArgs) == 216 && offsetof(FrameInfo, clipArgs) == 244);
-static_assert(offsetof(FrameInfo, autoMedianBin) == 256 && offsetof(FrameInfo, autoEstimateHi) == 268 && sizeof(FrameInfo) == 280);
+static_assert(offsetof(FrameInfo, autoMedianBin) == 256 && offsetof(FrameInfo, autoEstimateHi) == 268 && sizeof(FrameInfo) == 284);
 static_assert(sizeof(FramePush) == 48);
 // Word index of a FrameInfo field, for passes that address FrameInfo as uint[] (the scan).
 #define BVX_INFO_SLOT(field) std::uint32_t(offsetof(::bvx::layout::FrameInfo, field) / 4)

@@ -33,8 +33,7 @@ BVX_CONST int BVX_LATTICE = 256;  // 1 << BVX_LATTICE_BITS
 // Every test box is grown by this many lattice units on each side, which covers the
 // snapping error (<= 0.625 units), so no cell that the float triangle touches is missed.
 BVX_CONST int BVX_MARGIN = 1;
-// Largest grid, in sub-cells per axis (16384 coarse cells); the cells' keys must also stay below
-// 2^32 (bvxKeySpace). The raster works relative to each triangle piece's corner cell, so its int64
+// Largest grid, in sub-cells per axis (16384 coarse cells). The raster works relative to each triangle piece's corner cell, so its int64
 // products depend on the piece's extent (at most 4096 sub-cells), not on the grid's size.
 BVX_CONST uint BVX_MAX_SUBCELLS_PER_AXIS = 65536u;
 // Largest grid whose snap is not exact (a cell size that is not a power of two, or a snap anchor
@@ -52,8 +51,7 @@ BVX_CONST uint BVX_MAX_SUBCELLS_INEXACT = 2048u;
 // L = bvxTreeLevels(dims): the smallest L >= 1 with at most BVX_TOP_MAX top cells. `nodes` holds
 // levels 1 .. L - 1 (none when L = 1), level 1 first, each level in key order.
 // A cell's key orders cells as the tree does: top index, then one 6-bit digit per level (most
-// significant first); bricks are numbered in key order. Keys stay below 2^32 - 64 (bvxKeySpace, checked
-// by validateGrid and the grid pass).
+// significant first); bricks are numbered in key order.
 BVX_CONST uint BVX_TOP_MAX = 16384u;
 BVX_CONST uint BVX_MAX_TREE_LEVELS = 8u;
 // The tracers jump over an empty box of 4^k cells (a tree node or an empty top cell) at once for
@@ -137,34 +135,46 @@ BVX_INL uint bvxTreeLevels(uvec3 dims) {
     }
     return levels;
 }
+// Cell keys are 64-bit: a grid's key space (top cells * 64^L, bvxKeySpace) follows its box, and a
+// world-sized box at character-sized cells needs more than 32 bits (a 200 m x 20 m x 200 m box at
+// 2^-5 m cells: 2^35). Every key is below 2^BVX_MAX_KEY_BITS (a grid of 16384^3 cells, the largest, needs 2^42).
+// In GLSL the key functions need GL_EXT_shader_explicit_arithmetic_types_int64: define BVX_KEYS64
+// before including this header to get them (the frame's shaders do; the tracer needs no keys).
+BVX_CONST uint BVX_MAX_KEY_BITS = 48u;
+#if defined(__cplusplus) || defined(BVX_KEYS64)
+#ifdef __cplusplus
+using uint64_t = std::uint64_t;
+#endif
 // Key of cell c: its top cell's index, then the child digit at each level (level L first).
-BVX_INL uint bvxCellKey(uvec3 c, uvec3 dims, uint levels) {
+BVX_INL uint64_t bvxCellKey(uvec3 c, uvec3 dims, uint levels) {
     uvec3 t = bvxTopDims(dims, levels);
     uint s = 2u * levels;
-    uint key = bvxCellIndex(uvec3(c.x >> s, c.y >> s, c.z >> s), t);
+    uint64_t key = uint64_t(bvxCellIndex(uvec3(c.x >> s, c.y >> s, c.z >> s), t));
     for (uint k = levels; k > 0u; --k) {
         uint sh = 2u * (k - 1u);
-        key = (key << 6u) | bvxSubIndex(uvec3((c.x >> sh) & 3u, (c.y >> sh) & 3u, (c.z >> sh) & 3u));
+        key = (key << 6u) | uint64_t(bvxSubIndex(uvec3((c.x >> sh) & 3u, (c.y >> sh) & 3u, (c.z >> sh) & 3u)));
     }
     return key;
 }
 // Cell of key `key` (the inverse of bvxCellKey).
-BVX_INL uvec3 bvxKeyCell(uint key, uvec3 dims, uint levels) {
+BVX_INL uvec3 bvxKeyCell(uint64_t key, uvec3 dims, uint levels) {
     uvec3 c = uvec3(0u, 0u, 0u);
     for (uint k = 1u; k <= levels; ++k) {
-        uvec3 d = bvxSubCoord(key & 63u);
+        uvec3 d = bvxSubCoord(uint(key & 63u));
         uint sh = 2u * (k - 1u);
         c = uvec3(c.x | (d.x << sh), c.y | (d.y << sh), c.z | (d.z << sh));
         key >>= 6u;
     }
     uvec3 t = bvxTopDims(dims, levels);
     uint s = 2u * levels;
-    uvec3 tc = uvec3(key % t.x, (key / t.x) % t.y, key / (t.x * t.y));
+    uint top = uint(key);  // below BVX_TOP_MAX
+    uvec3 tc = uvec3(top % t.x, (top / t.x) % t.y, top / (t.x * t.y));
     return uvec3(c.x | (tc.x << s), c.y | (tc.y << s), c.z | (tc.z << s));
 }
+#endif
 
 #ifdef __cplusplus
-// Keys a grid needs: top cells * 64^L (< 2^32 for a valid grid).
+// Keys a grid needs: top cells * 64^L (< 2^BVX_MAX_KEY_BITS for a valid grid).
 inline std::uint64_t bvxKeySpace(uvec3 dims) {
     const uint levels = bvxTreeLevels(dims);
     const uvec3 t = bvxTopDims(dims, levels);

@@ -30,7 +30,7 @@ void emitCell(i64vec3 c) {
     cellBoxOf(c, int64_t(4 * BVX_LATTICE), blo, bhi);
     for (int j = 0; j < gPiece; ++j)
         if (overlapsExact(gPieces[j], blo, bhi)) return;
-    uint key = bvxCellKey(uvec3(c), info.grid.dims, gLevels);
+    uint64_t key = bvxCellKey(uvec3(c), info.grid.dims, gLevels);
 #if BVX_FILL
     // one thread per triangle emits from slot 0 on; BVX_BIG takes slots from the workgroup's cursor.
 #if BVX_BIG
@@ -39,13 +39,19 @@ void emitCell(i64vec3 c) {
     uint slot = triEntryBegin[gTri] + gEmitted;
 #endif
     if (slot < pc.cellCap) {
-        pairKeys[slot] = key;
+        storePairKey(slot, key);
         pairValues[slot] = gTri;
     }
     ++gEmitted;
 #else
 #if !BVX_BIG
-    if (gEmitted < BVX_TRI_CELL_CACHE) triCells[BVX_TRI_CELL_CACHE * gTri + gEmitted] = key;
+    // The cache's words: one-word keys, or two-word keys high word first (brickvox_frame.h).
+    if (info.keyWords == 1u) {
+        if (gEmitted < BVX_TRI_CELL_CACHE) triCells[BVX_TRI_CELL_CACHE * gTri + gEmitted] = uint(key);
+    } else if (gEmitted < BVX_TRI_CELL_CACHE / 2u) {
+        triCells[BVX_TRI_CELL_CACHE * gTri + 2u * gEmitted] = uint(key >> 32u);
+        triCells[BVX_TRI_CELL_CACHE * gTri + 2u * gEmitted + 1u] = uint(key);
+    }
 #endif
     ++gEmitted;
 #endif
@@ -101,7 +107,7 @@ void main() {
 #if !BVX_FILL
         triEntries[t] = gEmitted;
         if (gEmitted == 0u) triCells[BVX_TRI_CELL_CACHE * t] = 0u;  // no sentinel: nothing to copy
-        if (gEmitted > BVX_TRI_CELL_CACHE) {
+        if (gEmitted > BVX_TRI_CELL_CACHE / info.keyWords) {
             triCells[BVX_TRI_CELL_CACHE * t] = BVX_TRI_CELLS_MANY;
             uint i = atomicAdd(info.manyTriangles, 1u);
             bigList[pc.triCount - 1u - i] = t;

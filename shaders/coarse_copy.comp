@@ -14,9 +14,11 @@ void main() {
     const uint first = triCells[BVX_TRI_CELL_CACHE * t];
     if (first == BVX_TRI_CELLS_BIG || first == BVX_TRI_CELLS_MANY) return;  // coarse_fill(_big) rasterizes those
     const uint base = triEntryBegin[t], n = triEntries[t];
+    const uint c = BVX_TRI_CELL_CACHE * t;
     for (uint i = 0u; i < n; ++i)
         if (base + i < pc.cellCap) {
-            pairKeys[base + i] = triCells[BVX_TRI_CELL_CACHE * t + i];
+            if (info.keyWords == 1u) storePairKey(base + i, uint64_t(triCells[c + i]));
+            else storePairKey(base + i, packUint2x32(uvec2(triCells[c + 2u * i + 1u], triCells[c + 2u * i])));
             pairValues[base + i] = t;
         }
 }

@@ -57,7 +57,7 @@ void main() {
     if (b >= pc.brickCap) return;  // the brick did not fit: the frame is incomplete, this entry adds nothing
     SnappedTri pieces[MAX_PIECES];
     int n = loadPieces(cellTris[e], pieces);
-    gBase = keyCell(entryKey[e]) * 4;
+    gBase = keyCell(entryKeyAt(e)) * 4;
     gMask = uvec2(0u);
     for (int k = 0; k < n; ++k) {
         i64vec3 c;

@@ -3,6 +3,7 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_scalar_block_layout : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#define BVX_KEYS64 1
 #include "brickvox_layout.h"
 #include "brickvox_frame.h"
 
@@ -45,7 +46,7 @@ layout(scalar, binding = BVX_B_TREE) buffer Tree {
     TreeNode topNodes[BVX_TOP_MAX];
     TreeNode nodes[];
 };
-layout(scalar, binding = BVX_B_BRICK_CELL) buffer BrickCell { uint brickCell[]; };
+layout(scalar, binding = BVX_B_BRICK_CELL) buffer BrickCell { uint64_t brickCell[]; };
 layout(scalar, binding = BVX_B_BRICK_MASK) buffer BrickMask { uvec2 brickMask[]; };
 layout(scalar, binding = BVX_B_ENTRY_MASK) buffer EntryMask { uvec2 entryMask[]; };
 layout(scalar, binding = BVX_B_BRICK_SUBS) buffer BrickSubs { uint brickSubs[]; };
@@ -89,7 +90,20 @@ uint brickCount() { return min(info.bricks, pc.brickCap); }
 uint subCellCap() { return min(pc.brickCap * BVX_BRICK_CELLS, pc.subCap); }
 // Levels of this frame's tree (brickvox_layout.h).
 uint treeLevels() { return bvxTreeLevels(info.grid.dims); }
+// Cell keys are info.keyWords uints each (two: low word first) in entryKey and pairKeys.
+uint64_t entryKeyAt(uint e) {
+    return info.keyWords == 2u ? packUint2x32(uvec2(entryKey[2u * e], entryKey[2u * e + 1u])) : uint64_t(entryKey[e]);
+}
+void storePairKey(uint slot, uint64_t key) {
+    if (info.keyWords == 2u) {
+        uvec2 w = unpackUint2x32(key);
+        pairKeys[2u * slot] = w.x;
+        pairKeys[2u * slot + 1u] = w.y;
+    } else {
+        pairKeys[slot] = uint(key);
+    }
+}
 // Whether sorted coarse entry e starts a run of equal keys (a brick), and its brick: the scan of
 // the run starts (scan_runs) before it, plus its own start, minus one.
-bool entryStarts(uint e) { return e == 0u || entryKey[e] != entryKey[e - 1u]; }
+bool entryStarts(uint e) { return e == 0u || entryKeyAt(e) != entryKeyAt(e - 1u); }
 uint entryBrick(uint e) { return runScan[e] + (entryStarts(e) ? 1u : 0u) - 1u; }

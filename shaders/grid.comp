@@ -70,7 +70,7 @@ float estimateBytes(uint64_t cells, uint64_t total, int cellExp) {
 
 // bvx::autoGrid's cell size: from the median bin of the shortest edges, L = 2^k with
 // k = floor((bin - 127) / 2), H = 2L, doubled while an axis of the origin-anchored grid would exceed
-// 16384 cells, its cell keys 2^32, or the estimate the budget. Powers of two only: every step is
+// 16384 cells or the estimate the budget. Powers of two only: every step is
 // exact. Writes the FrameInfo auto fields; returns 0 when no H up to 2^62 fits.
 float autoCellSize(bool empty, vec3 lo, vec3 hi) {
     const int64_t maxDim = int64_t(BVX_MAX_SUBCELLS_PER_AXIS / 4u);
@@ -115,7 +115,7 @@ float autoCellSize(bool empty, vec3 lo, vec3 hi) {
                 cells *= uint64_t(max(d, 1l));
             }
         }
-        if (!fits || keySpace(dims) >= (1ul << 32u) || h < -38) continue;
+        if (!fits || h < -38) continue;
         const float est = estimateBytes(cells, total, h);
         if (est <= budget) {
             const uint64_t bytes = uint64_t(est);  // truncation, as C++'s conversion
@@ -215,18 +215,11 @@ void main() {
         info.anchor = g.origin;
         info.anchorCells = ivec3(0);
     }
-    // The cell keys the coarse sort must order (bvxKeySpace; validateGrid keeps it below 2^32).
-    uint64_t keys = keySpace(g.dims);
-    if (valid && keys >= (1ul << 32)) {
-        info.status |= BVX_STATUS_GRID;
-        g.dims = uvec3(1u);
-        info.anchor = g.origin;
-        info.anchorCells = ivec3(0);
-        cells = 1ul;
-        keys = 64ul;
-    }
-    info.cellsNeeded = uint(min(keys, uint64_t(0xFFFFFFFFu)));
-    if (keys > uint64_t(pc.cellsCap)) {  // grow for a later frame; this one is a 1x1x1 grid
+    // The bits of the cell keys the coarse sort must order (bvxKeySpace, bvxKeyBits).
+    uint bits = bvxKeyBits(keySpace(g.dims));
+    info.keyBits = bits;
+    info.keyWords = pc.keyBits > 32u ? 2u : 1u;
+    if (bits > pc.keyBits) {  // grow for a later frame; this one is a 1x1x1 grid
         info.status |= BVX_STATUS_CELLS;
         g.dims = uvec3(1u);
         info.anchor = g.origin;
@@ -235,7 +228,7 @@ void main() {
     }
     g.pad = 0u;
     info.grid = g;
-    info.cells = uint(cells);
+    info.cells = uint(min(cells, uint64_t(0xFFFFFFFFu)));
     info.scale = fdivRn(float(4 * BVX_LATTICE), g.cellSize);
     info.triangles = pc.triCount;
 }

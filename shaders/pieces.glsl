@@ -37,4 +37,4 @@ bool singleCandidate(SnappedTri t, int64_t C, out i64vec3 c) {
 bool inRange(i64vec3 c, i64vec3 lo, i64vec3 hi) { return all(greaterThanEqual(c, lo)) && all(lessThanEqual(c, hi)); }
 
 // Coarse cell coordinate of cell key k (bvxCellKey).
-i64vec3 keyCell(uint k) { return i64vec3(bvxKeyCell(k, info.grid.dims, treeLevels())); }
+i64vec3 keyCell(uint64_t k) { return i64vec3(bvxKeyCell(k, info.grid.dims, treeLevels())); }

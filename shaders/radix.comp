@@ -1,5 +1,6 @@
 #version 450
-// Stable LSD radix sort of (uint key, uint value) pairs, RADIX_DIGIT_BITS per pass, reduce-then-scan: no
+// Stable LSD radix sort of (uint key, uint value) pairs (RADIX_WIDE=1: uint64 keys stored as uvec2, low word
+// first, for the direct scatter), RADIX_DIGIT_BITS per pass, reduce-then-scan: no
 // workgroup waits for another (no look-back, no spin), so it needs no forward-progress guarantee. The pair
 // count n lives on the GPU; every dispatch but scanTop is sized by an indirect dispatch from it, and every
 // pass costs O(n) whatever the keys are. One source, three variants (RADIX_MODE; the scatter in two kinds):
@@ -25,6 +26,12 @@
 #ifndef RADIX_REORDER
 #define RADIX_REORDER 0
 #endif
+#ifndef RADIX_WIDE
+#define RADIX_WIDE 0
+#endif
+#if RADIX_WIDE && RADIX_REORDER
+#error "the wide keys have the direct scatter only"
+#endif
 
 // Must come before anything that depends on the workgroup size.
 #if RADIX_MODE == 0
@@ -42,11 +49,19 @@ const uint MAX_BINS = uint(RADIX_MAX_BINS);
 
 // Whole tiles are read four pairs at a time through the uvec4 views (same bindings); the last, partial
 // tile element by element, so nothing past the bound range is touched.
-layout(std430, binding = RADIX_BIND_KEYS_SRC) readonly buffer KeysSrc { uint keysSrc[]; };
+// A wide key is a uvec2 (low word first): a uvec4 holds two.
+#if RADIX_WIDE
+#define KEY uvec2
+const uint KEYS_PER_VEC4 = 2u;
+#else
+#define KEY uint
+const uint KEYS_PER_VEC4 = 4u;
+#endif
+layout(std430, binding = RADIX_BIND_KEYS_SRC) readonly buffer KeysSrc { KEY keysSrc[]; };
 layout(std430, binding = RADIX_BIND_KEYS_SRC) readonly buffer KeysSrc4 { uvec4 keysSrc4[]; };
 layout(std430, binding = RADIX_BIND_VALUES_SRC) readonly buffer ValuesSrc { uint valuesSrc[]; };
 layout(std430, binding = RADIX_BIND_VALUES_SRC) readonly buffer ValuesSrc4 { uvec4 valuesSrc4[]; };
-layout(std430, binding = RADIX_BIND_KEYS_DST) writeonly buffer KeysDst { uint keysDst[]; };
+layout(std430, binding = RADIX_BIND_KEYS_DST) writeonly buffer KeysDst { KEY keysDst[]; };
 layout(std430, binding = RADIX_BIND_KEYS_DST) writeonly buffer KeysDst4 { uvec4 keysDst4[]; };
 layout(std430, binding = RADIX_BIND_VALUES_DST) writeonly buffer ValuesDst { uint valuesDst[]; };
 layout(std430, binding = RADIX_BIND_VALUES_DST) writeonly buffer ValuesDst4 { uvec4 valuesDst4[]; };
@@ -181,9 +196,16 @@ shared uint sFirstTile[MAX_BINS];
 void clearNext() {
     for (uint i = gl_LocalInvocationID.x; i < MAX_BINS * 2u * MAX_BINS; i += THREADS) sNext[i] = 0u;
 }
-void countNext(uint key, uint d, uint dst) {
+// Bits [shift, shift + bits) of a key (a digit never straddles the words of a wide key: 32 % 4 == 0).
+#if RADIX_WIDE
+uint keyBitsAt(uvec2 key, uint shift, uint bits) { return ((shift < 32u ? key.x : key.y) >> (shift & 31u)) & ((1u << bits) - 1u); }
+#else
+uint keyBitsAt(uint key, uint shift, uint bits) { return (key >> shift) & ((1u << bits) - 1u); }
+#endif
+
+void countNext(KEY key, uint d, uint dst) {
     if (pc.nextBits == 0u) return;
-    uint nd = (key >> (pc.shift + pc.bits)) & ((1u << pc.nextBits) - 1u);
+    uint nd = keyBitsAt(key, pc.shift + pc.bits, pc.nextBits);
     uint slot = dst / TILE - sFirstTile[d];
     atomicAdd(sNext[(d * 2u + slot) * MAX_BINS + nd], 1u);
 }
@@ -204,26 +226,31 @@ void flushNext(uint tiles, uint h) {
 // ---- per-tile digit counting, shared by hist and scatter. Invocation t owns the run of K consecutive pairs
 // at tile * TILE + t * K; a whole tile is read as uvec4s, the last one pair by pair up to n.
 
-uint digitOf(uint key) { return (key >> pc.shift) & ((1u << pc.bits) - 1u); }
+uint digitOf(KEY key) { return keyBitsAt(key, pc.shift, pc.bits); }
 
 // Loads the run's keys; returns how many of them are below n (keys past it read as 0 and are never used).
-uint loadRun(uint tile, uint n, out uint keys[K]) {
+uint loadRun(uint tile, uint n, out KEY keys[K]) {
     uint first = tile * TILE + gl_LocalInvocationID.x * K;
     if (n - tile * TILE >= TILE) {
-        for (uint q = 0u; q < K / 4u; ++q) {
-            uvec4 k = keysSrc4[first / 4u + q];
+        for (uint q = 0u; q < K / KEYS_PER_VEC4; ++q) {
+            uvec4 k = keysSrc4[first / KEYS_PER_VEC4 + q];
+#if RADIX_WIDE
+            keys[2u * q] = k.xy;
+            keys[2u * q + 1u] = k.zw;
+#else
             for (uint c = 0u; c < 4u; ++c) keys[4u * q + c] = k[c];
+#endif
         }
         return K;
     }
-    for (uint j = 0u; j < K; ++j) keys[j] = first + j < n ? keysSrc[first + j] : 0u;
+    for (uint j = 0u; j < K; ++j) keys[j] = first + j < n ? keysSrc[first + j] : KEY(0u);
     return first < n ? min(n - first, K) : 0u;
 }
 
 // Counts the run's digits into 16 4-bit fields: the first min(K, 15) valid pairs (so no field overflows);
 // a 16th valid pair's digit is returned in `last` (MAX_BINS when there is none) for scanCounts to add.
 // before[j / 8] field j % 8: pairs of the run before pair j with its digit (its stable rank in the run).
-uint64_t countRun(uint keys[K], uint valid, out uint before[(K + 7u) / 8u], out uint last) {
+uint64_t countRun(KEY keys[K], uint valid, out uint before[(K + 7u) / 8u], out uint last) {
     uint64_t counts = 0ul;
     last = MAX_BINS;
     for (uint w = 0u; w < (K + 7u) / 8u; ++w) before[w] = 0u;
@@ -263,16 +290,21 @@ void main() {
     uint tile = groupIndex();
     if (tile >= tiles) return;  // whole workgroup
     uint t = gl_LocalInvocationID.x;
-    uint keys[K];
+    KEY keys[K];
     uint valid = loadRun(tile, n, keys);
     uint before[(K + 7u) / 8u], last;
     uint64_t counts = countRun(keys, valid, before, last);
     if ((pc.flags & RADIX_FLAG_COPY) != 0u) {
         uint first = tile * TILE + t * K;
         if (valid == K) {
+            for (uint q = 0u; q < K / KEYS_PER_VEC4; ++q)
+#if RADIX_WIDE
+                keysDst4[first / 2u + q] = uvec4(keys[2u * q], keys[2u * q + 1u]);
+#else
+                keysDst4[first / 4u + q] = uvec4(keys[4u * q], keys[4u * q + 1u], keys[4u * q + 2u], keys[4u * q + 3u]);
+#endif
             for (uint q = 0u; q < K / 4u; ++q) {
                 uint i4 = first / 4u + q;
-                keysDst4[i4] = uvec4(keys[4u * q], keys[4u * q + 1u], keys[4u * q + 2u], keys[4u * q + 3u]);
                 valuesDst4[i4] = valuesSrc4[i4];
             }
         } else {
@@ -307,7 +339,7 @@ void main() {
         hist[e] = 0u;  // this tile's column, read: zero for the pass after next to count into
     }
     clearNext();
-    uint keys[K];
+    KEY keys[K];
     uint valid = loadRun(tile, n, keys);
     uint before[(K + 7u) / 8u], last;
     uint64_t counts = countRun(keys, valid, before, last);

@@ -9,16 +9,16 @@
 #define RADIX_MAX_BINS 16        // 1 << RADIX_DIGIT_BITS
 #define RADIX_SCAN_PER_THREAD 16
 #define RADIX_SCAN_BLOCK (RADIX_THREADS * RADIX_SCAN_PER_THREAD)  // histogram entries per round of the last tile's scan
-#define RADIX_MAX_PASSES 8       // 32 bits / RADIX_DIGIT_BITS
+#define RADIX_MAX_PASSES 16      // 64 bits (wide keys) / RADIX_DIGIT_BITS
 
-// The state buffer (16 uints, written by `args`): the tiles' indirect dispatch, the clamped count, the tiles,
+// The state buffer (32 uints, written by `args`): the tiles' indirect dispatch, the clamped count, the tiles,
 // and one done counter per pass (zeroed by `args`, counted up by the pass's hist tiles).
 #define RADIX_STATE_TILE_ARGS 0      // VkDispatchIndirectCommand for hist/scatter (tiles, split over x and y)
 // words 3..5: unused (the scan passes' dispatch size before the last tile scanned the histogram)
 #define RADIX_STATE_N 6              // min(count, capacity)
 #define RADIX_STATE_TILES 7          // ceil(n / RADIX_TILE)
 #define RADIX_STATE_DONE 8           // RADIX_MAX_PASSES counters of finished hist tiles
-#define RADIX_STATE_WORDS 16
+#define RADIX_STATE_WORDS 32
 
 // Descriptor bindings (all storage buffers, one set).
 #define RADIX_BIND_KEYS_SRC 0

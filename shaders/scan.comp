@@ -45,7 +45,12 @@ layout(push_constant, scalar) uniform Push { ScanPush pc; };
 #ifdef BVX_SCAN_MASKS
 uint load(uint i) { return bitCount(inData[2u * i]) + bitCount(inData[2u * i + 1u]); }
 #elif defined(BVX_SCAN_RUNS)
-uint load(uint i) { return i == 0u || inData[i] != inData[i - 1u] ? 1u : 0u; }
+// The keys have info.keyWords words each.
+uint load(uint i) {
+    if (i == 0u) return 1u;
+    if (info.keyWords != 2u) return inData[i] != inData[i - 1u] ? 1u : 0u;
+    return inData[2u * i] != inData[2u * i - 2u] || inData[2u * i + 1u] != inData[2u * i - 1u] ? 1u : 0u;
+}
 #else
 uint load(uint i) { return inData[i]; }
 #endif

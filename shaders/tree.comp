@@ -16,15 +16,15 @@
 layout(local_size_x = 64) in;
 #include "frame.glsl"
 
-uint brickKey(uint b) { return entryKey[cellTriBegin[b]]; }
+uint64_t brickKey(uint b) { return entryKeyAt(cellTriBegin[b]); }
 
 void main() {
     uint b = linearThread();
     uint levels = treeLevels();
     uint bricks = brickCount();
     if (b >= bricks) return;
-    uint key = brickKey(b);
-    uint prev = b == 0u ? 0u : brickKey(b - 1u);
+    uint64_t key = brickKey(b);
+    uint64_t prev = b == 0u ? 0ul : brickKey(b - 1u);
     if (pc.mode == 0u) {
         for (uint k = 1u; k < levels; ++k) {
             uint i = (k - 1u) * bricks + b;
@@ -36,9 +36,9 @@ void main() {
     uint below = b;  // the child a node starting at this brick names: this brick, then its node
     for (uint k = 1u; k <= levels; ++k) {
         bool start = b == 0u || (key >> (6u * k)) != (prev >> (6u * k));
-        uint digit = (key >> (6u * (k - 1u))) & 63u;
+        uint digit = uint(key >> (6u * (k - 1u))) & 63u;
         if (k == levels) {  // the dense top
-            uint t = key >> (6u * levels);
+            uint t = uint(key >> (6u * levels));
             if (digit < 32u) atomicOr(topNodes[t].maskLo, 1u << digit);
             else atomicOr(topNodes[t].maskHi, 1u << (digit - 32u));
             if (start) topNodes[t].child = below;

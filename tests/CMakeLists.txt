@@ -30,6 +30,8 @@ if(BRICKVOX_WITH_OPENVDB)
   target_link_libraries(test_openvdb PRIVATE brickvox::vdb)
   brickvox_test(test_stadium)
   target_link_libraries(test_stadium PRIVATE brickvox::vdb)
+  brickvox_test(test_world_scale COST 30)
+  target_link_libraries(test_world_scale PRIVATE brickvox::vdb)
 endif()
 
 # The tracer against Embree 3 (libembree-dev), an oracle that shares no code with it. CI installs

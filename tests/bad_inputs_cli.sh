@@ -93,7 +93,6 @@ row "trace thread count beyond 64 bits" "--threads must be 0\.\.1024, got 999999
 row "memory budget 0" "--memory 0 is out of range: it must be 1\.\.16777216 MB" voxelize --memory 0
 row "memory budget beyond 64 bits" "--memory 99999999999999999999 is out of range \(more than 18446744073709551615\)" voxelize --memory 99999999999999999999
 row "memory budget above the machine's" "--memory 16777216 MB is more than this machine's [0-9]+ MiB of memory" voxelize --memory 16777216
-row "grid of 2^42 cells" "--grid: grid: dims 16384x16384x16384 need 2\^32 cell keys" voxelize --grid 0,0,0,1,16384,16384,16384
 row "grid with 6 numbers" "--grid expects X,Y,Z,S,NX,NY,NZ \(7 finite numbers\)" voxelize --grid 0,0,0,1,4,4
 row "grid with a fractional cell count" "--grid cell counts NX,NY,NZ must be whole numbers 1\.\.16384" voxelize --grid 0,0,0,1,4.5,4,4
 row "grid with a NaN origin" "--grid expects X,Y,Z,S,NX,NY,NZ \(7 finite numbers\), got 'nan" voxelize --grid nan,0,0,1,4,4,4

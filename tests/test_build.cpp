@@ -69,7 +69,7 @@ void checkStructure(const Brickmap& m) {
         ASSERT_LT(m.cellTriBegin[b], m.cellTriBegin[b + 1]) << "a brick without triangles";
         for (auto e = m.cellTriBegin[b] + 1; e < m.cellTriBegin[b + 1]; ++e) ASSERT_LT(m.cellTris[e - 1], m.cellTris[e]);
         if (b > 0) {  // bricks in key order
-            auto key = [&](std::uint32_t c) { return layout::bvxCellKey(cellCoord(m.grid, c), m.grid.dims, levels); };
+            auto key = [&](std::uint64_t c) { return layout::bvxCellKey(cellCoord(m.grid, c), m.grid.dims, levels); };
             ASSERT_LT(key(m.brickCell[b - 1]), key(m.brickCell[b]));
         }
     }
@@ -108,7 +108,7 @@ ListsOf listsOf(const Brickmap& m) {
         for (auto e = m.cellTriBegin[b]; e < m.cellTriBegin[b + 1]; ++e) l.cells[m.cellTris[e]].insert(m.brickCell[b]);
     const glm::uvec3 sd = m.grid.dims * kBrickDim;
     for (size_t br = 0; br < m.brickCount(); ++br) {
-        const std::uint32_t c = m.brickCell[br];
+        const std::uint64_t c = m.brickCell[br];
         const glm::uvec3 cc(c % m.grid.dims.x, (c / m.grid.dims.x) % m.grid.dims.y, c / (m.grid.dims.x * m.grid.dims.y));
         for (std::uint32_t sidx = 0; sidx < kBrickCells; ++sidx) {
             const glm::uvec3 sc = cc * kBrickDim + layout::bvxSubCoord(sidx);
@@ -345,15 +345,15 @@ TEST(Build, BadResolutionAndGridAreClearErrors) {
     }
     GridDesc huge{{0, 0, 0}, 1.0f, {100000, 100000, 100000}, 0};
     EXPECT_FALSE(b->build({&v, 1}, GridSpec::fixed(huge)).isOk());
-    // Up to 16384 cells per axis while the cell keys stay below 2^32; past 512 per axis only with an
-    // exact snap (a power-of-two cell size anchored at the world origin).
+    // Up to 16384 cells per axis, whatever the box's cell keys (64-bit); past 512 per axis only with
+    // an exact snap (a power-of-two cell size anchored at the world origin).
     GridDesc big{{0, 0, 0}, 1.0f, {16384, 64, 64}, 0};  // 2^26 keys
     GridDesc over{{0, 0, 0}, 1.0f, {16385, 4, 4}, 0};
     GridDesc manyKeys{{0, 0, 0}, 1.0f, {16384, 16384, 64}, 0};  // 2^36 keys
     EXPECT_TRUE(validateGrid(big).isOk());
     EXPECT_FALSE(validateGrid(over).isOk());
-    Status keys = validateGrid(manyKeys);
-    EXPECT_NE(keys.message().find("2^32 cell keys"), std::string::npos) << keys.message();
+    EXPECT_TRUE(validateGrid(manyKeys).isOk()) << validateGrid(manyKeys).message();
+    EXPECT_TRUE(validateGrid(GridDesc{{0, 0, 0}, 1.0f, {16384, 16384, 16384}, 0}).isOk());  // 2^42 keys
     GridDesc tiny{{0, 0, 0}, 1e-20f, {4, 4, 4}, 0}, vast{{0, 0, 0}, 1e30f, {4, 4, 4}, 0};
     EXPECT_NE(validateGrid(tiny).message().find("cellSize 1e-20 is too small"), std::string::npos) << validateGrid(tiny).message();
     EXPECT_NE(validateGrid(vast).message().find("cellSize 1e+30 is too large"), std::string::npos) << validateGrid(vast).message();

@@ -132,10 +132,10 @@ void setSubCell(bvx::Brickmap& map, int i, int j, int k, bool on) {
     if (b == bvx::kEmpty) {
         ASSERT_TRUE(on);
         const std::uint32_t levels = bvx::layout::bvxTreeLevels(g.dims);
-        auto key = [&](std::uint32_t cell) {
+        auto key = [&](std::uint64_t cell) {
             return bvx::layout::bvxCellKey(bvx::cellCoord(g, cell), g.dims, levels);
         };
-        const std::uint32_t cell = std::uint32_t(bvx::cellIndex64(g, c.x, c.y, c.z));
+        const std::uint64_t cell = bvx::cellIndex64(g, c.x, c.y, c.z);
         b = 0;
         while (b < map.brickCell.size() && key(map.brickCell[b]) < key(cell)) ++b;
         map.brickCell.insert(map.brickCell.begin() + b, cell);
@@ -344,7 +344,7 @@ TEST(Vdb, EmptyInput) {
 TEST(Vdb, RejectsInconsistentMap) {
     bvx::Brickmap map = build(sceneOf(randomTriangles(3, 5, 1.0f)), bvx::GridSpec::fit(16));
     ASSERT_GT(map.brickCount(), 0u);
-    map.brickCell[0] = std::uint32_t(bvx::cellCount(map.grid));
+    map.brickCell[0] = bvx::cellCount(map.grid);
     bvx::Result<bvx::ValidationCounts> r = bvx::validateOccupancy(map);
     ASSERT_FALSE(r.isOk());
     EXPECT_EQ(r.status().code(), bvx::ErrorCode::InvalidArgument);
@@ -608,7 +608,7 @@ void expectRoundTrip(const bvx::Brickmap& map, const fs::path& file) {
     EXPECT_EQ(cells.voxels.size(), map.brickCount());
     EXPECT_EQ(cells.falseVoxels, 0u);
     CoordSet brickCells;
-    for (std::uint32_t c : map.brickCell)
+    for (std::uint64_t c : map.brickCell)
         brickCells.insert({int(c % g.dims.x), int((c / g.dims.x) % g.dims.y), int(c / (g.dims.x * g.dims.y))});
     EXPECT_TRUE(CoordSet(cells.voxels.begin(), cells.voxels.end()) == brickCells);
     for (const glm::ivec3 c : {glm::ivec3(0), glm::ivec3(g.dims) - 1}) {

@@ -387,8 +387,9 @@ TEST_F(VulkanBuildAuto, SoupsEqualCpu) {
     const AutoGridStats a = expectAutoEqual({&v, 1}, GridSpec::autoSized(), "random soup with NaN");
     EXPECT_GT(sVk->stats().rejectedTriangles, 0u);
     EXPECT_GE(a.medianBin, 0);
-    // Infinite vertices too, and a soup far from the origin with small triangles: the 512-cell
-    // axis limit doubles the cell size.
+    // Infinite vertices too, and a soup far from the origin with small triangles: 4800 cells a side
+    // (2^37 cell keys: two-word keys on the GPU) at the median's cell size, which a small budget
+    // doubles.
     Soup far;
     std::mt19937 rng(4);
     std::uniform_real_distribution<float> u(0.0f, 300.0f), d(-0.05f, 0.05f);
@@ -402,7 +403,10 @@ TEST_F(VulkanBuildAuto, SoupsEqualCpu) {
     MeshView fv = far.view();
     const AutoGridStats f = expectAutoEqual({&fv, 1}, GridSpec::autoSized(), "far soup");
     EXPECT_EQ(sVk->stats().rejectedTriangles, 3u);
-    EXPECT_GT(f.doublings, 0u);
+    EXPECT_EQ(f.doublings, 0u);
+    EXPECT_GT(layout::bvxKeySpace(sVk->result().grid.dims), std::uint64_t(1) << 32);
+    const AutoGridStats fs = expectAutoEqual({&fv, 1}, GridSpec::autoSized(std::uint64_t(2) << 20), "far soup, 2 MiB");
+    EXPECT_GT(fs.doublings, 0u);
     // Two meshes of very different scales, one of them indexed (uint16).
     Soup big = randomSoup(22, 300);
     for (auto& p : big.pos) p *= 1000.0f;

@@ -577,7 +577,7 @@ TEST_F(VulkanRecord, AnchoredGridKeepsStaticVoxels) {
         long k[3];
         for (int i = 0; i < 3; ++i) k[i] = std::lround((m.grid.origin[i] - spec.anchor[i]) / H);
         for (std::uint32_t b = 0; b < m.brickCount(); ++b) {
-            const std::uint32_t c = m.brickCell[b];
+            const std::uint64_t c = m.brickCell[b];
             const long cx = c % m.grid.dims.x, cy = (c / m.grid.dims.x) % m.grid.dims.y, cz = c / (m.grid.dims.x * m.grid.dims.y);
             for (std::uint32_t s = 0; s < 64; ++s) {
                 if (!(m.brickMask[b] >> s & 1)) continue;

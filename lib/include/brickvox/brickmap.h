@@ -18,7 +18,7 @@ struct Brickmap {
     GridDesc grid{};
     std::vector<TreeNode> topNodes;           // per top cell (bvxTopDims): its level-L node (mask 0: empty)
     std::vector<TreeNode> nodes;              // the tree's levels 1 .. L - 1, level 1 first
-    std::vector<std::uint32_t> brickCell;     // per brick: linear coarse cell index (bricks in key order)
+    std::vector<std::uint64_t> brickCell;     // per brick: linear coarse cell index (cellIndex64; bricks in key order)
     std::vector<std::uint32_t> cellTriBegin;  // per brick: CSR offsets of its coarse cell's list, bricks + 1
     std::vector<std::uint32_t> cellTris;      // triangle indices (into `triangles`)
     std::vector<std::uint64_t> brickMask;     // per brick: bit bvxSubIndex(s) set if occupied

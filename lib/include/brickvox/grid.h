@@ -58,7 +58,8 @@ struct GridSpec {
 };
 
 // Checks a grid: finite origin, cell size in 2^-38..2^62 (the snap's range), dims in 1..16384 per
-// axis (BVX_MAX_SUBCELLS_PER_AXIS sub-cells) and fewer than 2^32 cell keys (bvxKeySpace).
+// axis (BVX_MAX_SUBCELLS_PER_AXIS sub-cells). The cell keys (bvxKeySpace) are 64-bit: any such
+// grid has them, however large its box.
 Status validateGrid(const GridDesc& grid);
 // Checks that a grid snapped against `anchor` keeps the snap's error within BVX_MARGIN: at most
 // BVX_MAX_SUBCELLS_INEXACT sub-cells per axis unless the snap is exact (exactSnap).
@@ -110,8 +111,8 @@ float estimateGridBytes(std::uint64_t cells, const EdgeHistogram& edges, int cel
 // shortest squared edges and k = floor(e / 2), L = 2^k is the power of two at or below the median
 // shortest edge (which lies in [L, 2L)); the sub-cell size is L / 2, so such an edge spans 2..4
 // sub-cells (longer ones more), and the coarse cell H = 2L, anchored at the origin (anchorGrid).
-// H then doubles (`doublings`) while an axis would exceed 16384 cells, the cell keys 2^32, or
-// estimateGridBytes the budget. No triangles: H = 2. Power-of-two sizes keep every step exact, so
+// H then doubles (`doublings`) while an axis would exceed 16384 cells or estimateGridBytes the
+// budget. No triangles: H = 2. Power-of-two sizes keep every step exact, so
 // shaders/grid.comp finds the same grid.
 struct AutoGrid {
     FrameGrid frame;

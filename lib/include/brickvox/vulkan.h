@@ -71,7 +71,7 @@ struct VulkanBufferRange {
 // owned by brickvox's queue family (VK_SHARING_MODE_EXCLUSIVE); an engine reading them from another
 // family does a queue family ownership transfer.
 // The ten ranges are Brickmap's buffers, in this order (brickvox_trace.glsl binds them at ten
-// consecutive bindings): topNodes, cellTriBegin (bricks + 1), cellTris, brickCell, brickMask,
+// consecutive bindings): topNodes, cellTriBegin (bricks + 1), cellTris, brickCell (uint64 each), brickMask,
 // brickSubBegin (bricks + 1: the first occupied sub-cell of each brick), brickTris,
 // triangleRecords (TriRecord), subTriBegin (occupiedSubCells + 1: CSR offsets into brickTris per
 // occupied sub-cell), nodeRecords (TreeNode; topNodes and nodeRecords are two ranges of one buffer,

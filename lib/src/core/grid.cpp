@@ -109,9 +109,6 @@ Status validateGrid(const GridDesc& g) {
         if (g.dims[i] < 1 || g.dims[i] > maxDim)
             return bad("dims " + std::to_string(g.dims.x) + "x" + std::to_string(g.dims.y) + "x" + std::to_string(g.dims.z) +
                        ": each must be 1.." + std::to_string(maxDim) + " coarse cells");
-    if (layout::bvxKeySpace(g.dims) >= (std::uint64_t(1) << 32))
-        return bad("dims " + std::to_string(g.dims.x) + "x" + std::to_string(g.dims.y) + "x" + std::to_string(g.dims.z) +
-                   " need 2^32 cell keys or more (bvxKeySpace)");
     // The lattice must resolve the origin: snapping subtracts it in float.
     // The snap's float-float clip supports lattice scales 2^-52..2^48, i.e. cell sizes 2^-38..2^62
     // (the same bounds as shaders/grid.comp).
@@ -213,7 +210,9 @@ Result<FrameGrid> anchorGrid(const Bounds& b, float H, const glm::vec3& anchor) 
         const std::int64_t d = std::int64_t(khi[i]) - k[i] + 1;
         if (d > maxDim)
             return Status(ErrorCode::InvalidArgument, "grid: the anchored grid needs " + std::to_string(d) + " cells along axis " +
-                                                          std::to_string(i) + " (at most " + std::to_string(maxDim) +
+                                                          std::to_string(i) + " (the snap's range: at most " + std::to_string(maxDim) +
+                                                          " cells, " + std::to_string(maxDim * kBrickDim) + " sub-cells, " +
+                                                          numberString(float(maxDim) * H) + " units at cell size " + numberString(H) +
                                                           "): use a larger cell size");
         f.grid.dims[i] = std::uint32_t(d);
         const float off = float(k[i]) * H;
@@ -314,7 +313,7 @@ Result<AutoGrid> autoGrid(const Bounds& b, const EdgeHistogram& edges, std::uint
                 cells *= std::uint64_t(std::max<std::int64_t>(d, 1));
             }
         }
-        if (!fits || layout::bvxKeySpace(dims) >= (std::uint64_t(1) << 32) || h < -38) continue;
+        if (!fits || h < -38) continue;
         const float est = estimateGridBytes(cells, edges, h);
         a.estimateBytes = est < 1.8e19f ? std::uint64_t(est) : UINT64_MAX;
         if (est <= float(budget)) break;

@@ -10,7 +10,7 @@ namespace bvx {
 
 namespace detail {
 
-void buildTree(const GridDesc& g, std::span<const std::uint32_t> brickKeys, std::vector<TreeNode>& topNodes,
+void buildTree(const GridDesc& g, std::span<const std::uint64_t> brickKeys, std::vector<TreeNode>& topNodes,
                std::vector<TreeNode>& nodes) {
     const std::uint32_t levels = layout::bvxTreeLevels(g.dims);
     const std::size_t bricks = brickKeys.size();
@@ -21,7 +21,7 @@ void buildTree(const GridDesc& g, std::span<const std::uint32_t> brickKeys, std:
     for (std::size_t b = 0; b < bricks; ++b) below[b] = std::uint32_t(b);
     for (std::uint32_t k = 1; k <= levels; ++k) {
         for (std::size_t b = 0; b < bricks; ++b) {
-            const std::uint32_t key = brickKeys[b];
+            const std::uint64_t key = brickKeys[b];
             const bool start = b == 0 || key >> 6 * k != brickKeys[b - 1] >> 6 * k;
             TreeNode* node;
             if (k == levels) {  // the dense top: the node of top cell key >> 6L
@@ -36,7 +36,7 @@ void buildTree(const GridDesc& g, std::span<const std::uint32_t> brickKeys, std:
                 }
                 node = &nodes[here[b]];
             }
-            const std::uint32_t digit = key >> 6 * (k - 1) & 63;
+            const std::uint32_t digit = std::uint32_t(key >> 6 * (k - 1) & 63);
             (digit < 32 ? node->maskLo : node->maskHi) |= 1u << (digit & 31);
         }
         below.swap(here);
@@ -53,7 +53,7 @@ Status buildTopLevel(Brickmap& map) {
     if (Status s = validateGrid(map.grid); !s) return s;
     const GridDesc& g = map.grid;
     const std::uint32_t levels = layout::bvxTreeLevels(g.dims);
-    std::vector<std::uint32_t> keys(map.brickCell.size());
+    std::vector<std::uint64_t> keys(map.brickCell.size());
     for (std::size_t b = 0; b < keys.size(); ++b) {
         if (map.brickCell[b] >= cellCount(g))
             return bad("brick " + std::to_string(b) + " names cell " + std::to_string(map.brickCell[b]) + " (out of range)");
@@ -97,7 +97,7 @@ Status checkTopLevel(const Brickmap& map) {
         }
     }
     for (std::size_t b = 0; b < bricks; ++b) {
-        const std::uint32_t c = map.brickCell[b];
+        const std::uint64_t c = map.brickCell[b];
         if (c >= cellCount(g)) return bad("brick " + std::to_string(b) + " names cell " + std::to_string(c) + " (out of range)");
         const layout::uvec3 cc = cellCoord(g, c);
         if (map.findBrick(cc.x, cc.y, cc.z) != b)

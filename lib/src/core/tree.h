@@ -13,7 +13,7 @@ namespace bvx::detail {
 // each brick whose key >> 6k differs from the previous brick's; its child is the level-(k-1) node
 // (k = 1: the brick) of its first brick, its mask the level-k digits of its bricks.
 // Level L goes to the dense top (topNodes, one node per top cell), levels 1 .. L - 1 to `nodes`.
-void buildTree(const GridDesc& grid, std::span<const std::uint32_t> brickKeys, std::vector<TreeNode>& topNodes,
+void buildTree(const GridDesc& grid, std::span<const std::uint64_t> brickKeys, std::vector<TreeNode>& topNodes,
                std::vector<TreeNode>& nodes);
 
 }  // namespace bvx::detail

@@ -32,13 +32,13 @@ struct CellKeys {
         for (int a = 0; a < 3; ++a) {
             axis[a].resize(dims[a]);
             for (std::uint32_t c = 0; c < dims[a]; ++c) {
-                std::uint32_t k = (c >> s) * topStride[a] << 6 * levels;
-                for (std::uint32_t l = 0; l < levels; ++l) k |= ((c >> 2 * l) & 3u) << (6 * l + 2 * a);
+                std::uint64_t k = std::uint64_t((c >> s) * topStride[a]) << 6 * levels;
+                for (std::uint32_t l = 0; l < levels; ++l) k |= std::uint64_t((c >> 2 * l) & 3u) << (6 * l + 2 * a);
                 axis[a][c] = k;
             }
         }
     }
-    std::vector<std::uint32_t> axis[3];
+    std::vector<std::uint64_t> axis[3];
 };
 
 // The (key, mask) entries of triangle t, appended to `out` (each key once, any order). The mask of
@@ -47,7 +47,7 @@ struct CellKeys {
 // cells the coarse raster accepts, and each mask is what the per-cell fine raster gives.
 class TriangleCells {
 public:
-    TriangleCells(const GridDesc& grid, const CellKeys& keys) : mKeys(keys) {
+    TriangleCells(const GridDesc& grid, const CellKeys& keys, std::uint32_t triBits) : mKeys(keys), mTriBits(triBits) {
         mSubHi = {i64(grid.dims.x) * 4 - 1, i64(grid.dims.y) * 4 - 1, i64(grid.dims.z) * 4 - 1};
         mTable.resize(kTableCells, 0);
     }
@@ -88,7 +88,7 @@ public:
                 detail::rasterize(p, layout::BVX_LATTICE, slo, shi, [&](i64 x, i64 y, i64 z) {
                     mask |= std::uint64_t(1) << ((x - slo[0]) + 4 * (y - slo[1]) + 16 * (z - slo[2]));
                 });
-                if (mask) out.push_back({key(cx, cy, cz) << 32 | t, mask});
+                if (mask) out.push_back({entry(cx, cy, cz, t), mask});
             });
         if (pieces.size() > 1) {
             std::sort(out.begin() + first, out.end(), [](const Entry& a, const Entry& b) { return a.keyTri < b.keyTri; });
@@ -127,7 +127,7 @@ private:
                 for (i64 cy = lo[1] >> 2; cy <= hi[1] >> 2; ++cy) {
                     const std::uint64_t ys = spread(lo[1], hi[1], cy, 4);
                     for (i64 cx = lo[0] >> 2; cx <= hi[0] >> 2; ++cx)
-                        out.push_back({key(cx, cy, cz) << 32 | t, spread(lo[0], hi[0], cx, 1) * ys * zs});
+                        out.push_back({entry(cx, cy, cz, t), spread(lo[0], hi[0], cx, 1) * ys * zs});
                 }
             }
             return true;
@@ -139,7 +139,7 @@ private:
             detail::rasterize(p, layout::BVX_LATTICE, lo, hi, [&](i64 x, i64 y, i64 z) {
                 mask |= std::uint64_t(1) << ((x - slo[0]) + 4 * (y - slo[1]) + 16 * (z - slo[2]));
             });
-            if (mask) out.push_back({key(clo[0], clo[1], clo[2]) << 32 | t, mask});
+            if (mask) out.push_back({entry(clo[0], clo[1], clo[2], t), mask});
             return true;
         }
         if ((chi[0] - clo[0] + 1) * (chi[1] - clo[1] + 1) * (chi[2] - clo[2] + 1) > kTableCells) return false;
@@ -163,7 +163,7 @@ private:
         for (i64 z = clo[2]; z <= chi[2]; ++z)
             for (i64 y = clo[1]; y <= chi[1]; ++y)
                 for (i64 x = clo[0]; x <= chi[0]; ++x, ++i)
-                    if (mTable[i]) out.push_back({key(x, y, z) << 32 | t, mTable[i]});
+                    if (mTable[i]) out.push_back({entry(x, y, z, t), mTable[i]});
     }
     // The sub-cells of [lo, hi] in cell c along an axis, as bits every `stride` (1, 4 or 16) bits:
     // the box's mask is the product of the three axes' (disjoint bit fields: no carries).
@@ -182,13 +182,21 @@ private:
         const i64 a = std::max(lo, 4 * c) - 4 * c, b = std::min(hi, 4 * c + 3) - 4 * c;
         return kTable[stride == 1 ? 0 : stride == 4 ? 1 : 2][(2 << b) - (1 << a)];
     }
-    std::uint64_t key(i64 x, i64 y, i64 z) const {
-        return std::uint64_t(mKeys.axis[0][std::size_t(x)] + mKeys.axis[1][std::size_t(y)] + mKeys.axis[2][std::size_t(z)]);
+    std::uint64_t entry(i64 x, i64 y, i64 z, std::uint32_t t) const {
+        return (mKeys.axis[0][std::size_t(x)] + mKeys.axis[1][std::size_t(y)] + mKeys.axis[2][std::size_t(z)]) << mTriBits | t;
     }
     const CellKeys& mKeys;
+    std::uint32_t mTriBits;
     IVec3 mSubHi;
     std::vector<std::uint64_t> mTable;
 };
+
+// Bits of keys below keySpace (at least 1).
+std::uint32_t bitsFor(std::uint64_t keySpace) {
+    std::uint32_t bits = 1;
+    while (bits < 64 && (std::uint64_t(1) << bits) < keySpace) ++bits;
+    return bits;
+}
 
 // Key spaces up to 2^18 (grids up to about 1024 sub-cells a side) take one counting sort; larger
 // ones an LSD radix sort of 11-bit digits.
@@ -196,15 +204,14 @@ constexpr std::uint64_t kCountingSortKeys = std::uint64_t(1) << 18;
 
 // The blocks' entries (each block in triangle order, blocks in order) sorted by key, stably, into
 // `out`; counts and scatters run per part in parallel.
-void sortByKey(std::vector<std::vector<Entry>>& blocks, std::uint64_t keySpace, unsigned threads, std::vector<Entry>& out,
-               std::vector<Entry>& tmp, std::vector<std::uint32_t>& count) {
+void sortByKey(std::vector<std::vector<Entry>>& blocks, std::uint64_t keySpace, std::uint32_t triBits, unsigned threads,
+               std::vector<Entry>& out, std::vector<Entry>& tmp, std::vector<std::uint32_t>& count) {
     constexpr std::uint32_t kDigitBits = 11, kDigits = 1u << kDigitBits;
     std::size_t n = 0;
     std::vector<std::size_t> begin(blocks.size() + 1, 0);
     for (std::size_t b = 0; b < blocks.size(); ++b) begin[b + 1] = n += blocks[b].size();
     out.resize(n);
-    std::uint32_t keyBits = 1;
-    while (keyBits < 32 && (std::uint64_t(1) << keyBits) < keySpace) ++keyBits;
+    const std::uint32_t keyBits = bitsFor(keySpace);
     if (keySpace <= kCountingSortKeys) {
         // One counting sort straight from the blocks: per part (a run of blocks) a count per key,
         // offsets key-major then part (stable), one scatter.
@@ -216,7 +223,7 @@ void sortByKey(std::vector<std::vector<Entry>>& blocks, std::uint64_t keySpace, 
             std::uint32_t* c = &count[p * keys];
             const auto [b0, b1] = partBlocks(p);
             for (std::size_t b = b0; b < b1; ++b)
-                for (const Entry& e : blocks[b]) ++c[e.keyTri >> 32];
+                for (const Entry& e : blocks[b]) ++c[e.keyTri >> triBits];
         });
         std::uint32_t sum = 0;
         for (std::size_t k = 0; k < keys; ++k)
@@ -229,7 +236,7 @@ void sortByKey(std::vector<std::vector<Entry>>& blocks, std::uint64_t keySpace, 
             std::uint32_t* c = &count[p * keys];
             const auto [b0, b1] = partBlocks(p);
             for (std::size_t b = b0; b < b1; ++b)
-                for (const Entry& e : blocks[b]) out[c[e.keyTri >> 32]++] = e;
+                for (const Entry& e : blocks[b]) out[c[e.keyTri >> triBits]++] = e;
         });
         return;
     }
@@ -240,7 +247,7 @@ void sortByKey(std::vector<std::vector<Entry>>& blocks, std::uint64_t keySpace, 
     });
     const std::size_t parts = std::max<std::size_t>(1, std::min<std::size_t>(n / 16384, 2 * std::size_t(threads)));
     count.resize(parts * kDigits);
-    for (std::uint32_t shift = 32; shift < 32 + keyBits; shift += kDigitBits) {
+    for (std::uint32_t shift = triBits; shift < triBits + keyBits; shift += kDigitBits) {
         std::fill(count.begin(), count.end(), 0);
         detail::parallelBlocks(n, parts, threads, [&](std::size_t lo, std::size_t hi, std::size_t p) {
             std::uint32_t* c = &count[p * kDigits];
@@ -274,11 +281,17 @@ Status stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned th
     const std::size_t blocks = std::max<std::size_t>(1, std::min<std::size_t>(n / 256, 64));
 
     const CellKeys keys(grid.dims);
+    const std::uint64_t keySpace = layout::bvxKeySpace(grid.dims);
+    const std::uint32_t keyBits = bitsFor(keySpace);
+    out.triBits = keyBits <= 32 ? 32 : std::max<std::uint32_t>(1, bitsFor(n));
+    if (keyBits + out.triBits > 64)
+        return Status(ErrorCode::OutOfMemory, "coarse stage: the grid's 2^" + std::to_string(keyBits) + " cell keys and " +
+                                                  std::to_string(n) + " triangles need more than 64 bits per entry; use a coarser cell");
     // Each block rasterizes a contiguous triangle range, in triangle order.
     out.blocks.resize(blocks);
     std::vector<std::uint64_t> outside(blocks, 0);
     detail::parallelBlocks(n, blocks, threads, [&](std::size_t lo, std::size_t hi, std::size_t b) {
-        TriangleCells cells(grid, keys);
+        TriangleCells cells(grid, keys, out.triBits);
         // A local vector (its header on this thread's stack: no false sharing with the other
         // blocks' headers), swapped with the kept one to reuse its capacity.
         std::vector<Entry> v;
@@ -301,7 +314,7 @@ Status stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned th
     for (const auto& v : out.blocks) entries += v.size();
     if (entries > 0xFFFFFFFFull)
         return Status(ErrorCode::OutOfMemory, "coarse stage: " + std::to_string(entries) + " cell entries exceed 2^32-1");
-    sortByKey(out.blocks, layout::bvxKeySpace(grid.dims), threads, out.sorted, out.scratch, out.counts);
+    sortByKey(out.blocks, keySpace, out.triBits, threads, out.sorted, out.scratch, out.counts);
     out.outside = 0;
     for (auto o : outside) out.outside += o;
     return Status::ok();

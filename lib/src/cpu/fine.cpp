@@ -60,7 +60,7 @@ Status stageFine(const CoarseEntries& entries, unsigned threads, Brickmap& out) 
                 o += c;
             }
             for (std::uint32_t i = e0; i < e1; ++i) {
-                const std::uint32_t t = std::uint32_t(e[i].keyTri);
+                const std::uint32_t t = entries.tri(e[i]);
                 for (std::uint64_t m = e[i].mask; m; m &= m - 1) out.brickTris[at[std::countr_zero(m)]++] = t;
             }
         }

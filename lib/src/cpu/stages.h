@@ -48,7 +48,7 @@ Status stageSetup(std::span<const MeshView> meshes, const bvx::FrameGrid& grid, 
 
 // One (cell, triangle) pair of the coarse stage, with the triangle's sub-cells in that cell.
 struct CoarseEntry {
-    std::uint64_t keyTri;  // cell key (bvxCellKey) << 32 | triangle
+    std::uint64_t keyTri;  // cell key (bvxCellKey) << CoarseEntries::triBits | triangle
     std::uint64_t mask;    // bit bvxSubIndex(s) for each sub-cell s of the cell the triangle overlaps (never 0)
 };
 
@@ -60,13 +60,20 @@ struct CoarseEntries {
     std::vector<CoarseEntry> scratch;              // scratch of the sort
     std::vector<std::uint32_t> counts;             // scratch of the sort
     std::uint64_t outside = 0;                     // accepted triangles in no cell
+    // Bits of keyTri below the key: 32 where the grid's keys fit 32 bits; else the bits of the
+    // largest triangle index, so that the key and the triangle share one 64-bit word (a 16-byte
+    // entry, sorted as one integer) up to world-sized grids.
+    std::uint32_t triBits = 32;
+    std::uint64_t key(const CoarseEntry& e) const { return e.keyTri >> triBits; }
+    std::uint32_t tri(const CoarseEntry& e) const { return std::uint32_t(e.keyTri & ((std::uint64_t(1) << triBits) - 1)); }
 };
 
 // coarse: rasterizes every triangle at sub-cell size (the fine raster) and groups its sub-cells by
 // coarse cell: (key, triangle, mask) entries in triangle order, then a stable radix sort by key.
 // The cells with a nonzero mask are exactly the coarse raster's cells (a cell's grown box is the
 // union of its sub-cells'), so this is coarse.comp's output and fine.comp's masks at once.
-// Fails when the entries exceed 2^32-1.
+// Fails when the entries exceed 2^32-1, or when the key and triangle bits exceed 64 (grids of more
+// than 2^32 keys, with as many triangles as 2^64 / keys).
 Status stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned threads, CoarseEntries& out);
 
 // bricks: one brick per run of equal keys (bricks in key order): brickCell, cellTriBegin /

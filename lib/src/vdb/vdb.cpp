@@ -201,7 +201,7 @@ Status exportVdb(const Brickmap& map, const std::string& path, const VdbExportOp
             cells->setGridClass(openvdb::GRID_UNKNOWN);
             cells->setCreator("brickvox");
             openvdb::BoolGrid::Accessor acc = cells->getAccessor();
-            for (std::uint32_t c : map.brickCell) {
+            for (std::uint64_t c : map.brickCell) {
                 const layout::uvec3 cc = cellCoord(g, c);
                 acc.setValueOn(openvdb::Coord(std::int32_t(cc.x), std::int32_t(cc.y), std::int32_t(cc.z)), true);
             }

@@ -355,7 +355,7 @@ private:
         const uvec3 top = bvxTopDims(I.grid.dims, bvxTreeLevels(I.grid.dims));
         st.bytes = sizeof(GridDesc) + std::uint64_t(top.x) * top.y * top.z * sizeof(TreeNode) + std::uint64_t(I.nodes) * sizeof(TreeNode) + 4 +
                    std::uint64_t(I.cellEntries) * 4 +
-                   std::uint64_t(I.bricks) * (4 + 4 + 8 + 4) + 4 + (std::uint64_t(I.occupiedSubCells) + 1) * 4 +
+                   std::uint64_t(I.bricks) * (4 + 8 + 8 + 4) + 4 + (std::uint64_t(I.occupiedSubCells) + 1) * 4 +
                    std::uint64_t(I.subCellEntries) * 4 + std::uint64_t(f.triangles) * 48;
         st.complete = I.status == 0;
         if (f.gridMode == BVX_GRID_AUTO) {  // how the grid pass chose the grid (bvx::autoGrid's AutoGrid)
@@ -391,7 +391,11 @@ private:
             note += std::string(note.empty() ? "" : ", ") + name + " " + std::to_string(cap) + " -> " + std::to_string(next);
             cap = next;
         };
-        if (I.status & BVX_STATUS_CELLS) grow(I.cellsNeeded, c.cells, "cells");
+        if ((I.status & BVX_STATUS_CELLS) && bvxKeyCapacity(I.keyBits) > c.cells) {
+            note += std::string(note.empty() ? "" : ", ") + "cell key bits " + std::to_string(bvxKeyBits(c.cells)) + " -> " +
+                    std::to_string(I.keyBits);
+            c.cells = bvxKeyCapacity(I.keyBits);
+        }
         grow(I.clipCount, c.clipCap, "clipped");
         const std::uint64_t oldCellCap = c.cellCap;
         grow(I.cellEntries, c.cellCap, "cellEntries");
@@ -445,7 +449,7 @@ private:
             mBuffers.nodeRecords = VulkanBufferRange{f.buffers[BVX_B_TREE].buffer, kTopBytes, nodes * sizeof(TreeNode)};
             mBuffers.cellTriBegin = range(BVX_B_CELL_TRI_BEGIN, (bricks + 1) * 4);
             mBuffers.cellTris = range(BVX_B_CELL_TRIS, entries * 4);
-            mBuffers.brickCell = range(BVX_B_BRICK_CELL, bricks * 4);
+            mBuffers.brickCell = range(BVX_B_BRICK_CELL, bricks * 8);
             mBuffers.brickMask = range(BVX_B_BRICK_MASK, bricks * 8);
             mBuffers.brickSubBegin = range(BVX_B_BRICK_SUB_BEGIN, (bricks + 1) * 4);
             mBuffers.brickTris = range(BVX_B_BRICK_TRIS, subs * 4);
@@ -459,7 +463,7 @@ private:
         mBuffers.nodeRecords = VulkanBufferRange{f.buffers[BVX_B_TREE].buffer, kTopBytes, c.nodeCap * sizeof(TreeNode)};
         mBuffers.cellTriBegin = range(BVX_B_CELL_TRI_BEGIN, (c.brickCap + 1) * 4);
         mBuffers.cellTris = range(BVX_B_CELL_TRIS, c.cellCap * 4);
-        mBuffers.brickCell = range(BVX_B_BRICK_CELL, c.brickCap * 4);
+        mBuffers.brickCell = range(BVX_B_BRICK_CELL, c.brickCap * 8);
         mBuffers.brickMask = range(BVX_B_BRICK_MASK, c.brickCap * 8);
         mBuffers.brickSubBegin = range(BVX_B_BRICK_SUB_BEGIN, (c.brickCap + 1) * 4);
         mBuffers.brickTris = range(BVX_B_BRICK_TRIS, c.subCap * 4);

@@ -46,9 +46,10 @@ VkDeviceSize bindingBytes(std::uint32_t b, const FrameSizes& s) {
         case BVX_B_RUN_SCAN: return (s.cellCap + 1) * u;
         case BVX_B_TREE_FLAGS: return treeFlagCap(s) * u;
         case BVX_B_TREE_SCAN: return (treeFlagCap(s) + 1) * u;
-        case BVX_B_CELL_TRIS: case BVX_B_ENTRY_KEY: case BVX_B_PAIR_KEYS: case BVX_B_PAIR_VALUES: return s.cellCap * u;
+        case BVX_B_CELL_TRIS: case BVX_B_PAIR_VALUES: return s.cellCap * u;
+        case BVX_B_ENTRY_KEY: case BVX_B_PAIR_KEYS: return s.cellCap * u * keyWords(s);
         case BVX_B_ENTRY_MASK: return s.cellCap * 8;
-        case BVX_B_BRICK_CELL: return s.brickCap * u;
+        case BVX_B_BRICK_CELL: return s.brickCap * 8;
         case BVX_B_BRICK_MASK: return s.brickCap * 8;
         case BVX_B_BRICK_SUBS: return s.brickCap * u;
         case BVX_B_BRICK_ENTRY_BEGIN: return (s.brickCap + 1) * u;
@@ -145,7 +146,8 @@ Status FrameResources::ensure(const Context& ctx, const Pipelines& pl, VkDescrip
     const VkBuffer info = buffers[BVX_B_INFO].buffer;
     auto& B = buffers;
     if (Status st = coarseSort.bind(ctx, pl.radix, B[BVX_B_PAIR_KEYS].buffer, B[BVX_B_PAIR_VALUES].buffer, B[BVX_B_ENTRY_KEY].buffer,
-                                    B[BVX_B_CELL_TRIS].buffer, info, offsetof(FrameInfo, cellEntries), s.cellCap);
+                                    B[BVX_B_CELL_TRIS].buffer, info, offsetof(FrameInfo, cellEntries), s.cellCap,
+                                    keyWords(s) == 2);
         !st)
         return st;
     descriptorsStale = false;

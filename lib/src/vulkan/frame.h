@@ -17,7 +17,8 @@ namespace bvx::vk {
 // Capacities of a slot's buffers.
 struct FrameSizes {
     std::uint64_t triangles = 0;  // input triangles
-    std::uint64_t cells = 0;      // cell keys the coarse sort orders (bvxKeySpace of the grid)
+    std::uint64_t cells = 0;      // cell keys the coarse sort orders (bvxKeySpace of the grid; keys of two
+                                  // words past 2^32 - 64: bvxKeyBits)
     std::uint64_t cellCap = 0;    // coarse list entries
     std::uint64_t brickCap = 0;   // bricks
     std::uint64_t subCap = 0;     // sub-cell list entries
@@ -79,6 +80,8 @@ public:
     layout::FrameInfo info{};      // harvested FrameInfo
 };
 
+// uints per cell key in the key buffers (FrameInfo::keyWords).
+inline std::uint32_t keyWords(const FrameSizes& s) { return layout::bvxKeyBits(s.cells) > 32 ? 2 : 1; }
 // Bytes each binding needs for `s`.
 VkDeviceSize bindingBytes(std::uint32_t binding, const FrameSizes& s);
 const char* bindingName(std::uint32_t binding);

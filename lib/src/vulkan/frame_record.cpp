@@ -39,11 +39,7 @@ std::uint32_t maxTreeLevels() {
     return bvxTreeLevels(uvec3(d, d, d));
 }
 
-std::uint32_t keyBitsFor(std::uint64_t n) {
-    std::uint32_t bits = 1;
-    while (bits < 32 && (std::uint64_t(1) << bits) < n) ++bits;
-    return bits;
-}
+std::uint32_t keyBitsFor(std::uint64_t n) { return bvxKeyBits(n); }
 
 Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32_t slot, std::uint64_t frameIndex,
                              const FrameInput& in, const GridSpec& spec) const {
@@ -62,7 +58,7 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
     push.cellCap = std::uint32_t(cap.cellCap);
     push.brickCap = std::uint32_t(cap.brickCap);
     push.subCap = std::uint32_t(cap.subCap);
-    push.cellsCap = std::uint32_t(cap.cells);
+    push.keyBits = keyBitsFor(cap.cells);
     push.clipCap = std::uint32_t(cap.clipCap);
     push.nodeCap = std::uint32_t(cap.nodeCap);
     push.gridMode = spec.automatic() ? BVX_GRID_AUTO : spec.anchored() ? BVX_GRID_ANCHORED : spec.fitted ? BVX_GRID_FITTED : BVX_GRID_FIXED;
@@ -92,6 +88,7 @@ Status FrameRecorder::record(VkCommandBuffer cmd, FrameResources& f, std::uint32
         init.anchor = spec.anchor;
     }
     init.frameIndex = std::uint32_t(frameIndex);
+    init.keyWords = push.keyBits > 32 ? 2 : 1;  // (the grid pass writes it too)
     // Dispatches the passes that list the work grow (BVX_GROW_DISPATCH): empty until they do.
     for (DispatchArgs* a : {&init.clipArgs, &init.bigArgs, &init.manyArgs}) *a = DispatchArgs{0, 1, 1};
     for (int i = 0; i < 3; ++i) {

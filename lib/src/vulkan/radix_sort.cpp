@@ -9,8 +9,10 @@
 // glslangValidator output; it does not include <cstdint> itself.
 #include "radix_args_spv.h"
 #include "radix_hist_spv.h"
+#include "radix_hist_wide_spv.h"
 #include "radix_scatter_reorder_spv.h"
 #include "radix_scatter_spv.h"
+#include "radix_scatter_wide_spv.h"
 
 namespace bvx::vk {
 
@@ -67,6 +69,8 @@ Status RadixSortPipelines::create(const Context& ctx, RadixScatter scatterKind) 
         {&hist, spv(radix_hist_spv), "radix_hist"},
         {&scatter, reordered ? spv(radix_scatter_reorder_spv) : spv(radix_scatter_spv),
          reordered ? "radix_scatter_reorder" : "radix_scatter"},
+        {&histWide, spv(radix_hist_wide_spv), "radix_hist_wide"},
+        {&scatterWide, spv(radix_scatter_wide_spv), "radix_scatter_wide"},
     };
     for (const Item& it : items) {
         auto p = createPipeline(ctx, it.code, RADIX_BINDINGS, sizeof(RadixPush), it.name);
@@ -80,14 +84,14 @@ Status RadixSortPipelines::create(const Context& ctx, RadixScatter scatterKind) 
 }
 
 void RadixSortPipelines::destroy(const Context& ctx) {
-    for (Pipeline* p : {&args, &hist, &scatter}) destroyPipeline(ctx, *p);
+    for (Pipeline* p : {&args, &hist, &scatter, &histWide, &scatterWide}) destroyPipeline(ctx, *p);
 }
 
 // ---- RadixSorter
 
 Status RadixSorter::bind(const Context& ctx, const RadixSortPipelines& pipelines, VkBuffer keysIn,
                          VkBuffer valuesIn, VkBuffer keysOut, VkBuffer valuesOut, VkBuffer countBuffer,
-                         VkDeviceSize countOffset, std::uint64_t capacity) {
+                         VkDeviceSize countOffset, std::uint64_t capacity, bool wideKeys) {
     // On a failure the sorter is left unbound (record() is a no-op) and the next bind rewrites all.
     auto fail = [&](Status s) {
         mPipelines = nullptr;
@@ -102,9 +106,10 @@ Status RadixSorter::bind(const Context& ctx, const RadixSortPipelines& pipelines
             if (pairs[i] == pairs[j]) return fail(invalid("keysIn, valuesIn, keysOut and valuesOut must be distinct buffers"));
     if (countOffset % 4 != 0) return fail(invalid("count offset " + std::to_string(countOffset) + " is not a multiple of 4"));
     const VkDeviceSize range = std::max<std::uint64_t>(capacity, 1) * 4;
-    if (capacity > 0xFFFFFFFFull || range > ctx.limits().maxStorageBufferRange)
+    const VkDeviceSize keyRange = range * (wideKeys ? 2 : 1);
+    if (capacity > 0xFFFFFFFFull || keyRange > ctx.limits().maxStorageBufferRange)
         return fail(Status(ErrorCode::OutOfMemory, "radix sort: " + std::to_string(capacity) +
-                                                       " pairs exceed maxStorageBufferRange (" +
+                                                       (wideKeys ? " pairs of wide keys" : " pairs") + " exceed maxStorageBufferRange (" +
                                                        std::to_string(ctx.limits().maxStorageBufferRange) + " bytes)"));
     VkDevice dev = ctx.device();
 
@@ -151,9 +156,11 @@ Status RadixSorter::bind(const Context& ctx, const RadixSortPipelines& pipelines
         rewrite = true;
     }
     const VkBuffer bufs[5] = {keysIn, valuesIn, keysOut, valuesOut, countBuffer};
-    if (!std::equal(bufs, bufs + 5, mBound) || countOffset != mCountOffset || capacity != mCapacity) rewrite = true;
+    if (!std::equal(bufs, bufs + 5, mBound) || countOffset != mCountOffset || capacity != mCapacity || wideKeys != mWide)
+        rewrite = true;
     mPipelines = &pipelines;
     mCapacity = capacity;
+    mWide = wideKeys;
     mMaxGroupsX = ctx.limits().maxComputeWorkGroupCount[0];
     if (!rewrite) return Status::ok();
 
@@ -168,9 +175,9 @@ Status RadixSorter::bind(const Context& ctx, const RadixSortPipelines& pipelines
     for (int s = 0; s < 2; ++s) {
         const VkBuffer src[2] = {s == 0 ? keysIn : keysOut, s == 0 ? valuesIn : valuesOut};
         const VkBuffer dst[2] = {s == 0 ? keysOut : keysIn, s == 0 ? valuesOut : valuesIn};
-        info[s][RADIX_BIND_KEYS_SRC] = {src[0], 0, range};
+        info[s][RADIX_BIND_KEYS_SRC] = {src[0], 0, keyRange};
         info[s][RADIX_BIND_VALUES_SRC] = {src[1], 0, range};
-        info[s][RADIX_BIND_KEYS_DST] = {dst[0], 0, range};
+        info[s][RADIX_BIND_KEYS_DST] = {dst[0], 0, keyRange};
         info[s][RADIX_BIND_VALUES_DST] = {dst[1], 0, range};
         info[s][RADIX_BIND_HIST] = {mHist.buffer, 0, VK_WHOLE_SIZE};
         info[s][RADIX_BIND_STATE] = {mState.buffer, 0, VK_WHOLE_SIZE};
@@ -193,7 +200,9 @@ Status RadixSorter::bind(const Context& ctx, const RadixSortPipelines& pipelines
 void RadixSorter::record(VkCommandBuffer cmd, std::uint32_t keyBits, bool argsRecorded) const {
     if (!mPipelines) return;
     const RadixSortPipelines& p = *mPipelines;
-    keyBits = std::clamp<std::uint32_t>(keyBits, 1, 32);
+    keyBits = std::clamp<std::uint32_t>(keyBits, 1, mWide ? 64 : 32);
+    const Pipeline& hist = mWide ? p.histWide : p.hist;
+    const Pipeline& scatter = mWide ? p.scatterWide : p.scatter;
     const std::uint32_t passes = (keyBits + RADIX_DIGIT_BITS - 1) / RADIX_DIGIT_BITS;
     const bool evenPasses = passes % 2 == 0;
 
@@ -231,11 +240,11 @@ void RadixSorter::record(VkCommandBuffer cmd, std::uint32_t keyBits, bool argsRe
         if (pass == 0) {
             const bool copy = evenPasses;
             push.flags = copy ? RADIX_FLAG_COPY : 0;
-            dispatch(p.hist, copy ? mSets[0] : set, true, RADIX_STATE_TILE_ARGS);  // and its last tile's scan
+            dispatch(hist, copy ? mSets[0] : set, true, RADIX_STATE_TILE_ARGS);  // and its last tile's scan
             computeToCompute();
             push.flags = 0;
         }
-        dispatch(p.scatter, set, true, RADIX_STATE_TILE_ARGS);  // and the next digit's histogram and scan
+        dispatch(scatter, set, true, RADIX_STATE_TILE_ARGS);  // and the next digit's histogram and scan
         if (pass + 1 < passes) computeToCompute();
     }
     memoryBarrier(cmd, kCompute, VK_ACCESS_SHADER_WRITE_BIT, kCompute | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT,
@@ -268,6 +277,7 @@ void RadixSorter::destroy(const Context& ctx) {
     destroyScratch(ctx);
     mPipelines = nullptr;
     mCapacity = 0;
+    mWide = false;
     std::fill(mBound, mBound + 5, VkBuffer(VK_NULL_HANDLE));
     mCountOffset = 0;
     mCountIndex = 0;

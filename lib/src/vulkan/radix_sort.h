@@ -1,4 +1,5 @@
-// A deterministic, stable GPU radix sort of (uint32 key, uint32 value) pairs whose count lives on the GPU
+// A deterministic, stable GPU radix sort of (uint32 key, uint32 value) pairs, or (uint64 key, uint32 value)
+// pairs with wide keys (bind's wideKeys: the keys stored as two uint32, low first), whose count lives on the GPU
 // (shaders/radix.comp). LSD, 4-bit digits, reduce-then-scan: one tile histogram pass for the first digit
 // (whose last tile to finish scans the digit-major histogram), then per digit one scatter by stable in-tile
 // rank that also counts the next digit's tile histogram (and its last tile scans it): 1 + passes dependent
@@ -25,6 +26,7 @@ enum class RadixScatter { Auto, Direct, Reordered };
 // Pipelines shared by every sorter of one device.
 struct RadixSortPipelines {
     Pipeline args, hist, scatter;
+    Pipeline histWide, scatterWide;  // wide keys (their scatter is always the direct one)
     bool reordered = false;  // the scatter variant in use
     Status create(const Context& ctx, RadixScatter scatterKind = RadixScatter::Auto);
     void destroy(const Context& ctx);
@@ -50,14 +52,16 @@ public:
     // scratch, i.e. clobbered); the sorted result ends in keysOut/valuesOut (distinct from the inputs).
     // The pair count is the uint32 at byte offset countOffset (a multiple of 4) of countBuffer, clamped to
     // capacity. The four pair buffers must each hold at least max(capacity, 1) uint32 from offset 0, and
-    // capacity * 4 bytes must fit maxStorageBufferRange. Rebinding updates the descriptor sets: no command
+    // capacity * 4 bytes must fit maxStorageBufferRange. wideKeys: keysIn and keysOut hold uint64 keys
+    // (two uint32 each, low first: capacity * 8 bytes, which must fit maxStorageBufferRange). Rebinding updates the descriptor sets: no command
     // buffer recorded with this sorter may be pending then (and older recordings must not be resubmitted).
     // `pipelines` must stay alive while the sorter is bound.
     Status bind(const Context& ctx, const RadixSortPipelines& pipelines, VkBuffer keysIn, VkBuffer valuesIn,
                 VkBuffer keysOut, VkBuffer valuesOut, VkBuffer countBuffer, VkDeviceSize countOffset,
-                std::uint64_t capacity);
+                std::uint64_t capacity, bool wideKeys = false);
 
-    // Records the sort of the low `keyBits` (1..32, clamped) bits of each key: ceil(keyBits / 4) passes.
+    // Records the sort of the low `keyBits` (1..32, clamped; 1..64 with wide keys) bits of each key:
+    // ceil(keyBits / 4) passes.
     // Expects the inputs and the count written before it and made visible by the caller (a compute ->
     // compute barrier, or transfer -> compute for copies/fills); ends with a compute-write ->
     // compute-read|write + indirect-read barrier so later passes may read keysOut/valuesOut. Keys must be
@@ -81,6 +85,7 @@ public:
     void capGroupsX(std::uint32_t cap) { mGroupsXCap = cap; }
 
     bool bound() const { return mPipelines != nullptr; }
+    bool wideKeys() const { return mWide; }
     std::uint64_t capacity() const { return mCapacity; }
     // Device memory of the scratch buffers: hist (two halves of 16 uints per tile of the scratch capacity) and
     // state (16 uints): about capacity / 32 bytes.
@@ -93,6 +98,7 @@ private:
     Buffer mHist, mState;                   // tile digit histograms; indirect args, n and the done counters
     std::uint64_t mScratchCapacity = 0;     // pairs the scratch is sized for (only grows)
     std::uint64_t mCapacity = 0;            // pairs of the current binding
+    bool mWide = false;                     // the binding's keys are uint64
     VkDescriptorPool mPool = VK_NULL_HANDLE;
     VkDescriptorSet mSets[2] = {};          // [0]: src = in, dst = out; [1]: src = out, dst = in
     VkBuffer mBound[5] = {};                // keysIn, valuesIn, keysOut, valuesOut, countBuffer
