@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <random>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -12,6 +13,8 @@
 #include "brickmap_compare.h"
 #include "brickvox/builder.h"
 #include "brickvox/grid.h"
+#include "brickvox/trace.h"
+#include "brickvox/trace_vulkan.h"
 #include "brickvox/vdb.h"
 #include "soup.h"
 #include "vk_test.h"
@@ -117,6 +120,49 @@ TEST_P(WorldScale, VulkanEqualsCpu) {
     EXPECT_EQ(bvxtest::validationMessages(), before);
 }
 
+// Rays at the spheres from up to 20 m away: the CPU tracer equals the brute-force oracle, and the
+// Vulkan tracer (on the Vulkan build) the CPU tracer.
+TEST_P(WorldScale, TracesEqualTheOracleOnBothBackends) {
+    const WorldCase& w = GetParam();
+    const std::vector<Soup> parts = nineOnASquare(w.side, w.height, w.radius);
+    const std::vector<MeshView> v = views(parts);
+    const GridSpec spec = GridSpec::anchoredAt(w.cellSize);
+    auto cpu = Builder::create(BuilderDesc{});
+    ASSERT_TRUE(cpu && (*cpu)->build(v, spec).isOk());
+    const Brickmap& map = (*cpu)->result();
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    std::vector<Ray> rays;
+    for (const Soup& s : parts) {
+        const glm::vec3 c = s.pos[0] - glm::vec3(w.radius, 0, 0);  // the first vertex is (r, 0, 0) from the centre
+        for (int i = 0; i < 300; ++i) {
+            const glm::vec3 from = c + 20.0f * glm::vec3(u(rng), u(rng), u(rng));
+            const glm::vec3 at = c + 1.2f * w.radius * glm::vec3(u(rng), u(rng), u(rng));
+            rays.push_back(Ray{from, 0.0f, at - from, 1e30f});
+        }
+    }
+    std::vector<Hit> hits(rays.size()), oracle(rays.size()), gpu(rays.size());
+    TraceStats st;
+    ASSERT_TRUE(traceRays(map, rays, hits, TraceOptions{}, &st).isOk());
+    ASSERT_TRUE(traceRaysBruteForce(map, rays, oracle, TraceOptions{}).isOk());
+    EXPECT_GT(st.hits, rays.size() / 4) << w.name;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        ASSERT_EQ(hits[i].flags, oracle[i].flags) << w.name << " ray " << i;
+        ASSERT_EQ(hits[i].tri, oracle[i].tri) << w.name << " ray " << i;
+    }
+    auto vk = bvxtest::makeBuilder(bvxtest::vulkanDesc());
+    ASSERT_TRUE(vk);
+    ASSERT_TRUE(vk->build(v, spec).isOk());
+    auto tracer = VulkanTracer::create(*vk);
+    ASSERT_TRUE(tracer) << tracer.status().message();
+    ASSERT_TRUE((*tracer)->trace(rays, gpu, TraceOptions{}).isOk());
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        ASSERT_EQ(gpu[i].flags, hits[i].flags) << w.name << " ray " << i;
+        ASSERT_EQ(gpu[i].tri, hits[i].tri) << w.name << " ray " << i;
+        ASSERT_EQ(gpu[i].t, hits[i].t) << w.name << " ray " << i;
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(Worlds, WorldScale, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<WorldCase>& i) { return std::string(i.param.name); });
 
@@ -125,11 +171,11 @@ TEST(WorldScaleLimits, BeyondTheSnapsRangeNamesIt) {
     const std::vector<Soup> parts = nineOnASquare(10000.0f, 50.0f, 1.0f);  // 10 km at 2^-5 m sub-cells: 320000
     const std::vector<MeshView> v = views(parts);
     for (bool vulkan : {false, true}) {
-        auto b = vulkan ? bvxtest::makeBuilder(bvxtest::vulkanDesc()) : std::move(*Builder::create(BuilderDesc{}));
+        auto b = bvxtest::makeBuilder(vulkan ? bvxtest::vulkanDesc() : BuilderDesc{});
         ASSERT_TRUE(b);
         Status st = b->build(v, GridSpec::anchoredAt(0x1p-3f));
         ASSERT_FALSE(st.isOk()) << (vulkan ? "vulkan" : "cpu");
-        EXPECT_NE(st.message().find("at most 16384 cells, 65536 sub-cells, 2048 units at cell size 0.125"), std::string::npos)
+        EXPECT_NE(st.message().find("the snap's range: at most 16384 cells, 65536 sub-cells, 2048 units at cell size 0.125"), std::string::npos)
             << st.message();
     }
 }

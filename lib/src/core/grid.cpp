@@ -99,6 +99,12 @@ Bounds computeBounds(std::span<const MeshView> meshes) {
     return b;
 }
 
+std::string detail::snapRangeText(float cellSize, bool exact) {
+    const std::uint32_t maxDim = (exact ? layout::BVX_MAX_SUBCELLS_PER_AXIS : layout::BVX_MAX_SUBCELLS_INEXACT) / kBrickDim;
+    return "the snap's range: at most " + std::to_string(maxDim) + " cells, " + std::to_string(maxDim * kBrickDim) + " sub-cells, " +
+           numberString(float(maxDim) * cellSize) + " units at cell size " + numberString(cellSize);
+}
+
 Status validateGrid(const GridDesc& g) {
     auto bad = [](const std::string& s) { return Status(ErrorCode::InvalidArgument, "grid: " + s); };
     if (!std::isfinite(g.origin.x) || !std::isfinite(g.origin.y) || !std::isfinite(g.origin.z))
@@ -210,9 +216,7 @@ Result<FrameGrid> anchorGrid(const Bounds& b, float H, const glm::vec3& anchor) 
         const std::int64_t d = std::int64_t(khi[i]) - k[i] + 1;
         if (d > maxDim)
             return Status(ErrorCode::InvalidArgument, "grid: the anchored grid needs " + std::to_string(d) + " cells along axis " +
-                                                          std::to_string(i) + " (the snap's range: at most " + std::to_string(maxDim) +
-                                                          " cells, " + std::to_string(maxDim * kBrickDim) + " sub-cells, " +
-                                                          numberString(float(maxDim) * H) + " units at cell size " + numberString(H) +
+                                                          std::to_string(i) + " (" + detail::snapRangeText(H, exactSnap(H, anchor)) +
                                                           "): use a larger cell size");
         f.grid.dims[i] = std::uint32_t(d);
         const float off = float(k[i]) * H;

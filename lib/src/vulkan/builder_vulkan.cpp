@@ -10,6 +10,7 @@
 #include "brickvox/builder.h"
 #include "brickvox/vulkan_frame.h"
 #include "core/gather.h"
+#include "core/grid_scan.h"
 #include "core/guard.h"
 #include "vulkan/builder_device.h"
 #include "vulkan/context.h"
@@ -307,10 +308,12 @@ private:
             }
             if (status & BVX_STATUS_GRID) {
                 const bool exact = spec.anchored() && exactSnap(spec.cellSize, spec.anchor);
-                return Status(ErrorCode::InvalidArgument,
-                              "grid: the frame's " + std::string(spec.anchored() ? "anchored" : "fitted") + " grid is invalid (more than " +
-                                  std::to_string((exact ? BVX_MAX_SUBCELLS_PER_AXIS : BVX_MAX_SUBCELLS_INEXACT) / kBrickDim) +
-                                  " cells along an axis, 2^32 cell keys or more, or bounds too far from the anchor)");
+                const std::uint32_t maxDim = (exact ? BVX_MAX_SUBCELLS_PER_AXIS : BVX_MAX_SUBCELLS_INEXACT) / kBrickDim;
+                const std::string range = spec.anchored() ? detail::snapRangeText(spec.cellSize, exact)
+                                                          : "the snap's range: at most " + std::to_string(maxDim) + " cells";
+                return Status(ErrorCode::InvalidArgument, "grid: the frame's " + std::string(spec.anchored() ? "anchored" : "fitted") +
+                                                              " grid is invalid (" + range +
+                                                              " along an axis; or bounds too far from the anchor)");
             }
             if (status & BVX_STATUS_EXTENT)
                 return Status(ErrorCode::InvalidArgument,
