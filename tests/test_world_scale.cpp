@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <ostream>
 #include <random>
 #include <vector>
 
@@ -68,6 +69,8 @@ struct WorldCase {
 };
 // 200 m x 20 m x 200 m at sub-cells of 2^-7 m, and 1 km x 50 m x 1 km at 2^-5 m.
 const WorldCase kCases[] = {{"square200m", 200.0f, 20.0f, 0.4f, 0x1p-5f}, {"square1km", 1000.0f, 50.0f, 1.0f, 0x1p-3f}};
+
+void PrintTo(const WorldCase& w, std::ostream* os) { *os << w.name; }
 
 class WorldScale : public ::testing::TestWithParam<WorldCase> {};
 
