@@ -193,6 +193,56 @@ void toHost(VkCommandBuffer cmd) {
         site.destroy();                                                                                  \
     } while (0)
 
+// Wide keys (uint64 as two words, low first: the coarse sort of world-sized grids) at widths past 32
+// bits, over whole and partial tiles, odd and even pass counts; stable, as std::stable_sort.
+TEST_P(RadixSort, WideKeys) {
+    for (std::uint32_t bits : {33u, 36u, 44u, 48u, 64u}) {
+        const std::size_t n = 3 * kTile + 17, cap = n + 5;
+        std::mt19937_64 rng(7 + bits);
+        std::vector<std::uint64_t> keys(n);
+        std::vector<std::uint32_t> values(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            keys[i] = bits == 64 ? rng() : rng() & ((std::uint64_t(1) << bits) - 1);
+            if (i % 3 == 0) keys[i] &= ~std::uint64_t(0xFFFF);  // ties in the low word, not the high one
+            values[i] = std::uint32_t(rng());
+        }
+        Buffer kin, vin, kout, vout, count;
+        for (auto [b, bytes] : {std::pair{&kin, cap * 8}, {&vin, cap * 4}, {&kout, cap * 8}, {&vout, cap * 4}, {&count, std::size_t(64)}}) {
+            auto r = createBuffer(*sCtx, bytes, MemoryKind::HostVisible);
+            ASSERT_TRUE(r) << r.status().message();
+            *b = *r;
+        }
+        std::memcpy(kin.mapped, keys.data(), n * 8);
+        std::memcpy(vin.mapped, values.data(), n * 4);
+        std::memset(kout.mapped, 0xA5, cap * 8);
+        RadixSorter sorter;
+        Status st = sorter.bind(*sCtx, pipelines(), kin.buffer, vin.buffer, kout.buffer, vout.buffer, count.buffer, kCountOffset, cap, true);
+        ASSERT_TRUE(st.isOk()) << st.message();
+        EXPECT_TRUE(sorter.wideKeys());
+        VkCommandBuffer cmd = sSubmitter->begin();
+        ASSERT_NE(cmd, VK_NULL_HANDLE);
+        const std::uint32_t n32 = std::uint32_t(n);
+        vkCmdUpdateBuffer(cmd, count.buffer, kCountOffset, 4, &n32);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_SHADER_READ_BIT);
+        sorter.record(cmd, bits);
+        toHost(cmd);
+        ASSERT_TRUE(sSubmitter->submitAndWait().isOk());
+        std::vector<std::size_t> order(n);
+        std::iota(order.begin(), order.end(), std::size_t(0));
+        std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
+        const auto* k = static_cast<const std::uint64_t*>(kout.mapped);
+        const auto* v = static_cast<const std::uint32_t*>(vout.mapped);
+        for (std::size_t i = 0; i < n; ++i) {
+            ASSERT_EQ(k[i], keys[order[i]]) << "keyBits " << bits << " pair " << i;
+            ASSERT_EQ(v[i], values[order[i]]) << "keyBits " << bits << " pair " << i;
+        }
+        EXPECT_EQ(k[n], 0xA5A5A5A5A5A5A5A5ull) << "written past the count";
+        sorter.destroy(*sCtx);
+        for (Buffer* b : {&kin, &vin, &kout, &vout, &count}) destroyBuffer(*sCtx, *b);
+    }
+}
+
 TEST_P(RadixSort, RandomKeysAllWidths) {
     for (std::uint32_t bits : {1u, 4u, 7u, 8u, 17u, 27u, 32u}) {
         Pairs in = randomPairs(5000, bits, 100 + bits);
