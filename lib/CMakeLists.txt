@@ -9,6 +9,7 @@ add_library(brickvox
   src/cpu/coarse.cpp
   src/cpu/bricks.cpp
   src/cpu/fine.cpp
+  src/cpu/static_layer.cpp
   src/cpu/builder_cpu.cpp
   src/io/gltf.cpp
   src/io/obj.cpp

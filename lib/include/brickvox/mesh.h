@@ -15,7 +15,8 @@ enum class IndexType : std::uint8_t { None, U16, U32 };
 // Preconditions: `positions` points to `vertexCount` records `positionStride` bytes apart, each
 // starting with 3 floats (x,y,z). With IndexType::None, triangle t uses vertices 3t..3t+2;
 // otherwise `indices` holds `triangleCount` triples of `indexType`, `indexStride` bytes between
-// triangles (0 = tightly packed). Memory must stay valid during the build call only.
+// triangles (0 = tightly packed). Memory must stay valid during the build call only (a static
+// mesh's too: the builder keeps what it built of it, not the view).
 // Thread safety: builds only read through it: builds on several threads may share one view.
 struct MeshView {
     const void* positions = nullptr;
@@ -27,6 +28,14 @@ struct MeshView {
     std::size_t triangleCount = 0;
     std::uint32_t meshId = 0;      // copied into TriRecord::meshId
     std::uint32_t instanceId = 0;  // copied into TriRecord::instanceId
+    // Nonzero: a static mesh (a level's geometry). The CPU builder voxelizes the frame's static
+    // meshes once and keeps what they gave while every static view is unchanged (these fields,
+    // this revision, its place in the list and the triangle counts before it) and the frame's
+    // grid is the same; each frame then voxelizes only the other meshes and merges them in. The
+    // result is the same as without the flag. Give a new revision whenever the mesh's vertices or
+    // indices change: the builder does not read a static mesh's memory again to find out.
+    // 0 (the default): voxelized every frame. The Vulkan backend voxelizes every mesh each frame.
+    std::uint64_t staticRevision = 0;
 };
 
 // An owning world-space triangle mesh, as loaders produce it.

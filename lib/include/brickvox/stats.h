@@ -47,6 +47,10 @@ struct BuildStats {
     // but partial; the buffers grow for a later frame.
     bool complete = true;
     AutoGridStats autoGrid;
+    // CPU, with static meshes (MeshView::staticRevision): the frame's static triangles and whether
+    // their layer was voxelized again this frame (else kept: the frame voxelized the others only).
+    std::uint64_t staticTriangles = 0;
+    bool staticLayerBuilt = false;
 };
 
 }  // namespace bvx

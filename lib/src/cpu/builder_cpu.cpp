@@ -1,14 +1,17 @@
 // The CPU reference backend behind the Builder interface.
+#include <algorithm>
 #include <chrono>
 #include <exception>
 #include <new>
 #include <string>
 
 #include "brickvox/builder.h"
+#include "core/gather.h"
 #include "core/grid_scan.h"
 #include "core/guard.h"
 #include "core/parallel.h"
 #include "cpu/stages.h"
+#include "cpu/static_layer.h"
 
 namespace bvx::cpu {
 
@@ -27,8 +30,31 @@ public:
     Backend backend() const override { return Backend::Cpu; }
 
 private:
+    using clock = std::chrono::steady_clock;
+
+    // The frame's grid from its bounds (and, for an automatic grid, its edge histogram).
+    Result<FrameGrid> frameGrid(const GridSpec& spec, const Bounds& bounds, const EdgeHistogram& edges, BuildStats& st) const {
+        if (!spec.automatic()) return resolveFrameGrid(spec, bounds);
+        Result<AutoGrid> a = autoGrid(bounds, edges, spec.memoryBudget);
+        if (!a) return a.status();
+        st.autoGrid = {true, a->medianBin, a->medianEdge, a->subCellSize, a->doublings, a->estimateBytes, spec.memoryBudget};
+        return a->frame;
+    }
+
     Status buildFrame(std::span<const MeshView> meshes, const GridSpec& spec) {
-        using clock = std::chrono::steady_clock;
+        const bool anyStatic = std::any_of(meshes.begin(), meshes.end(), [](const MeshView& m) { return m.staticRevision != 0; });
+        if (anyStatic) {
+            std::uint64_t total = 0;
+            if (Status s = detail::checkMeshViews(meshes, total); !s) return s;
+            Status s = buildLayered(meshes, spec);
+            if (s || s.code() == ErrorCode::OutOfMemory) return s;
+            // A bad static or dynamic mesh: the full build names it as it would without the layer.
+            mStatic = StaticLayer{};
+        }
+        return buildFull(meshes, spec);
+    }
+
+    Status buildFull(std::span<const MeshView> meshes, const GridSpec& spec) {
         const auto start = clock::now();
         auto t0 = start;
         BuildStats st;
@@ -37,20 +63,11 @@ private:
             st.stages.push_back({stage, std::chrono::duration<double, std::milli>(t1 - t0).count()});
             t0 = t1;
         };
-        Result<FrameGrid> grid = FrameGrid{};
         // The frame's bounds (and for an automatic grid its edge histogram) in one parallel pass.
         Bounds bounds;
-        if (spec.automatic()) {
-            EdgeHistogram edges;
-            detail::scanFrame(meshes, mThreads, bounds, &edges);
-            Result<AutoGrid> a = autoGrid(bounds, edges, spec.memoryBudget);
-            if (!a) return a.status();
-            grid = a->frame;
-            st.autoGrid = {true, a->medianBin, a->medianEdge, a->subCellSize, a->doublings, a->estimateBytes, spec.memoryBudget};
-        } else {
-            if (spec.fitted || spec.anchored()) detail::scanFrame(meshes, mThreads, bounds, nullptr);
-            grid = resolveFrameGrid(spec, bounds);
-        }
+        EdgeHistogram edges;
+        if (spec.automatic() || spec.fitted || spec.anchored()) detail::scanFrame(meshes, mThreads, bounds, spec.automatic() ? &edges : nullptr);
+        Result<FrameGrid> grid = frameGrid(spec, bounds, edges, st);
         if (!grid) return grid.status();
         // Built into mNext (the result before last, whose buffers are reused), swapped in on success; the
         // stages' buffers are kept, so a frame like the last one allocates nothing.
@@ -62,18 +79,93 @@ private:
         lap("setup");
         CoarseEntries& entries = mEntries;
         if (Status s = stageCoarse(tris, map.grid, mThreads, entries); !s) return s;
-        const std::uint64_t outside = entries.outside;
         lap("coarse");
+        if (Status s = finish(entries, map, lap); !s) return s;
+        map.triangles.swap(tris.records);
+        publish(st, tris.input, tris.rejected, tris.clipped, entries.outside, start);
+        return Status::ok();
+    }
+
+    // With static meshes: the kept static layer (made again when its meshes or the grid changed), the
+    // dynamic meshes set up and rasterized, their entries merged in; then bricks and fine as always.
+    Status buildLayered(std::span<const MeshView> meshes, const GridSpec& spec) {
+        const auto start = clock::now();
+        auto t0 = start;
+        BuildStats st;
+        auto lap = [&](const char* stage) {
+            auto t1 = clock::now();
+            st.stages.push_back({stage, std::chrono::duration<double, std::milli>(t1 - t0).count()});
+            t0 = t1;
+        };
+        FrameParts& parts = mParts;
+        parts.split(meshes);
+        if (!mStatic.sameMeshes(meshes) || (spec.automatic() && !mStatic.hasEdges)) {
+            parts.indexPart(1);
+            mStatic.reset(meshes, parts, mThreads, spec.automatic());
+        }
+        // The frame's bounds and histogram: the static part's kept, the dynamic part's scanned.
+        Bounds bounds = mStatic.bounds;
+        EdgeHistogram edges = mStatic.hasEdges ? mStatic.edges : EdgeHistogram{};
+        if (spec.automatic() || spec.fitted || spec.anchored()) {
+            Bounds db;
+            EdgeHistogram de;
+            detail::scanFrame(parts.views[0], mThreads, db, spec.automatic() ? &de : nullptr);
+            if (!db.empty()) {
+                bounds.extend(db.lo);
+                bounds.extend(db.hi);
+            }
+            for (int i = 0; i < 256; ++i) {
+                edges.shortest[i] += de.shortest[i];
+                edges.longest[i] += de.longest[i];
+            }
+            edges.total += de.total;
+        }
+        Result<FrameGrid> grid = frameGrid(spec, bounds, edges, st);
+        if (!grid) return grid.status();
+        const std::uint64_t staticBuilds = mStatic.builds;
+        if (Status s = mStatic.ensureEntries(parts, *grid, mThreads); !s) return s;
+        lap("static");  // ~0 where the layer was kept
+        st.staticLayerBuilt = mStatic.builds != staticBuilds;
+        for (const FrameParts::Run& r : parts.runs) st.staticTriangles += r.isStatic ? r.count : 0;
+        parts.indexPart(0);
+        FrameTriangles& tris = mTris;
+        if (Status s = stageSetup(parts.views[0], *grid, mThreads, tris); !s) return s;
+        lap("setup");
+        if (Status s = stageCoarse(tris, grid->grid, mThreads, mDynamicEntries, parts.frameIndex[0].data(), parts.triangles); !s)
+            return s;
+        lap("coarse");
+        stageMerge(mStatic.entries, mDynamicEntries, mThreads, mEntries);
+        lap("merge");
+        Brickmap& map = mNext;
+        map.grid = grid->grid;
+        if (Status s = finish(mEntries, map, lap); !s) return s;
+        // The records in frame order: each run of static or dynamic triangles copied from its part.
+        map.triangles.resize(parts.triangles);
+        for (const FrameParts::Run& r : parts.runs) {
+            const std::vector<TriRecord>& from = r.isStatic ? mStatic.tris.records : tris.records;
+            std::copy_n(from.begin() + std::ptrdiff_t(r.partFirst), r.count, map.triangles.begin() + std::ptrdiff_t(r.first));
+        }
+        lap("records");
+        publish(st, parts.triangles, mStatic.tris.rejected + tris.rejected, mStatic.tris.clipped + tris.clipped, mEntries.outside, start);
+        return Status::ok();
+    }
+
+    template <typename Lap>
+    Status finish(const CoarseEntries& entries, Brickmap& map, Lap&& lap) {
         stageBricks(entries, map);
         lap("bricks");
         if (Status s = stageFine(entries, mThreads, map); !s) return s;
         lap("fine");
-        map.triangles.swap(tris.records);
+        return Status::ok();
+    }
 
-        st.inputTriangles = tris.input;
-        st.acceptedTriangles = tris.input - tris.rejected;
-        st.rejectedTriangles = tris.rejected;
-        st.clippedTriangles = tris.clipped;
+    void publish(BuildStats& st, std::uint64_t input, std::uint64_t rejected, std::uint64_t clipped, std::uint64_t outside,
+                 clock::time_point start) {
+        const Brickmap& map = mNext;
+        st.inputTriangles = input;
+        st.acceptedTriangles = input - rejected;
+        st.rejectedTriangles = rejected;
+        st.clippedTriangles = clipped;
         st.outsideTriangles = outside;
         st.occupiedCells = map.brickCount();
         st.bricks = map.brickCount();
@@ -85,13 +177,16 @@ private:
         st.hostMs = std::chrono::duration<double, std::milli>(clock::now() - start).count();
         std::swap(mResult, mNext);
         mStats = std::move(st);
-        return Status::ok();
     }
 
     unsigned mThreads;
     Brickmap mResult, mNext;
     FrameTriangles mTris;
     CoarseEntries mEntries;
+    // The static layer (MeshView::staticRevision) and the frame's dynamic part.
+    StaticLayer mStatic;
+    FrameParts mParts;
+    CoarseEntries mDynamicEntries;
     BuildStats mStats;
 };
 }  // namespace

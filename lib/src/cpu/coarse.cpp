@@ -276,17 +276,20 @@ void sortByKey(std::vector<std::vector<Entry>>& blocks, std::uint64_t keySpace, 
 
 }  // namespace
 
-Status stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned threads, CoarseEntries& out) {
+Status stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned threads, CoarseEntries& out,
+                   const std::uint32_t* frameIndex, std::uint64_t frameTriangles) {
     const std::size_t n = tris.records.size();
+    if (!frameIndex) frameTriangles = n;
     const std::size_t blocks = std::max<std::size_t>(1, std::min<std::size_t>(n / 256, 64));
 
     const CellKeys keys(grid.dims);
     const std::uint64_t keySpace = layout::bvxKeySpace(grid.dims);
     const std::uint32_t keyBits = bitsFor(keySpace);
-    out.triBits = keyBits <= 32 ? 32 : std::max<std::uint32_t>(1, bitsFor(n));
+    out.triBits = keyBits <= 32 ? 32 : std::max<std::uint32_t>(1, bitsFor(frameTriangles));
     if (keyBits + out.triBits > 64)
         return Status(ErrorCode::OutOfMemory, "coarse stage: the grid's 2^" + std::to_string(keyBits) + " cell keys and " +
-                                                  std::to_string(n) + " triangles need more than 64 bits per entry; use a coarser cell");
+                                                  std::to_string(frameTriangles) +
+                                                  " triangles need more than 64 bits per entry; use a coarser cell");
     // Each block rasterizes a contiguous triangle range, in triangle order.
     out.blocks.resize(blocks);
     std::vector<std::uint64_t> outside(blocks, 0);
@@ -302,7 +305,7 @@ Status stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned th
         for (std::size_t t = lo; t < hi; ++t) {
             const std::size_t before = v.size();
             const std::span<const detail::SnappedTri> pieces = tris.piecesOf(t, scratch);
-            if (!pieces.empty()) cells.collect(pieces, std::uint32_t(t), v);
+            if (!pieces.empty()) cells.collect(pieces, frameIndex ? frameIndex[t] : std::uint32_t(t), v);
             if (v.size() == before && !tris.rejectedFlag[t]) ++missed;
         }
         outside[b] = missed;

@@ -74,7 +74,11 @@ struct CoarseEntries {
 // union of its sub-cells'), so this is coarse.comp's output and fine.comp's masks at once.
 // Fails when the entries exceed 2^32-1, or when the key and triangle bits exceed 64 (grids of more
 // than 2^32 keys, with as many triangles as 2^64 / keys).
-Status stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned threads, CoarseEntries& out);
+// A part of a frame (the static layer's meshes, or the dynamic ones): `frameIndex` gives each of
+// `tris`' triangles its index in the whole frame of `frameTriangles` (which sets triBits), so that
+// the parts' sorted entries merge into the frame's (mergeEntries).
+Status stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned threads, CoarseEntries& out,
+                   const std::uint32_t* frameIndex = nullptr, std::uint64_t frameTriangles = 0);
 
 // bricks: one brick per run of equal keys (bricks in key order): brickCell, cellTriBegin /
 // cellTris, and the tree over them (topNodes, nodes).
