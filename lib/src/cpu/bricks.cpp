@@ -3,7 +3,7 @@
 
 namespace bvx::cpu {
 
-void stageBricks(const CoarseEntries& entries, Brickmap& out) {
+void stageBricks(const CoarseEntries& entries, Brickmap& out, std::vector<std::uint64_t>* keys) {
     const GridDesc& g = out.grid;
     const std::uint32_t levels = layout::bvxTreeLevels(g.dims);
     const std::vector<CoarseEntry>& e = entries.sorted;
@@ -26,6 +26,7 @@ void stageBricks(const CoarseEntries& entries, Brickmap& out) {
     out.cellTriBegin.push_back(std::uint32_t(n));
 
     detail::buildTree(g, brickKey, out.topNodes, out.nodes);
+    if (keys) keys->swap(brickKey);
 }
 
 }  // namespace bvx::cpu

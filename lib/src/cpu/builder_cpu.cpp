@@ -87,7 +87,7 @@ private:
     }
 
     // With static meshes: the kept static layer (made again when its meshes or the grid changed), the
-    // dynamic meshes set up and rasterized, their entries merged in; then bricks and fine as always.
+    // dynamic meshes built into a map of their own, and the two maps merged brick by brick.
     Status buildLayered(std::span<const MeshView> meshes, const GridSpec& spec) {
         const auto start = clock::now();
         auto t0 = start;
@@ -134,11 +134,12 @@ private:
         if (Status s = stageCoarse(tris, grid->grid, mThreads, mDynamicEntries, parts.frameIndex[0].data(), parts.triangles); !s)
             return s;
         lap("coarse");
-        stageMerge(mStatic.entries, mDynamicEntries, mThreads, mEntries);
-        lap("merge");
+        mDynamicMap.grid = grid->grid;
+        if (Status s = finish(mDynamicEntries, mDynamicMap, lap, &mDynamicKeys); !s) return s;
         Brickmap& map = mNext;
         map.grid = grid->grid;
-        if (Status s = finish(mEntries, map, lap); !s) return s;
+        stageMerge(mStatic.map, mStatic.keys, mDynamicMap, mDynamicKeys, map);
+        lap("merge");
         // The records in frame order: each run of static or dynamic triangles copied from its part.
         map.triangles.resize(parts.triangles);
         for (const FrameParts::Run& r : parts.runs) {
@@ -146,13 +147,14 @@ private:
             std::copy_n(from.begin() + std::ptrdiff_t(r.partFirst), r.count, map.triangles.begin() + std::ptrdiff_t(r.first));
         }
         lap("records");
-        publish(st, parts.triangles, mStatic.tris.rejected + tris.rejected, mStatic.tris.clipped + tris.clipped, mEntries.outside, start);
+        publish(st, parts.triangles, mStatic.tris.rejected + tris.rejected, mStatic.tris.clipped + tris.clipped,
+                mStatic.entries.outside + mDynamicEntries.outside, start);
         return Status::ok();
     }
 
     template <typename Lap>
-    Status finish(const CoarseEntries& entries, Brickmap& map, Lap&& lap) {
-        stageBricks(entries, map);
+    Status finish(const CoarseEntries& entries, Brickmap& map, Lap&& lap, std::vector<std::uint64_t>* keys = nullptr) {
+        stageBricks(entries, map, keys);
         lap("bricks");
         if (Status s = stageFine(entries, mThreads, map); !s) return s;
         lap("fine");
@@ -187,6 +189,8 @@ private:
     StaticLayer mStatic;
     FrameParts mParts;
     CoarseEntries mDynamicEntries;
+    Brickmap mDynamicMap;
+    std::vector<std::uint64_t> mDynamicKeys;
     BuildStats mStats;
 };
 }  // namespace

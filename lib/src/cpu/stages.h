@@ -82,7 +82,8 @@ Status stageCoarse(const FrameTriangles& tris, const GridDesc& grid, unsigned th
 
 // bricks: one brick per run of equal keys (bricks in key order): brickCell, cellTriBegin /
 // cellTris, and the tree over them (topNodes, nodes).
-void stageBricks(const CoarseEntries& entries, Brickmap& out);
+// `keys`, when given, receives each brick's cell key.
+void stageBricks(const CoarseEntries& entries, Brickmap& out, std::vector<std::uint64_t>* keys = nullptr);
 
 // fine: the sub-cell lists from the entries' masks: brickMask and brickSubBegin / subTriBegin /
 // brickTris, each sub-cell's list sorted by triangle. Precondition: stageBricks ran on `entries`.

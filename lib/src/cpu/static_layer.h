@@ -1,8 +1,9 @@
-// The CPU builder's static layer: the frame's static meshes (MeshView::staticRevision != 0) set up,
-// rasterized and sorted once, and kept while they and the frame's grid stay the same. Each frame
-// then sets up and rasterizes only the dynamic meshes and merges their sorted entries into the
-// kept ones (stageMerge); bricks and fine run on the merged entries as in a full build, so the
-// result is the full build's, bit for bit.
+// The CPU builder's static layer: the frame's static meshes (MeshView::staticRevision != 0) built
+// once into a brickmap of their own, kept while they and the frame's grid stay the same. Each frame
+// then builds only the dynamic meshes (into a second map, their triangles numbered as in the
+// frame) and merges the two maps brick by brick (stageMerge): runs of bricks only one map has are
+// copied, a brick both have gets its lists merged by triangle. The result is the full build's, bit
+// for bit.
 #pragma once
 #include <cstdint>
 #include <span>
@@ -50,6 +51,8 @@ public:
     bool hasEdges = false;
     FrameTriangles tris;     // the static part's setup (records in part order)
     CoarseEntries entries;   // its sorted entries (frame triangle indices)
+    Brickmap map;            // its bricks and lists (no `triangles`)
+    std::vector<std::uint64_t> keys;  // its bricks' cell keys
     std::uint64_t builds = 0;  // times the entries were made (tests, statistics)
 
 private:
@@ -63,8 +66,10 @@ private:
     FrameGrid mGrid{};
 };
 
-// merge: two parts' sorted entries (by key, then frame triangle; the same triBits) into `out`, sorted
-// the same: the entries a full build's coarse stage gives.
-void stageMerge(const CoarseEntries& a, const CoarseEntries& b, unsigned threads, CoarseEntries& out);
+// merge: the maps of two parts of one frame (bricks in key order with keys `ak`, `bk`; lists of frame
+// triangle indices; the same grid) into `out`: bricks, lists and tree as the frame's full build
+// makes them (out.triangles is left alone).
+void stageMerge(const Brickmap& a, std::span<const std::uint64_t> ak, const Brickmap& b, std::span<const std::uint64_t> bk,
+                Brickmap& out);
 
 }  // namespace bvx::cpu
