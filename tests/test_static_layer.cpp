@@ -9,6 +9,7 @@
 
 #include "brickmap_compare.h"
 #include "brickvox/builder.h"
+#include "brickvox/dynamic_scene.h"
 #include "brickvox/io.h"
 #include "soup.h"
 
@@ -168,5 +169,53 @@ TEST(StaticLayer, BadMeshesFailAsInAFullBuild) {
         ASSERT_FALSE(a.isOk());
         EXPECT_EQ(a.message(), b.message());
         EXPECT_EQ(bvxtest::firstDifference(layered->result(), before), "") << "the previous result is kept";
+    }
+}
+
+// DynamicScene::setStatic on the CPU backend: static instances go to the layer; every frame equals
+// the same scene without the flag; moving a static instance makes the layer again.
+TEST(StaticLayer, DynamicSceneStaticInstances) {
+    auto marked = DynamicScene::create(), plain = DynamicScene::create();
+    ASSERT_TRUE(marked && plain);
+    const Soup cube = box({-0.5f, -0.5f, -0.5f}, {0.5f, 0.5f, 0.5f});
+    std::vector<std::uint32_t> idx(cube.pos.size());
+    for (std::uint32_t i = 0; i < idx.size(); ++i) idx[i] = i;
+    std::vector<InstanceHandle> handles;
+    for (DynamicScene* s : {marked->get(), plain->get()}) {
+        auto mesh = s->addMesh(cube.pos, idx, "cube");
+        ASSERT_TRUE(mesh);
+        handles.clear();
+        for (int i = 0; i < 12; ++i) {
+            glm::mat4 t(1.0f);
+            t[3] = glm::vec4(1.5f * float(i % 4), 0.0f, 1.5f * float(i / 4), 1.0f);
+            auto h = s->addInstance(*mesh, t);
+            ASSERT_TRUE(h);
+            handles.push_back(*h);
+        }
+    }
+    for (int i = 0; i < 12; i += 2) ASSERT_TRUE((*marked)->setStatic(handles[std::size_t(i)], true).isOk());
+    EXPECT_FALSE((*marked)->setStatic(99, true).isOk());
+    // A fixed grid: an anchored one follows the bobbing instances' bounds, and a new grid makes the layer again.
+    const GridSpec spec = GridSpec::fixed(GridDesc{{-2, -2, -2}, 0.25f, {32, 16, 24}, 0});
+    for (int frame = 0; frame < 30; ++frame) {
+        for (DynamicScene* s : {marked->get(), plain->get()}) {
+            for (int i = 1; i < 12; i += 2) {  // the odd instances turn and bob
+                glm::mat4 t(1.0f);
+                const float a = 0.2f * float(frame + i);
+                t[0] = glm::vec4(std::cos(a), 0, std::sin(a), 0);
+                t[2] = glm::vec4(-std::sin(a), 0, std::cos(a), 0);
+                t[3] = glm::vec4(1.5f * float(i % 4), 0.3f * std::sin(a), 1.5f * float(i / 4), 1.0f);
+                ASSERT_TRUE(s->setTransform(handles[std::size_t(i)], t).isOk());
+            }
+            if (frame == 20) {  // a static one moves
+                glm::mat4 t(1.0f);
+                t[3] = glm::vec4(0.2f, 0.1f, 0.0f, 1.0f);
+                ASSERT_TRUE(s->setTransform(handles[0], t).isOk());
+            }
+            ASSERT_TRUE(s->build(spec).isOk());
+        }
+        EXPECT_EQ(bvxtest::firstDifference((*marked)->builder().result(), (*plain)->builder().result()), "") << "frame " << frame;
+        EXPECT_EQ((*marked)->builder().stats().staticLayerBuilt, frame == 0 || frame == 20) << "frame " << frame;
+        EXPECT_EQ((*marked)->builder().stats().staticTriangles, 6u * 12u) << "frame " << frame;
     }
 }

@@ -46,6 +46,12 @@ public:
     // mesh's instance starts with identity joint matrices (the bind pose).
     virtual Result<InstanceHandle> addInstance(MeshHandle mesh, const glm::mat4& transform) = 0;
     virtual Status setTransform(InstanceHandle instance, const glm::mat4& transform) = 0;
+    // Marks an instance static (a level's geometry) or dynamic again (the default). CPU backend: the
+    // static instances go to the builder's static layer (MeshView::staticRevision), voxelized once
+    // and merged into every frame until one of them moves, changes mesh positions or is added (then
+    // the layer is made again); the result is the same either way. Vulkan: every instance is
+    // voxelized each frame (no static layer yet); the flag is kept.
+    virtual Status setStatic(InstanceHandle instance, bool isStatic) = 0;
     // A subdivision surface: `surface`'s refined, triangulated topology (the surface is copied),
     // refined from `cagePoints` and again from every setCagePoints — on Vulkan by the stencil
     // pass on the GPU (subdiv.comp), recorded into the frame's build.

@@ -158,6 +158,13 @@ public:
         return Status::ok();
     }
 
+    Status setStatic(InstanceHandle i, bool isStatic) override {
+        if (i >= mInstances.size())
+            return Status(ErrorCode::InvalidArgument, "setStatic: instance handle " + std::to_string(i) + " does not exist");
+        mInstances[i].isStatic = isStatic;
+        return Status::ok();
+    }
+
     Status build(const GridSpec& spec) override {
         if (mTriangles >= 0xFFFFFFFFull) return Status(ErrorCode::InvalidArgument, "scene has too many triangles");
         std::uint32_t deformed = 0;

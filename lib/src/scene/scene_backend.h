@@ -33,6 +33,8 @@ struct SceneInstance {
     glm::mat4 transform{1.0f};
     std::uint32_t firstTri = 0;  // first triangle in the frame's numbering
     bool dirty = true;           // transform (or mesh) changed since its triangles were made
+    bool isStatic = false;       // DynamicScene::setStatic
+    std::uint64_t revision = 0;  // counts the times its triangles were made (the static layer's revision)
     bool jointsDirty = true;     // skinned: joint matrices changed (to upload)
     std::vector<glm::mat4> jointMatrices;  // skinned meshes only
     std::uint32_t gpu = 0;                 // backend's per-instance slot

@@ -34,6 +34,7 @@ public:
                 else
                     for (std::size_t v = 0; v < w.size(); ++v) w[v] = transformPoint(in.transform, m.positions[v]);
                 in.dirty = false;
+                ++in.revision;
                 ++deformed;
             }
             MeshView mv;
@@ -44,6 +45,7 @@ public:
             mv.triangleCount = m.indices.size() / 3;
             mv.meshId = in.mesh;
             mv.instanceId = std::uint32_t(i);
+            mv.staticRevision = in.isStatic ? in.revision : 0;  // >= 1: made at least once above
             views.push_back(mv);
         }
         return mBuilder->build(views, spec);
