@@ -188,6 +188,9 @@ int main(int argc, char** argv) {
     std::printf("median per frame: layered %.1f ms, characters alone %.1f ms (layered / alone %.2fx), full %.1f ms "
                 "(full / layered %.1fx)\n",
                 l, d, d > 0 ? l / d : 0.0, fu, l > 0 ? fu / l : 0.0);
+    std::printf("last layered frame's stages:");
+    for (const bvx::StageTime& t : (*layered)->stats().stages) std::printf(" %s %.1f", t.stage.c_str(), t.ms);
+    std::printf(" ms\n");
     if (differing) std::fprintf(stderr, "bench_static_world: %d layered frames differ from the full build\n", differing);
     return differing ? 1 : 0;
 }

@@ -7,7 +7,7 @@
 namespace bvx {
 
 struct StageTime {
-    std::string stage;  // setup, coarse, bricks, fine
+    std::string stage;  // setup, coarse, bricks, fine (with static meshes, CPU: static, setup, coarse, bricks, fine, merge, records)
     double ms = 0.0;
 };
 

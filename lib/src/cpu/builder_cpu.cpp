@@ -138,14 +138,21 @@ private:
         if (Status s = finish(mDynamicEntries, mDynamicMap, lap, &mDynamicKeys); !s) return s;
         Brickmap& map = mNext;
         map.grid = grid->grid;
-        stageMerge(mStatic.map, mStatic.keys, mDynamicMap, mDynamicKeys, map);
+        stageMerge(mStatic.map, mStatic.keys, mDynamicMap, mDynamicKeys, mThreads, map);
         lap("merge");
         // The records in frame order: each run of static or dynamic triangles copied from its part.
         map.triangles.resize(parts.triangles);
-        for (const FrameParts::Run& r : parts.runs) {
-            const std::vector<TriRecord>& from = r.isStatic ? mStatic.tris.records : tris.records;
-            std::copy_n(from.begin() + std::ptrdiff_t(r.partFirst), r.count, map.triangles.begin() + std::ptrdiff_t(r.first));
-        }
+        std::vector<FrameParts::Run> pieces;  // the runs cut into pieces of 2^16 records, copied in parallel
+        for (const FrameParts::Run& r : parts.runs)
+            for (std::uint64_t k = 0; k < r.count; k += 65536)
+                pieces.push_back({r.isStatic, r.first + k, std::min<std::uint64_t>(65536, r.count - k), r.partFirst + k});
+        detail::parallelBlocks(pieces.size(), std::min<std::size_t>(pieces.size(), 64), mThreads, [&](std::size_t lo, std::size_t hi, std::size_t) {
+            for (std::size_t p = lo; p < hi; ++p) {
+                const FrameParts::Run& r = pieces[p];
+                const std::vector<TriRecord>& from = r.isStatic ? mStatic.tris.records : tris.records;
+                std::copy_n(from.begin() + std::ptrdiff_t(r.partFirst), r.count, map.triangles.begin() + std::ptrdiff_t(r.first));
+            }
+        });
         lap("records");
         publish(st, parts.triangles, mStatic.tris.rejected + tris.rejected, mStatic.tris.clipped + tris.clipped,
                 mStatic.entries.outside + mDynamicEntries.outside, start);

@@ -1,6 +1,7 @@
 #include "cpu/static_layer.h"
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
 #include <iterator>
 
@@ -78,42 +79,58 @@ Status StaticLayer::ensureEntries(const FrameParts& parts, const FrameGrid& grid
 
 namespace {
 
-// Appends bricks [b0, b1) of `m` to `out`, their offsets moved to out's lists.
-void appendRun(const Brickmap& m, std::size_t b0, std::size_t b1, Brickmap& out) {
-    if (b0 >= b1) return;
-    out.brickCell.insert(out.brickCell.end(), m.brickCell.begin() + std::ptrdiff_t(b0), m.brickCell.begin() + std::ptrdiff_t(b1));
-    out.brickMask.insert(out.brickMask.end(), m.brickMask.begin() + std::ptrdiff_t(b0), m.brickMask.begin() + std::ptrdiff_t(b1));
-    const std::uint32_t e0 = m.cellTriBegin[b0], e1 = m.cellTriBegin[b1];
-    const std::uint32_t de = std::uint32_t(out.cellTris.size()) - e0;
-    for (std::size_t b = b0; b < b1; ++b) out.cellTriBegin.push_back(m.cellTriBegin[b] + de);
-    out.cellTris.insert(out.cellTris.end(), m.cellTris.begin() + e0, m.cellTris.begin() + e1);
-    const std::uint32_t s0 = m.brickSubBegin[b0], s1 = m.brickSubBegin[b1];
-    const std::uint32_t ds = std::uint32_t(out.subTriBegin.size()) - s0;
-    for (std::size_t b = b0; b < b1; ++b) out.brickSubBegin.push_back(m.brickSubBegin[b] + ds);
+// One piece of the merged output: a run of bricks [b0, b1) of one map (kind 0: a, 1: b), or the brick
+// both maps have (kind 2: a's b0, b's b1), and where its bricks, coarse entries, occupied sub-cells and
+// sub-cell entries start in the output.
+struct Segment {
+    int kind;
+    std::size_t b0, b1;
+    std::size_t brick, cell, sub, tri;
+};
+
+constexpr std::size_t kRunBricks = 16384;  // longer runs are cut, so that the segments share out evenly
+
+// Writes a run of `m`'s bricks at the segment's offsets.
+void copyRun(const Brickmap& m, std::span<const std::uint64_t> mk, const Segment& g, Brickmap& out, std::vector<std::uint64_t>& keys) {
+    const std::size_t n = g.b1 - g.b0;
+    std::copy_n(m.brickCell.begin() + std::ptrdiff_t(g.b0), n, out.brickCell.begin() + std::ptrdiff_t(g.brick));
+    std::copy_n(m.brickMask.begin() + std::ptrdiff_t(g.b0), n, out.brickMask.begin() + std::ptrdiff_t(g.brick));
+    std::copy_n(mk.begin() + std::ptrdiff_t(g.b0), n, keys.begin() + std::ptrdiff_t(g.brick));
+    const std::uint32_t e0 = m.cellTriBegin[g.b0], e1 = m.cellTriBegin[g.b1];
+    const std::uint32_t de = std::uint32_t(g.cell) - e0;
+    for (std::size_t k = 0; k < n; ++k) out.cellTriBegin[g.brick + k] = m.cellTriBegin[g.b0 + k] + de;
+    std::copy(m.cellTris.begin() + e0, m.cellTris.begin() + e1, out.cellTris.begin() + std::ptrdiff_t(g.cell));
+    const std::uint32_t s0 = m.brickSubBegin[g.b0], s1 = m.brickSubBegin[g.b1];
+    const std::uint32_t ds = std::uint32_t(g.sub) - s0;
+    for (std::size_t k = 0; k < n; ++k) out.brickSubBegin[g.brick + k] = m.brickSubBegin[g.b0 + k] + ds;
     const std::uint32_t t0 = m.subTriBegin[s0], t1 = m.subTriBegin[s1];
-    const std::uint32_t dt = std::uint32_t(out.brickTris.size()) - t0;
-    for (std::uint32_t s = s0; s < s1; ++s) out.subTriBegin.push_back(m.subTriBegin[s] + dt);
-    out.brickTris.insert(out.brickTris.end(), m.brickTris.begin() + t0, m.brickTris.begin() + t1);
+    const std::uint32_t dt = std::uint32_t(g.tri) - t0;
+    for (std::uint32_t k = s0; k < s1; ++k) out.subTriBegin[g.sub + (k - s0)] = m.subTriBegin[k] + dt;
+    std::copy(m.brickTris.begin() + t0, m.brickTris.begin() + t1, out.brickTris.begin() + std::ptrdiff_t(g.tri));
 }
 
-// Appends the brick both maps have (a's brick i, b's brick j): the lists merged by triangle.
-void appendBoth(const Brickmap& a, std::size_t i, const Brickmap& b, std::size_t j, Brickmap& out) {
-    out.brickCell.push_back(a.brickCell[i]);
+// Writes the brick both maps have (a's brick i, b's brick j): its lists merged by triangle.
+void mergeBoth(const Brickmap& a, std::size_t i, const Brickmap& b, std::size_t j, std::uint64_t key, const Segment& g, Brickmap& out,
+               std::vector<std::uint64_t>& keys) {
+    out.brickCell[g.brick] = a.brickCell[i];
+    keys[g.brick] = key;
     const std::uint64_t ma = a.brickMask[i], mb = b.brickMask[j];
-    out.brickMask.push_back(ma | mb);
-    out.cellTriBegin.push_back(std::uint32_t(out.cellTris.size()));
+    out.brickMask[g.brick] = ma | mb;
+    out.cellTriBegin[g.brick] = std::uint32_t(g.cell);
     std::merge(a.cellTris.begin() + a.cellTriBegin[i], a.cellTris.begin() + a.cellTriBegin[i + 1], b.cellTris.begin() + b.cellTriBegin[j],
-               b.cellTris.begin() + b.cellTriBegin[j + 1], std::back_inserter(out.cellTris));
-    out.brickSubBegin.push_back(std::uint32_t(out.subTriBegin.size()));
+               b.cellTris.begin() + b.cellTriBegin[j + 1], out.cellTris.begin() + std::ptrdiff_t(g.cell));
+    out.brickSubBegin[g.brick] = std::uint32_t(g.sub);
     std::uint32_t ra = a.brickSubBegin[i], rb = b.brickSubBegin[j];  // the next occupied sub-cell of each
+    std::size_t sub = g.sub, tri = g.tri;
     for (std::uint64_t m = ma | mb; m; m &= m - 1) {
         const std::uint64_t bit = m & (~m + 1);
-        out.subTriBegin.push_back(std::uint32_t(out.brickTris.size()));
+        out.subTriBegin[sub++] = std::uint32_t(tri);
         const std::uint32_t* pa = a.brickTris.data() + (ma & bit ? a.subTriBegin[ra] : 0);
         const std::uint32_t* ea = ma & bit ? a.brickTris.data() + a.subTriBegin[ra + 1] : pa;
         const std::uint32_t* pb = b.brickTris.data() + (mb & bit ? b.subTriBegin[rb] : 0);
         const std::uint32_t* eb = mb & bit ? b.brickTris.data() + b.subTriBegin[rb + 1] : pb;
-        std::merge(pa, ea, pb, eb, std::back_inserter(out.brickTris));
+        std::merge(pa, ea, pb, eb, out.brickTris.begin() + std::ptrdiff_t(tri));
+        tri += std::size_t(ea - pa) + std::size_t(eb - pb);
         ra += (ma & bit) != 0;
         rb += (mb & bit) != 0;
     }
@@ -122,45 +139,70 @@ void appendBoth(const Brickmap& a, std::size_t i, const Brickmap& b, std::size_t
 }  // namespace
 
 void stageMerge(const Brickmap& a, std::span<const std::uint64_t> ak, const Brickmap& b, std::span<const std::uint64_t> bk,
-                Brickmap& out) {
-    out.brickCell.clear();
-    out.brickMask.clear();
-    out.cellTriBegin.clear();
-    out.cellTris.clear();
-    out.brickSubBegin.clear();
-    out.subTriBegin.clear();
-    out.brickTris.clear();
-    out.brickCell.reserve(ak.size() + bk.size());
-    out.brickMask.reserve(ak.size() + bk.size());
-    out.cellTriBegin.reserve(ak.size() + bk.size() + 1);
-    out.brickSubBegin.reserve(ak.size() + bk.size() + 1);
-    out.cellTris.reserve(a.cellTris.size() + b.cellTris.size());
-    out.subTriBegin.reserve(a.subTriBegin.size() + b.subTriBegin.size());
-    out.brickTris.reserve(a.brickTris.size() + b.brickTris.size());
-    std::vector<std::uint64_t> keys;
-    keys.reserve(ak.size() + bk.size());
+                unsigned threads, Brickmap& out) {
+    // Plan: the segments in key order with their output offsets (sizes from the CSR offsets).
+    std::vector<Segment> plan;
+    Segment at{0, 0, 0, 0, 0, 0, 0};
+    auto addRun = [&](int kind, const Brickmap& m, std::size_t b0, std::size_t b1) {
+        for (std::size_t c = b0; c < b1; c += kRunBricks) {
+            const std::size_t c1 = std::min(b1, c + kRunBricks);
+            Segment g = at;
+            g.kind = kind;
+            g.b0 = c;
+            g.b1 = c1;
+            plan.push_back(g);
+            at.brick += c1 - c;
+            at.cell += m.cellTriBegin[c1] - m.cellTriBegin[c];
+            at.sub += m.brickSubBegin[c1] - m.brickSubBegin[c];
+            at.tri += m.subTriBegin[m.brickSubBegin[c1]] - m.subTriBegin[m.brickSubBegin[c]];
+        }
+    };
     std::size_t i = 0, j = 0;
     while (i < ak.size() || j < bk.size()) {
         if (j == bk.size() || (i < ak.size() && ak[i] < bk[j])) {  // a run of a's bricks before b's next
             const std::size_t i1 = j == bk.size() ? ak.size() : std::size_t(std::lower_bound(ak.begin() + std::ptrdiff_t(i), ak.end(), bk[j]) - ak.begin());
-            appendRun(a, i, i1, out);
-            keys.insert(keys.end(), ak.begin() + std::ptrdiff_t(i), ak.begin() + std::ptrdiff_t(i1));
+            addRun(0, a, i, i1);
             i = i1;
         } else if (i == ak.size() || bk[j] < ak[i]) {
             const std::size_t j1 = i == ak.size() ? bk.size() : std::size_t(std::lower_bound(bk.begin() + std::ptrdiff_t(j), bk.end(), ak[i]) - bk.begin());
-            appendRun(b, j, j1, out);
-            keys.insert(keys.end(), bk.begin() + std::ptrdiff_t(j), bk.begin() + std::ptrdiff_t(j1));
+            addRun(1, b, j, j1);
             j = j1;
         } else {
-            appendBoth(a, i, b, j, out);
-            keys.push_back(ak[i]);
+            Segment g = at;
+            g.kind = 2;
+            g.b0 = i;
+            g.b1 = j;
+            plan.push_back(g);
+            at.brick += 1;
+            at.cell += (a.cellTriBegin[i + 1] - a.cellTriBegin[i]) + (b.cellTriBegin[j + 1] - b.cellTriBegin[j]);
+            at.sub += std::size_t(std::popcount(a.brickMask[i] | b.brickMask[j]));
+            at.tri += (a.subTriBegin[a.brickSubBegin[i + 1]] - a.subTriBegin[a.brickSubBegin[i]]) +
+                      (b.subTriBegin[b.brickSubBegin[j + 1]] - b.subTriBegin[b.brickSubBegin[j]]);
             ++i;
             ++j;
         }
     }
-    out.cellTriBegin.push_back(std::uint32_t(out.cellTris.size()));
-    out.brickSubBegin.push_back(std::uint32_t(out.subTriBegin.size()));
-    out.subTriBegin.push_back(std::uint32_t(out.brickTris.size()));
+    // Sized once (a frame like the last reuses the vectors' memory), then the segments in parallel.
+    out.brickCell.resize(at.brick);
+    out.brickMask.resize(at.brick);
+    out.cellTriBegin.resize(at.brick + 1);
+    out.brickSubBegin.resize(at.brick + 1);
+    out.cellTris.resize(at.cell);
+    out.subTriBegin.resize(at.sub + 1);
+    out.brickTris.resize(at.tri);
+    std::vector<std::uint64_t> keys(at.brick);
+    const std::size_t blocks = std::max<std::size_t>(1, std::min<std::size_t>(plan.size(), 64));
+    detail::parallelBlocks(plan.size(), blocks, threads, [&](std::size_t lo, std::size_t hi, std::size_t) {
+        for (std::size_t s = lo; s < hi; ++s) {
+            const Segment& g = plan[s];
+            if (g.kind == 0) copyRun(a, ak, g, out, keys);
+            else if (g.kind == 1) copyRun(b, bk, g, out, keys);
+            else mergeBoth(a, g.b0, b, g.b1, ak[g.b0], g, out, keys);
+        }
+    });
+    out.cellTriBegin[at.brick] = std::uint32_t(at.cell);
+    out.brickSubBegin[at.brick] = std::uint32_t(at.sub);
+    out.subTriBegin[at.sub] = std::uint32_t(at.tri);
     detail::buildTree(out.grid, keys, out.topNodes, out.nodes);
 }
 

@@ -70,6 +70,6 @@ private:
 // triangle indices; the same grid) into `out`: bricks, lists and tree as the frame's full build
 // makes them (out.triangles is left alone).
 void stageMerge(const Brickmap& a, std::span<const std::uint64_t> ak, const Brickmap& b, std::span<const std::uint64_t> bk,
-                Brickmap& out);
+                unsigned threads, Brickmap& out);
 
 }  // namespace bvx::cpu
