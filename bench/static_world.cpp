@@ -1,5 +1,5 @@
 // bench_static_world: what the CPU builder's static layer (MeshView::staticRevision) saves per frame,
-// on a procedural town (a tessellated ground and boxes of buildings: static) with CesiumMan
+// on the procedural town (bvx::townScene: a tessellated ground and box buildings, static) with CesiumMan
 // characters walking its streets (skinned each frame: dynamic). Per frame, in one run, the layered
 // build (static meshes marked), the build of the characters alone and the full build of the same
 // frame (nothing marked), on one anchored grid; every layered frame is checked equal to the full one.
@@ -14,6 +14,7 @@
 
 #include "brickvox/animation.h"
 #include "brickvox/builder.h"
+#include "brickvox/io.h"
 
 namespace {
 
@@ -34,50 +35,6 @@ const char* kHelp =
     "T = 10 (about 1M triangles), 20 characters, 10 frames (3..1000), cells of 0.5 (sub-cells of 0.125), all\n"
     "threads, assets from $BRICKVOX_ASSETS or the build's ../shared/assets.\n"
     "exit status: 0 measured and equal, 1 a layered frame differed from the full build, 2 bad usage or input\n";
-
-struct Mesh {
-    std::vector<glm::vec3> pos;  // 3 per triangle
-    bvx::MeshView view(std::uint64_t revision) const {
-        bvx::MeshView v;
-        v.positions = pos.data();
-        v.vertexCount = pos.size();
-        v.triangleCount = pos.size() / 3;
-        v.staticRevision = revision;
-        return v;
-    }
-};
-
-// A quad o + [0,1]^2 (u, v) cut into t x t cells of two triangles each.
-void quad(Mesh& m, glm::vec3 o, glm::vec3 u, glm::vec3 v, int t) {
-    for (int i = 0; i < t; ++i)
-        for (int j = 0; j < t; ++j) {
-            auto at = [&](int a, int b) { return o + u * (float(a) / float(t)) + v * (float(b) / float(t)); };
-            m.pos.insert(m.pos.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1)});
-        }
-}
-
-std::vector<Mesh> town(const Options& o, float& side) {
-    std::vector<Mesh> out;
-    const int perRow = int(std::ceil(std::sqrt(double(o.buildings))));
-    side = 6.0f * float(perRow);
-    Mesh ground;
-    quad(ground, {0, 0, 0}, {side, 0, 0}, {0, 0, side}, 100);
-    out.push_back(std::move(ground));
-    std::mt19937 rng(5);
-    std::uniform_real_distribution<float> w(2.0f, 4.0f), h(3.0f, 15.0f);
-    for (int b = 0; b < o.buildings; ++b) {
-        const float x = 6.0f * float(b % perRow) + 1.0f, z = 6.0f * float(b / perRow) + 1.0f;
-        const float sx = w(rng), sz = w(rng), sy = h(rng);
-        Mesh m;
-        quad(m, {x, 0, z}, {sx, 0, 0}, {0, sy, 0}, o.tess);
-        quad(m, {x + sx, 0, z}, {0, 0, sz}, {0, sy, 0}, o.tess);
-        quad(m, {x + sx, 0, z + sz}, {-sx, 0, 0}, {0, sy, 0}, o.tess);
-        quad(m, {x, 0, z + sz}, {0, 0, -sz}, {0, sy, 0}, o.tess);
-        quad(m, {x, sy, z}, {sx, 0, 0}, {0, 0, sz}, o.tess);
-        out.push_back(std::move(m));
-    }
-    return out;
-}
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -105,6 +62,7 @@ int main(int argc, char** argv) {
         const bool intOk = end && *end == 0 && n >= 0 && n <= 100000;
         if (a == "--buildings" && intOk) o.buildings = int(n);
         else if (a == "--tess" && intOk && n >= 1 && n <= 100) o.tess = int(n);
+
         else if (a == "--characters" && intOk && n <= 1000) o.characters = int(n);
         else if (a == "--frames" && intOk && n >= 3 && n <= 1000) o.frames = int(n);
         else if (a == "--threads" && intOk && n <= 1024) o.threads = unsigned(n);
@@ -121,10 +79,11 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "bench_static_world: %s\n", model.status().message().c_str());
         return 2;
     }
-    float side = 0;
-    const std::vector<Mesh> statics = town(o, side);
-    std::size_t staticTris = 0;
-    for (const Mesh& m : statics) staticTris += m.pos.size() / 3;
+    bvx::TownOptions town;
+    town.buildings = o.buildings;
+    town.tessellation = o.tess;
+    const bvx::Scene statics = bvx::townScene(town);
+    const std::size_t staticTris = statics.triangleCount();
 
     bvx::BuilderDesc desc;
     desc.threads = o.threads;
@@ -146,15 +105,16 @@ int main(int argc, char** argv) {
                 std::fprintf(stderr, "bench_static_world: %s: %s\n", man.c_str(), s.status().message().c_str());
                 return 2;
             }
-            const glm::vec3 at(6.0f * float(c % 7) + 0.5f, 0.0f, std::fmod(3.0f * float(c) + 0.5f * float(f), side));
+            const glm::vec3 at = bvx::townStreetPoint(town, c, 0.5f * float(f));
             for (bvx::Mesh& m : s->meshes)
                 for (glm::vec3& p : m.positions) p += at;
             chars.push_back(std::move(*s));
         }
         std::vector<bvx::MeshView> marked, plain, dyn;
-        for (const Mesh& m : statics) {
-            marked.push_back(m.view(1));
-            plain.push_back(m.view(0));
+        for (bvx::MeshView v : statics.views()) {
+            plain.push_back(v);
+            v.staticRevision = 1;
+            marked.push_back(v);
         }
         for (const bvx::Scene& s : chars)
             for (const bvx::MeshView& v : s.views()) {

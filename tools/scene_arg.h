@@ -1,5 +1,5 @@
-// The SCENE argument of the tools: a .gltf/.glb/.obj file, or `stadium` (bvx::loadStadiumScene on
-// the shared assets: $BRICKVOX_ASSETS, else ../shared/assets).
+// The SCENE argument of the tools: a .gltf/.glb/.obj file, `stadium` or `town` (bvx::loadStadiumScene,
+// bvx::loadTownScene on the shared assets: $BRICKVOX_ASSETS, else ../shared/assets).
 #pragma once
 #include <cstdlib>
 #include <string>
@@ -11,9 +11,10 @@
 namespace bvxtool {
 
 inline bvx::Result<bvx::Scene> loadSceneArgument(const std::string& arg) {
-    if (arg == "stadium") {
+    if (arg == "stadium" || arg == "town") {
         const char* env = std::getenv("BRICKVOX_ASSETS");
-        return bvx::loadStadiumScene(env && *env ? env : "../shared/assets");
+        const std::string assets = env && *env ? env : "../shared/assets";
+        return arg == "town" ? bvx::loadTownScene(assets) : bvx::loadStadiumScene(assets);
     }
     if (std::string e = checkInputFile(arg); !e.empty()) return bvx::Status(bvx::ErrorCode::InvalidArgument, e);
     return bvx::loadScene(arg);

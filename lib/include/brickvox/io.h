@@ -34,4 +34,22 @@ Scene stadiumScene(const Scene& centre, const Scene& ring, float side = 200.0f);
 // (gltf/Suzanne/Suzanne.gltf) under `assetsDir` (e.g. ../shared/assets); errors name the file.
 Result<Scene> loadStadiumScene(const std::string& assetsDir);
 
+// The "town" (source "builtin:town"): a game-sized static level, procedural (no files needed): a
+// ground of 20,000 triangles and `buildings` boxes (walls and roof, each face cut into
+// tessellation^2 quads: 10 * tessellation^2 triangles a building) on a square of 6 m plots, 2-4 m
+// wide and 3-15 m tall; the defaults make 1,020,000 triangles on a 192 m square.
+struct TownOptions {
+    int buildings = 1000;    // 0..100000
+    int tessellation = 10;   // 1..100
+    int characters = 20;     // loadTownScene's CesiumMen
+};
+Scene townScene(const TownOptions& options = {});
+// The side of the town's square, and a point of its streets for character i having walked `walked`
+// metres (along z, wrapping).
+float townSide(const TownOptions& options);
+glm::vec3 townStreetPoint(const TownOptions& options, int i, float walked);
+// townScene with options.characters copies of CesiumMan (gltf/CesiumMan/CesiumMan.glb under
+// `assetsDir`, bind pose) standing in its streets; errors name the file.
+Result<Scene> loadTownScene(const std::string& assetsDir, const TownOptions& options = {});
+
 }  // namespace bvx

@@ -242,7 +242,13 @@ private:
         FrameSizes& c = mCaps;
         c.triangles = std::max<std::uint64_t>({c.triangles, triangles, 1});
         c.cells = std::max(c.cells, cellsFor(spec));
-        if (c.cellCap == 0) c.cellCap = mDesc.initialCellEntries ? mDesc.initialCellEntries : std::max<std::uint64_t>(4096, 8 * triangles);
+        // The first guesses stay within maxStorageBufferRange (the largest per-entry buffers: 8 bytes an
+        // entry, 4 a sub-cell entry), so that a large scene starts from what the device can hold and
+        // grows only where its counts need it (and are then refused, naming the buffer).
+        const std::uint64_t maxRange = mCtx->limits().maxStorageBufferRange - kGuardBytes;
+        if (c.cellCap == 0)
+            c.cellCap = mDesc.initialCellEntries ? mDesc.initialCellEntries
+                                                 : std::min<std::uint64_t>(std::max<std::uint64_t>(4096, 8 * triangles), maxRange / 8);
         if (c.brickCap == 0)
             // A guess that grows: a smaller brick capacity also means fewer sort passes (keys are sub-cells).
             c.brickCap = mDesc.initialBricks ? mDesc.initialBricks : std::max<std::uint64_t>(64, std::min<std::uint64_t>(c.cells, triangles / 8 + 1024));
@@ -250,7 +256,7 @@ private:
         // bricks need up to one per brick and level: that frame grows the nodes and is rebuilt).
         c.nodeCap = std::max(c.nodeCap, c.brickCap);
         if (c.clipCap == 0) c.clipCap = std::max<std::uint64_t>(256, triangles / 64);  // a guess that grows
-        if (c.subCap == 0) c.subCap = mDesc.initialSubCellEntries ? mDesc.initialSubCellEntries : 4 * c.cellCap;
+        if (c.subCap == 0) c.subCap = mDesc.initialSubCellEntries ? mDesc.initialSubCellEntries : std::min(4 * c.cellCap, maxRange / 4);
         if (Status s = f.ensure(*mCtx, mPipelines, mPool, c); !s) return s;
         return Status::ok();
     }
@@ -409,7 +415,7 @@ private:
         grow(I.nodes, c.nodeCap, "nodes");
         if (I.subEntriesValid) grow(I.subCellEntries, c.subCap, "subCellEntries");
         else if (c.cellCap > oldCellCap || (I.status & (BVX_STATUS_CELLS | BVX_STATUS_BRICKS | BVX_STATUS_CLIPPED)))  // partial counts
-            c.subCap = std::max(c.subCap, 4 * c.cellCap);
+            c.subCap = std::max(c.subCap, std::min<std::uint64_t>(4 * c.cellCap, (mCtx->limits().maxStorageBufferRange - kGuardBytes) / 4));  // a guess: within the device
         if (!st.complete) {
             st.capacityNote = "frame " + std::to_string(f.frameIndex) + " incomplete (" + statusText(I.status) + ")" +
                               (note.empty() ? "" : "; grown: " + note);
