@@ -20,7 +20,7 @@ namespace bvxtool {
 
 namespace {
 const char* kHelp =
-    "usage: brickvox bench --scene crowd|subdiv|builtin|FILE [options]\n"
+    "usage: brickvox bench --scene crowd|subdiv|builtin|stadium|town|FILE [options]\n"
     "\n"
     "Measures brickvox against its peers in one process, on the same triangles and the same rays, with\n"
     "all cores: per frame brickvox's deform + build (per stage), Embree 3's BVH (dynamic scene at\n"
@@ -35,6 +35,8 @@ const char* kHelp =
     "                     (20 by default: 93,440 triangles), skinned by the library every frame\n"
     "  subdiv             the OpenSubdiv pawn cage refined to --subdiv-level (3: 75,264 triangles), waving\n"
     "  builtin            the built-in static scene (37,484 triangles)\n"
+    "  stadium, town      the teapot in a stadium (36,160 triangles) and the town (1,113,440: a procedural\n"
+    "                     level and 20 CesiumMen at the bind pose), from the assets, static\n"
     "  FILE               a .gltf, .glb or .obj file, static at the bind pose\n"
     "\n"
     "options:\n"
@@ -205,7 +207,7 @@ int runBenchScene(int argc, char** argv) {
         }
     }
     const std::string which = args.get("scene");
-    if (which.empty()) return fail("--scene needs crowd, subdiv, builtin or a FILE");
+    if (which.empty()) return fail("--scene needs crowd, subdiv, builtin, stadium, town or a FILE");
     const unsigned threads = *thr ? unsigned(*thr) : std::max(1u, std::thread::hardware_concurrency());
     const bool json = args.has("json");
 

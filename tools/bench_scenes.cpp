@@ -40,6 +40,10 @@ bvx::Result<std::unique_ptr<BenchScene>> BenchScene::create(const std::string& w
     }
     if (which == "builtin") {
         s->mScene = bvx::builtinScene();
+    } else if (which == "town" || which == "stadium") {
+        auto loaded = which == "town" ? bvx::loadTownScene(assets.string()) : bvx::loadStadiumScene(assets.string());
+        if (!loaded) return loaded.status();
+        s->mScene = std::move(*loaded);
     } else {
         if (std::string e = checkInputFile(which); !e.empty()) return bvx::Status(bvx::ErrorCode::InvalidArgument, e);
         auto loaded = bvx::loadScene(which);
