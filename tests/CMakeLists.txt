@@ -126,6 +126,14 @@ if(BRICKVOX_BUILD_TOOLS)
     set_tests_properties(Cli.TraceStadiumCheck.${backend} PROPERTIES ENVIRONMENT "BRICKVOX_ASSETS=${BRICKVOX_ASSETS}"
                          PASS_REGULAR_EXPRESSION "\"mismatches\": 0" TIMEOUT 300)
   endforeach()
+  # The town (1.1M triangles): validated on the CPU; on Vulkan (lavapipe: 128 MiB buffers) it builds
+  # because the first capacity guesses stay within the device's maxStorageBufferRange.
+  add_test(NAME Cli.VoxelizeTown.cpu COMMAND $<TARGET_FILE:brickvox_cli> voxelize town --cell-size 2 --validate)
+  add_test(NAME Cli.VoxelizeTown.vulkan COMMAND $<TARGET_FILE:brickvox_cli> voxelize town --cell-size 2 --backend vulkan --vk-validation)
+  set_tests_properties(Cli.VoxelizeTown.cpu PROPERTIES ENVIRONMENT "BRICKVOX_ASSETS=${BRICKVOX_ASSETS}"
+                       PASS_REGULAR_EXPRESSION "triangles  1113440 accepted.*validation passed: missed 0, spurious 0" TIMEOUT 600)
+  set_tests_properties(Cli.VoxelizeTown.vulkan PROPERTIES ENVIRONMENT "BRICKVOX_ASSETS=${BRICKVOX_ASSETS}"
+                       PASS_REGULAR_EXPRESSION "triangles  1113440 accepted.*occupancy  [0-9]+ cells" TIMEOUT 600)
   add_test(NAME Cli.TraceTimeNeedsScene COMMAND $<TARGET_FILE:brickvox_cli> trace --time 1.5)
   set_tests_properties(Cli.TraceTimeNeedsScene PROPERTIES PASS_REGULAR_EXPRESSION "--time needs a SCENE file")
   add_test(NAME Cli.TraceAnimatedCheckVulkan COMMAND $<TARGET_FILE:brickvox_cli> trace ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb
