@@ -44,6 +44,22 @@ head -c 100 "$cesium" > truncated.glb
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99\n' > badindex.obj
 printf 'v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n' > nan.obj
 printf 'BVXR' > short.bin
+# ref FILE URI [BYTELENGTH]: the one-triangle glTF with its buffer in an external file URI.
+ref() {
+    printf '%s\n' '{"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"scene":0,"nodes":[{"mesh":0}],' \
+        '"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],' \
+        '"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"}],' \
+        '"bufferViews":[{"buffer":0,"byteLength":36}],' \
+        "\"buffers\":[{\"byteLength\":${3:-36},\"uri\":\"$2\"}]}" > "$1"
+}
+mkfifo buf.fifo || exit 1
+mkdir buf.dir || exit 1
+truncate -s 2G buf.huge || exit 1 # sparse: 2 GB that a reader would have to read whole
+head -c 20 /dev/zero > buf.short
+ref fifo-buffer.gltf buf.fifo
+ref dir-buffer.gltf buf.dir
+ref huge-buffer.gltf buf.huge
+ref short-buffer.gltf buf.short
 mkfifo fifo out.vdb.tmp || exit 1
 mkdir adir || exit 1
 ln -s /dev/null devnull # a link to a device: replacing it must be refused (the link is what would go)
@@ -136,6 +152,11 @@ row "scene is a device (never ends)" "/dev/zero: is a character device, not a re
 row "scene is a directory" "adir: is a directory, not a regular file" trace "$dir/adir"
 row "ray file of 4 bytes" "short.bin: truncated header \(4 bytes" trace --rays "$dir/short.bin" --hits "$dir/h.bin"
 row "ray file is a FIFO" "fifo: is a FIFO, not a regular file" trace --rays "$dir/fifo" --hits "$dir/h.bin"
+# Files a glTF refers to: the model file's checks, before anything is read or allocated.
+row "glTF buffer URI names a FIFO (would block)" "fifo-buffer.gltf: buffer 0 \(uri 'buf.fifo'\): is a FIFO, not a regular file" voxelize "$dir/fifo-buffer.gltf"
+row "glTF buffer URI names a directory" "dir-buffer.gltf: buffer 0 \(uri 'buf.dir'\): is a directory, not a regular file" voxelize "$dir/dir-buffer.gltf"
+row "glTF buffer of 36 bytes whose URI names a 2 GB file" "huge-buffer.gltf: buffer 0 \(uri 'buf.huge'\): the file is 2147483648 bytes, but the buffer's byteLength is 36" voxelize "$dir/huge-buffer.gltf"
+row "glTF buffer file shorter than its byteLength" "short-buffer.gltf: buffer 0 \(uri 'buf.short'\): the file is 20 bytes, but the buffer's byteLength is 36" trace "$dir/short-buffer.gltf" --size 8x8
 # Outputs that are not regular files: refused before anything is built, nothing replaced.
 row "--out a link to /dev/null" "--out .*devnull: is a character device; only a regular file is replaced" voxelize --out "$dir/devnull"
 row "--out a FIFO" "--out .*fifo: is a FIFO; only a regular file is replaced" trace --out "$dir/fifo"
@@ -176,6 +197,13 @@ row "bench --plot a FIFO" "--plot .*fifo: is a FIFO, not a directory" bench --sc
 [ -p fifo ] && [ -p out.vdb.tmp ] || { echo "FAIL: the FIFO was replaced"; fails=$((fails + 1)); }
 [ -d adir ] || { echo "FAIL: the directory was replaced"; fails=$((fails + 1)); }
 [ ! -e x.vdb ] || { echo "FAIL: x.vdb was written"; fails=$((fails + 1)); }
+# A buffer URI naming a 2 GB file or a FIFO is refused at once, not read (10 s and 2 GB) or waited on.
+for m in huge-buffer fifo-buffer; do
+    t0=$(date +%s%N)
+    timeout 5 "$bvx" voxelize "$dir/$m.gltf" > /dev/null 2>&1
+    ms=$((($(date +%s%N) - t0) / 1000000))
+    if [ "$ms" -lt 1000 ]; then echo "ok [$m.gltf refused in $ms ms]"; else echo "FAIL: $m.gltf took $ms ms"; fails=$((fails + 1)); fi
+done
 # The model 10 micrometres across validates (below OpenVDB's smallest voxel, so validated scaled by a power of two).
 if "$bvx" voxelize "$dir/tiny.gltf" --validate 2>&1 | grep -q "validation passed: missed 0, spurious 0"; then
     echo "ok [tiny model validates]"

@@ -13,7 +13,10 @@
 
 #include "assets.h"
 #include "test_files.h"
+#include "brickvox/animation.h"
 #include "brickvox/io.h"
+
+#include <sys/stat.h>
 
 namespace fs = std::filesystem;
 
@@ -312,6 +315,55 @@ TEST(Gltf, FromMemoryRefusesExternalUris) {
     auto empty = bvx::loadGltfFromMemory({}, "empty.glb");
     ASSERT_FALSE(empty);
     EXPECT_EQ(empty.status().message().rfind("empty.glb: ", 0), 0u) << empty.status().message();
+}
+
+// Files a model refers to get the model file's checks before they are read: tinygltf's own
+// callbacks opened a FIFO (blocking), and read a 2 GB file whole before comparing its size.
+TEST(Gltf, ExternalFilesAreCheckedBeforeReading) {
+    GltfBuilder g;
+    int pos = g.positions(kTriangle);
+    const std::string meshes = "{\"primitives\":[{\"attributes\":{\"POSITION\":" + std::to_string(pos) + "}}]}";
+    const std::string embedded = g.json(meshes, "{\"mesh\":0}", "{\"nodes\":[0]}");
+    const std::string dataUri = "data:application/octet-stream;base64," + base64(g.bin);
+    TempDir dir;
+    auto withUri = [&](const std::string& uri, const std::string& extra = "") {
+        std::string s = embedded;
+        s.replace(s.find(dataUri), dataUri.size(), uri);
+        return s.substr(0, s.size() - 1) + extra + "}";
+    };
+    dir.write("tri one.bin", g.bin);
+    const std::string base = fs::path(dir.write("x", "")).parent_path().string();
+    ASSERT_EQ(::mkfifo((base + "/fifo").c_str(), 0600), 0);
+    fs::create_directory(base + "/adir");
+    // Percent-encoded as tinygltf decodes it; an image naming a FIFO is not opened (not decoded).
+    auto ok = bvx::loadGltf(dir.write("ok.gltf", withUri("tri%20one.bin", ",\"images\":[{\"uri\":\"fifo\"}]")));
+    ASSERT_TRUE(ok) << ok.status().message();
+    EXPECT_EQ(ok->triangleCount(), 1u);
+    auto animated = bvx::loadAnimatedGltf(dir.write("ok2.gltf", withUri("tri%20one.bin")));
+    ASSERT_TRUE(animated) << animated.status().message();
+
+    struct Case {
+        std::string uri, message;
+    };
+    for (const Case& c : {Case{"fifo", "buffer 0 (uri 'fifo'): is a FIFO, not a regular file"},
+                          Case{"adir", "buffer 0 (uri 'adir'): is a directory, not a regular file"},
+                          Case{"x", "buffer 0 (uri 'x'): the file is 0 bytes, but the buffer's byteLength is 36"}}) {
+        const std::string model = dir.write("bad.gltf", withUri(c.uri));
+        for (const bvx::Status& st : {bvx::loadGltf(model).status(), bvx::loadAnimatedGltf(model).status()}) {
+            EXPECT_EQ(st.code(), bvx::ErrorCode::IoError) << st.message();
+            EXPECT_EQ(st.message(), model + ": " + c.message);
+        }
+    }
+    // A GLB's external buffer, and the index of a second buffer.
+    std::string json = withUri("fifo");
+    json.replace(json.find("\"buffers\":["), 11, "\"buffers\":[{\"byteLength\":4,\"uri\":\"data:application/octet-stream;base64,AAAAAA==\"},");
+    json.replace(json.find("{\"buffer\":0,"), 12, "{\"buffer\":1,");
+    while (json.size() % 4) json += ' ';
+    auto le32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+    const std::string glb = "glTF" + le32(2) + le32(std::uint32_t(20 + json.size())) + le32(std::uint32_t(json.size())) + "JSON" + json;
+    auto r = bvx::loadGltf(dir.write("bad.glb", glb));
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.status().message().find("bad.glb: buffer 1 (uri 'fifo'): is a FIFO"), std::string::npos) << r.status().message();
 }
 
 // Found by fuzz/fuzz_gltf.cpp: an accessor without a bufferView (implicit zeros) and a count of

@@ -4,13 +4,20 @@
 #include "io/file_open.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <string_view>
 #include <utility>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -410,6 +417,313 @@ bool noWrite(std::string* err, const std::string&, const std::vector<unsigned ch
     return false;
 }
 
+// External files a glTF names, checked before tinygltf touches them: its own callbacks fopen a
+// FIFO (which blocks) and read a file whole before comparing its size with byteLength. The
+// references come from our own scan of the JSON, since tinygltf's callbacks get only a path.
+struct ExternalRef {
+    bool image = false;
+    std::size_t index = 0;
+    std::string uri, decoded;       // as written; percent-decoded as tinygltf decodes it
+    std::uint64_t byteLength = 0;  // buffers
+    bool used = false;
+};
+
+struct ExternalFiles {
+    std::vector<ExternalRef> refs;
+    std::uint64_t maxByteLength = 0;
+    std::string error;  // the first refusal, for the Status (tinygltf's message would bury it)
+};
+
+// tinygltf's dlib::urldecode, which it applies to every external URI.
+std::string urlDecode(const std::string& s) {
+    auto hex = [](unsigned char c) -> unsigned {
+        if (c >= '0' && c <= '9') return c - '0';
+        if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+        if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+        return 0;
+    };
+    std::string r;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (s[i] == '+') r += ' ';
+        else if (s[i] == '%' && s.size() > i + 2) {
+            r += char((hex(s[i + 1]) << 4) | hex(s[i + 2]));
+            i += 2;
+        } else r += s[i];
+    }
+    return r;
+}
+
+// A minimal, non-recursive scan of glTF JSON for buffers[i].uri/byteLength and images[i].uri
+// (without bufferView). Nothing else is interpreted; malformed JSON gives false (tinygltf then
+// refuses it with its own message).
+class RefScanner {
+public:
+    explicit RefScanner(std::string_view text) : mText(text) {}
+
+    bool run(ExternalFiles& out) {
+        if (mText.substr(0, 3) == "\xEF\xBB\xBF") mPos = 3;  // a UTF-8 byte order mark, as tinygltf allows
+        ws();
+        if (!eat('{')) return false;
+        ws();
+        if (eat('}')) return true;
+        for (;;) {
+            std::string key;
+            if (!string(key) || !colonWs()) return false;
+            if ((key == "buffers" || key == "images") && peek() == '[') {
+                if (!refArray(key == "images", out)) return false;
+            } else if (!skipValue()) {
+                return false;
+            }
+            ws();
+            if (eat('}')) return true;
+            if (!eat(',')) return false;
+            ws();
+        }
+    }
+
+private:
+    char peek() const { return mPos < mText.size() ? mText[mPos] : '\0'; }
+    bool eat(char c) {
+        if (peek() != c) return false;
+        ++mPos;
+        return true;
+    }
+    void ws() {
+        while (mPos < mText.size() && (mText[mPos] == ' ' || mText[mPos] == '\t' || mText[mPos] == '\n' || mText[mPos] == '\r'))
+            ++mPos;
+    }
+    bool colonWs() {
+        ws();
+        if (!eat(':')) return false;
+        ws();
+        return true;
+    }
+
+    // A JSON string, unescaped (\u escapes to UTF-8, surrogate pairs joined).
+    bool string(std::string& s) {
+        if (!eat('"')) return false;
+        while (mPos < mText.size()) {
+            char c = mText[mPos++];
+            if (c == '"') return true;
+            if (c != '\\') {
+                s += c;
+                continue;
+            }
+            if (mPos >= mText.size()) return false;
+            char e = mText[mPos++];
+            switch (e) {
+                case 'b': s += '\b'; break;
+                case 'f': s += '\f'; break;
+                case 'n': s += '\n'; break;
+                case 'r': s += '\r'; break;
+                case 't': s += '\t'; break;
+                case 'u': {
+                    unsigned cp = 0;
+                    if (!hex4(cp)) return false;
+                    if (cp >= 0xD800 && cp < 0xDC00 && mText.substr(mPos, 2) == "\\u") {
+                        mPos += 2;
+                        unsigned lo = 0;
+                        if (!hex4(lo)) return false;
+                        cp = 0x10000 + ((cp - 0xD800) << 10) + (lo - 0xDC00);
+                    }
+                    utf8(cp, s);
+                    break;
+                }
+                default: s += e;  // " \ /
+            }
+        }
+        return false;
+    }
+    bool hex4(unsigned& v) {
+        if (mPos + 4 > mText.size()) return false;
+        for (int k = 0; k < 4; ++k) {
+            char c = mText[mPos++];
+            unsigned d = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : 16;
+            if (d == 16) return false;
+            v = v * 16 + d;
+        }
+        return true;
+    }
+    static void utf8(unsigned cp, std::string& s) {
+        if (cp < 0x80) s += char(cp);
+        else if (cp < 0x800) s += {char(0xC0 | (cp >> 6)), char(0x80 | (cp & 0x3F))};
+        else if (cp < 0x10000) s += {char(0xE0 | (cp >> 12)), char(0x80 | ((cp >> 6) & 0x3F)), char(0x80 | (cp & 0x3F))};
+        else s += {char(0xF0 | (cp >> 18)), char(0x80 | ((cp >> 12) & 0x3F)), char(0x80 | ((cp >> 6) & 0x3F)), char(0x80 | (cp & 0x3F))};
+    }
+
+    // Any value, by bracket depth (strings skipped whole), without recursion.
+    bool skipValue() {
+        std::size_t depth = 0;
+        do {
+            ws();
+            char c = peek();
+            if (c == '"') {
+                std::string unused;
+                if (!string(unused)) return false;
+            } else if (c == '{' || c == '[') {
+                ++depth;
+                ++mPos;
+            } else if (c == '}' || c == ']') {
+                if (depth == 0) return false;
+                --depth;
+                ++mPos;
+            } else if (c == ',' || c == ':') {
+                if (depth == 0) return false;
+                ++mPos;
+            } else if (c == '\0') {
+                return false;
+            } else {
+                std::size_t start = mPos;
+                while (mPos < mText.size() && std::strchr(" \t\r\n,:]}[{\"", mText[mPos]) == nullptr) ++mPos;
+                if (mPos == start) return false;
+            }
+        } while (depth > 0);
+        return true;
+    }
+
+    bool refArray(bool images, ExternalFiles& out) {
+        eat('[');
+        ws();
+        if (eat(']')) return true;
+        for (std::size_t index = 0;; ++index) {
+            if (peek() == '{') {
+                if (!refObject(images, index, out)) return false;
+            } else if (!skipValue()) {
+                return false;
+            }
+            ws();
+            if (eat(']')) return true;
+            if (!eat(',')) return false;
+            ws();
+        }
+    }
+
+    bool refObject(bool images, std::size_t index, ExternalFiles& out) {
+        eat('{');
+        ws();
+        ExternalRef ref;
+        ref.image = images;
+        ref.index = index;
+        bool hasUri = false, hasView = false;
+        if (!eat('}')) {
+            for (;;) {
+                std::string key;
+                if (!string(key) || !colonWs()) return false;
+                if (key == "uri" && peek() == '"') {
+                    ref.uri.clear();
+                    if (!string(ref.uri)) return false;
+                    hasUri = true;
+                } else if (key == "byteLength" && std::isdigit(static_cast<unsigned char>(peek()))) {
+                    std::size_t start = mPos;
+                    if (!skipValue()) return false;
+                    double v = std::strtod(std::string(mText.substr(start, mPos - start)).c_str(), nullptr);
+                    ref.byteLength = v >= 0 && v < 1.8e19 ? std::uint64_t(v) : std::numeric_limits<std::uint64_t>::max();
+                } else {
+                    if (key == "bufferView") hasView = true;
+                    if (!skipValue()) return false;
+                }
+                ws();
+                if (eat('}')) break;
+                if (!eat(',')) return false;
+                ws();
+            }
+        }
+        if (!images) out.maxByteLength = std::max(out.maxByteLength, ref.byteLength);
+        if (hasUri && !(images && hasView) && ref.uri.rfind("data:", 0) != 0) {
+            ref.decoded = urlDecode(ref.uri);
+            out.refs.push_back(std::move(ref));
+        }
+        return true;
+    }
+
+    std::string_view mText;
+    std::size_t mPos = 0;
+};
+
+// The JSON of a .gltf, or the JSON chunk of a .glb (empty if the header is malformed).
+std::string_view jsonText(std::span<const unsigned char> bytes, bool binary) {
+    const char* p = reinterpret_cast<const char*>(bytes.data());
+    if (!binary) return {p, bytes.size()};
+    if (bytes.size() < 20 || std::memcmp(p + 16, "JSON", 4) != 0) return {};
+    std::uint32_t len;
+    std::memcpy(&len, p + 12, 4);
+    if (len > bytes.size() - 20) return {};
+    return {p + 20, len};
+}
+
+std::string refName(const ExternalRef& r) {
+    return std::string(r.image ? "image " : "buffer ") + str(r.index) + " (uri '" + oneLine(r.uri) + "')";
+}
+
+// tinygltf finds a file by FileExists: any existing name counts, so that a FIFO or a directory
+// reaches readExternal to be refused by name (tinygltf's own check opens it, and a FIFO blocks).
+bool statExists(const std::string& p, void*) {
+    struct stat st;
+    return ::stat(p.c_str(), &st) == 0;
+}
+
+const char* statKind(mode_t m) {
+    if (S_ISDIR(m)) return "a directory";
+    if (S_ISFIFO(m)) return "a FIFO";
+    if (S_ISCHR(m)) return "a character device";
+    if (S_ISBLK(m)) return "a block device";
+    if (S_ISSOCK(m)) return "a socket";
+    return "not a regular file";
+}
+
+// Reads the buffer tinygltf asks for, after the checks the model file gets: a regular file (opened
+// without blocking, then fstat'ed), of exactly the declared byteLength, compared before anything
+// is allocated. Images are not read at all: nothing here decodes them.
+bool readExternal(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+    auto& files = *static_cast<ExternalFiles*>(user);
+    ExternalRef* ref = nullptr;
+    for (ExternalRef& r : files.refs) {
+        const std::size_t n = r.decoded.size();
+        if (!r.used && path.size() >= n && path.compare(path.size() - n, n, r.decoded) == 0 &&
+            (path.size() == n || path[path.size() - n - 1] == '/')) {
+            ref = &r;
+            break;
+        }
+    }
+    if (ref) ref->used = true;
+    if (ref && ref->image) {
+        out->assign(1, 0);  // a placeholder: tinygltf calls an empty image an error
+        return true;
+    }
+    // A name our scan did not list (tinygltf resolved it differently): checked all the same, its
+    // size bounded by the largest byteLength declared.
+    const std::string what = ref ? refName(*ref) : "external file '" + oneLine(path) + "'";
+    const std::uint64_t want = ref ? ref->byteLength : files.maxByteLength;
+    auto refuse = [&](const std::string& why) {
+        if (files.error.empty()) files.error = what + ": " + why;
+        if (err) *err = why;
+        return false;
+    };
+    int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) return refuse(std::string("cannot open: ") + std::strerror(errno));
+    struct FdCloser {
+        int fd;
+        ~FdCloser() { ::close(fd); }
+    } closer{fd};
+    struct stat st;
+    if (::fstat(fd, &st) != 0) return refuse(std::string("cannot stat: ") + std::strerror(errno));
+    if (!S_ISREG(st.st_mode)) return refuse(std::string("is ") + statKind(st.st_mode) + ", not a regular file");
+    const std::uint64_t size = std::uint64_t(st.st_size);
+    if (ref ? size != want : size > want)
+        return refuse("the file is " + std::to_string(size) + " bytes, but the buffer's byteLength is " +
+                      std::to_string(want));
+    if (size == 0) return refuse("the file is empty");
+    out->resize(std::size_t(size));
+    std::size_t got = 0;
+    while (got < size) {
+        ssize_t n = ::read(fd, out->data() + got, std::size_t(size) - got);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return refuse(n < 0 ? std::string("read failed: ") + std::strerror(errno) : "the file shrank while being read");
+        got += std::size_t(n);
+    }
+    return true;
+}
+
 }  // namespace
 
 Status parseBytes(std::span<const unsigned char> bytes, const std::string& name,
@@ -419,14 +733,21 @@ Status parseBytes(std::span<const unsigned char> bytes, const std::string& name,
         return Status(ErrorCode::Unsupported, name + ": larger than 4 GiB");
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(&ignoreImage, nullptr);
-    if (!baseDir) loader.SetFsCallbacks({&noFileExists, &noExpand, &noRead, &noWrite, nullptr});
-    std::string err, warn;
     // Sniff the GLB magic rather than trusting the extension.
     bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+    ExternalFiles files;
+    if (!baseDir) {
+        loader.SetFsCallbacks({&noFileExists, &noExpand, &noRead, &noWrite, nullptr});
+    } else {
+        RefScanner(jsonText(bytes, binary)).run(files);  // on malformed JSON tinygltf reports it
+        loader.SetFsCallbacks({&statExists, &noExpand, &readExternal, &noWrite, &files});
+    }
+    std::string err, warn;
     const std::string dir = baseDir.value_or("");
     bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), dir)
                      : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
                                                   unsigned(bytes.size()), dir);
+    if (!files.error.empty()) return Status(ErrorCode::IoError, name + ": " + files.error);
     if (!ok) {
         std::string why = oneLine(err.empty() ? warn : err);
         return Status(ErrorCode::ParseError, name + ": " + (why.empty() ? "tinygltf could not parse the file" : why));
