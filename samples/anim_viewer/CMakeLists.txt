@@ -69,6 +69,9 @@ if(BRICKVOX_BUILD_TESTS)
   add_test(NAME Viewer.BadOption COMMAND ${expect} 2 "--size: expected WxH" ${viewer} --size 10x --headless --frames 1 --out ${vout}/bad)
   add_test(NAME Viewer.SizeOverLimit COMMAND ${expect} 2 "--size: expected WxH with 16..8192" ${viewer} --size 9000x100 --headless --frames 1 --out ${vout}/bad)
   add_test(NAME Viewer.HeadlessNeedsFrames COMMAND ${expect} 2 "--headless needs --frames" ${viewer} --headless --out ${vout}/bad)
+  # Models by reference and without substance: a buffer that is a FIFO, a directory or 2 GB; no mesh; no animation.
+  add_test(NAME Viewer.BadModels COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bad_models_test.sh ${viewer} ${vout}/bad-models)
+  set_tests_properties(Viewer.BadModels PROPERTIES PASS_REGULAR_EXPRESSION "all bad models handled" TIMEOUT 300)
   add_test(NAME Viewer.NoDisplay COMMAND env -u DISPLAY -u WAYLAND_DISPLAY ${expect} 2 "--headless" ${viewer} --frames 1)
   set_tests_properties(Viewer.HeadlessBuiltinCheck Viewer.HeadlessCesiumManCheck Viewer.WindowedXvfb PROPERTIES TIMEOUT 600)
   set_tests_properties(Viewer.WindowedXvfb PROPERTIES COST 70)  # a long test: started first by ctest -jN

@@ -16,4 +16,8 @@ if(BRICKVOX_BUILD_TESTS)
   set_tests_properties(Sample.EngineLoopFrameChain PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1500 COST 40)
   # Bad arguments: exit 2 and one line naming the option and its limits.
   add_test(NAME Sample.EngineLoopBadArguments COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_args_test.sh $<TARGET_FILE:engine_loop>)
+  # Character models it cannot animate (no animation, no mesh, not skinned, a FIFO buffer): exit 2 and one line.
+  add_test(NAME Sample.EngineLoopBadModels COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bad_models_test.sh $<TARGET_FILE:engine_loop>
+           ${BRICKVOX_ASSETS} ${CMAKE_CURRENT_BINARY_DIR}/bad-models)
+  set_tests_properties(Sample.EngineLoopBadModels PROPERTIES PASS_REGULAR_EXPRESSION "all bad character models refused" TIMEOUT 300)
 endif()

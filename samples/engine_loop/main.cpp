@@ -4,7 +4,7 @@
 // shaders): skinned characters (glTF), a subdivision surface (OpenSubdiv), static meshes.
 // With N frames in flight the loop waits only for the fence of frame k - N.
 // Run: engine_loop [--backend cpu|vulkan] [--frames N] [--instances N] [--resolution N | --cell-size H]
-//                  [--frames-in-flight N] [--assets DIR]
+//                  [--frames-in-flight N] [--assets DIR] [--character FILE]
 #include <chrono>
 #include <cerrno>
 #include <cmath>
@@ -35,6 +35,7 @@ struct Options {
     float cellSize = 0;  // > 0: a world-anchored grid of this coarse cell size
     unsigned framesInFlight = 2;
     std::string assets = "../shared/assets";
+    std::string character;  // empty: DIR/gltf/CesiumMan/CesiumMan.glb
 };
 
 // Strict numbers: the whole argument, in range (no atoi: "12x", "1e99" and overflow are errors).
@@ -73,7 +74,7 @@ bool parse(int argc, char** argv, Options& o, std::string& error) {
         };
         if (a == "--help") {
             std::puts("usage: engine_loop [--backend cpu|vulkan] [--frames N] [--instances N] [--resolution N | --cell-size H]\n"
-                      "                   [--frames-in-flight N] [--crowd-only] [--assets DIR]\n"
+                      "                   [--frames-in-flight N] [--crowd-only] [--assets DIR] [--character FILE]\n"
                       "Animates a crowd of skinned CesiumMan characters and a waving subdivided pawn (models from\n"
                       "DIR, default ../shared/assets) over the built-in scene and builds a brickmap per frame. On\n"
                       "Vulkan each frame is recorded into the sample's own command buffer and submitted with its\n"
@@ -81,7 +82,9 @@ bool parse(int argc, char** argv, Options& o, std::string& error) {
                       "--frames 1..100000 (default 100), --instances 0..256 (default 8), --resolution 16..2048\n"
                       "(default 192), --frames-in-flight 2..16.\n"
                       "--cell-size H: a world-anchored grid of coarse cell size H (static voxels stay still).\n"
-                      "--crowd-only: only the characters (no built-in static meshes, no pawn).");
+                      "--crowd-only: only the characters (no built-in static meshes, no pawn).\n"
+                      "--character FILE: the crowd's model instead of CesiumMan (.gltf/.glb with a skinned mesh\n"
+                      "and an animation; a model without either is refused, exit 2).");
             std::exit(0);
         } else if (a == "--backend") {
             const std::string b = v ? v : "";
@@ -97,6 +100,9 @@ bool parse(int argc, char** argv, Options& o, std::string& error) {
         } else if (a == "--assets") {
             if (!v) return error = "--assets: expected a folder", false;
             o.assets = argv[++i];
+        } else if (a == "--character") {
+            if (!v) return error = "--character: expected a .gltf/.glb file", false;
+            o.character = argv[++i];
         } else if (a == "--cell-size") {
             if (!v || !parseFloat(v, 1e-6f, 1e6f, o.cellSize))
                 return error = "--cell-size: expected a number in 1e-6..1e6, got '" + std::string(v ? v : "nothing") + "'", false;
@@ -117,6 +123,15 @@ glm::mat4 placement(int i, int n, float t) {
     const float angle = 6.2831853f * float(i) / float(std::max(n, 1)) + 0.15f * t;
     glm::mat4 m = glm::translate(glm::mat4(1.0f), glm::vec3(3.0f * std::cos(angle), 0.0f, 3.0f * std::sin(angle)));
     return glm::rotate(m, -angle, glm::vec3(0.0f, 1.0f, 0.0f));
+}
+
+// Why `m` cannot be the crowd's character (empty if it can): the loop plays animation 0 on the
+// first primitive's skin, which a model without an animation or a skinned mesh does not have.
+std::string characterProblem(const bvx::AnimatedModel& m) {
+    if (m.primitives.empty()) return "no triangle mesh to animate";
+    if (m.animations.empty()) return "no animation (the crowd plays animation 0)";
+    if (m.primitives[0].skin < 0) return "its first mesh '" + m.primitives[0].name + "' is not skinned (the crowd is skinned characters)";
+    return {};
 }
 
 int fail(const bvx::Status& s) {
@@ -227,9 +242,13 @@ int main(int argc, char** argv) {
     // ... a crowd of skinned characters (glTF skin + animation) ...
     bvx::AnimatedModel character;
     std::vector<bvx::InstanceHandle> crowd;
-    const std::string cesium = opt.assets + "/gltf/CesiumMan/CesiumMan.glb";
+    const std::string cesium = opt.character.empty() ? opt.assets + "/gltf/CesiumMan/CesiumMan.glb" : opt.character;
     if (auto model = bvx::loadAnimatedGltf(cesium)) {
         character = std::move(*model);
+        if (const std::string why = characterProblem(character); !why.empty()) {
+            std::fprintf(stderr, "engine_loop: %s: %s\n", cesium.c_str(), why.c_str());
+            return 2;
+        }
         bvx::Pose pose;
         bvx::evaluatePose(character, 0, 0.0, bvx::TimeMode::Loop, pose);
         std::vector<glm::mat4> joints;
@@ -240,7 +259,7 @@ int main(int argc, char** argv) {
         for (int i = 0; i < opt.instances; ++i) crowd.push_back(*scene.addInstance(*h, placement(i, opt.instances, 0.0f)));
     } else {
         std::fprintf(stderr, "engine_loop: no character (%s): %s\n", cesium.c_str(), model.status().message().c_str());
-        return 1;
+        return 2;
     }
     // ... and a subdivided object whose cage moves.
     WavingSurface wave;
