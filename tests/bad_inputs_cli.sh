@@ -43,6 +43,7 @@ gltf tiny.gltf $Z $Z $Z 3727c5ac $Z $Z $Z 3727c5ac $Z # a triangle 10 micrometre
 head -c 100 "$cesium" > truncated.glb
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99\n' > badindex.obj
 printf 'v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n' > nan.obj
+printf 'v 1e38 1e38 1e38\nv 1e38 1.1e38 1e38\nv 1e38 1e38 1.1e38\nf 1 2 3\n' > far.obj
 printf 'BVXR' > short.bin
 # ref FILE URI [BYTELENGTH]: the one-triangle glTF with its buffer in an external file URI.
 ref() {
@@ -142,7 +143,10 @@ row "truncated .glb" "truncated.glb: Invalid glTF binary" voxelize "$dir/truncat
 row "NaN vertex (static)" "nan.gltf: mesh 'mesh0' primitive 0: vertex 1 has a non-finite world position" voxelize "$dir/nan.gltf"
 row "NaN vertex with --time" "nan.gltf: mesh 'mesh0#0': vertex 1 has a non-finite position" voxelize "$dir/nan.gltf" --time 0.5
 row "infinite vertex with --time (trace)" "inf.gltf: mesh 'mesh0#0': vertex 1 has a non-finite position" trace "$dir/inf.gltf" --time 0.5 --size 8x8
-row "FLT_MAX vertex with --time" "huge.gltf: build failed at t=0.5: automatic grid: no cell size fits the memory budget" voxelize "$dir/huge.gltf" --time 0.5
+row "FLT_MAX vertex with --time" "huge.gltf: build failed at t=0.5: automatic grid: no grid can hold the scene \(bounds \(0, 0, 0\) to \(3.40282e\+38, 1, 0\)\).*coordinates within \+-2\^92" voxelize "$dir/huge.gltf" --time 0.5
+row "OBJ vertices near 1e38 (no grid holds them)" "far.obj: build failed: automatic grid: no grid can hold the scene \(bounds \(1e\+38, 1e\+38, 1e\+38\) to \(1e\+38, 1.1e\+38, 1.1e\+38\)\)" voxelize "$dir/far.obj"
+row "OBJ vertices near 1e38 on the GPU" "far.obj: build failed: automatic grid: no grid can hold the scene \(bounds \(1e\+38, 1e\+38, 1e\+38\) to \(1e\+38, 1.1e\+38, 1.1e\+38\)\)" voxelize "$dir/far.obj" --backend vulkan
+row "OBJ vertices near 1e38, fitted grid" "far.obj: build failed: scene bounds are too large for a fitted grid: an extent of 1e\+37 needs cells of" trace "$dir/far.obj" --size 8x8
 row "FLT_MAX vertex, fitted grid" "huge.gltf: build failed: scene bounds are too large for a fitted grid" trace "$dir/huge.gltf" --size 8x8
 row "FLT_MAX vertex, 2 instances" "huge.gltf: --instances 2: the model's extent 3.40282e\+38 is too large to place the copies side by side" voxelize "$dir/huge.gltf" --instances 2
 row "OBJ face index out of range" "badindex.obj:4: face index 99 out of range" voxelize "$dir/badindex.obj"

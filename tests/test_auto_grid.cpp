@@ -102,6 +102,34 @@ TEST(AutoGrid, AnImpossibleBudgetNamesIt) {
     EXPECT_NE(s.message().find("memory budget of 1000 bytes"), std::string::npos) << s.message();
 }
 
+// Vertices near 1e38: no cell size places them, so the error says that and the range a grid
+// holds, not that the budget is short (it used to: "raise the budget").
+TEST(AutoGrid, ASceneNoGridCanHoldIsNamedAsSuch) {
+    bvx::Mesh m;
+    m.positions = {glm::vec3(1e38f), glm::vec3(1e38f, 1.1e38f, 1e38f), glm::vec3(1e38f, 1e38f, 1.1e38f)};
+    m.indices = {0, 1, 2};
+    auto b = bvx::Builder::create({});
+    ASSERT_TRUE(b);
+    const bvx::MeshView v = m.view();
+    for (std::uint64_t budget : {bvx::GridSpec::kDefaultMemoryBudget, std::uint64_t(1) << 40}) {
+        bvx::Status s = (*b)->build({&v, 1}, bvx::GridSpec::autoSized(budget));
+        ASSERT_FALSE(s);
+        EXPECT_EQ(s.code(), bvx::ErrorCode::InvalidArgument);
+        EXPECT_NE(s.message().find("no grid can hold the scene (bounds (1e+38, 1e+38, 1e+38) to (1e+38, 1.1e+38, 1.1e+38))"),
+                  std::string::npos) << s.message();
+        EXPECT_NE(s.message().find("coordinates within +-2^92"), std::string::npos) << s.message();
+        EXPECT_EQ(s.message().find("budget"), std::string::npos) << s.message();
+    }
+    bvx::Status f = (*b)->build({&v, 1}, bvx::GridSpec::fit(64));
+    ASSERT_FALSE(f);
+    EXPECT_NE(f.message().find("scene bounds are too large for a fitted grid"), std::string::npos) << f.message();
+    // Far but placeable: only a budget too small is the budget's fault.
+    for (auto& p : m.positions) p *= 1e-20f;
+    bvx::Status small = (*b)->build({&v, 1}, bvx::GridSpec::autoSized(100));
+    EXPECT_EQ(small.code(), bvx::ErrorCode::OutOfMemory) << small.message();
+    EXPECT_TRUE((*b)->build({&v, 1}, bvx::GridSpec::autoSized())) << "1e18 is placeable";
+}
+
 TEST(AutoGrid, NoTrianglesGiveOneCell) {
     auto b = bvx::Builder::create({});
     ASSERT_TRUE(b);

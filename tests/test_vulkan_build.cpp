@@ -458,6 +458,19 @@ TEST_F(VulkanBuildAuto, EmptyAndOverBudgetFrames) {
         EXPECT_EQ(g.message(), c.message());
         EXPECT_EQ(firstDifference(before, sVk->result()), "");
     }
+    // A scene no grid can hold (near 1e38): the same error naming that, automatic or fitted.
+    Soup far;
+    far.pos = {glm::vec3(1e38f), glm::vec3(1e38f, 1.1e38f, 1e38f), glm::vec3(1e38f, 1e38f, 1.1e38f)};
+    MeshView fv = far.view();
+    for (const GridSpec& spec : {GridSpec::autoSized(), GridSpec::fit(64)}) {
+        Status c = sCpu->build({&fv, 1}, spec);
+        Status g = sVk->build({&fv, 1}, spec);
+        ASSERT_FALSE(c.isOk());
+        ASSERT_FALSE(g.isOk());
+        EXPECT_EQ(g.code(), ErrorCode::InvalidArgument);
+        EXPECT_EQ(g.message(), c.message());
+        EXPECT_EQ(c.message().find("budget"), std::string::npos) << c.message();
+    }
     // And the builder goes on.
     expectAutoEqual({&v, 1}, GridSpec::autoSized(), "after a failure");
 }

@@ -2,6 +2,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <span>
 
 #include <glm/vec3.hpp>
@@ -14,8 +15,9 @@
 namespace bvx {
 
 struct Bounds {
-    glm::vec3 lo{1e30f};
-    glm::vec3 hi{-1e30f};
+    // Float's extremes, not 1e30: a vertex beyond 1e30 must not leave lo at the sentinel.
+    glm::vec3 lo{std::numeric_limits<float>::max()};
+    glm::vec3 hi{-std::numeric_limits<float>::max()};
     bool empty() const { return !(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z); }
     void extend(const glm::vec3& p);
 };
@@ -127,6 +129,11 @@ Result<AutoGrid> autoGrid(std::span<const MeshView> meshes, std::uint64_t memory
 // The error of an automatic grid that no cell size fits (OutOfMemory, naming the budget); the
 // same on both backends.
 Status autoGridBudgetError(std::uint64_t memoryBudget, std::uint64_t triangles);
+// The error of an automatic grid that no cell size fits: autoGridBudgetError when some cell size
+// 2^-38..2^62 places `bounds` (so only the budget is short); else an InvalidArgument saying no
+// grid can hold the scene, with the coordinate range a grid holds (e.g. vertices near 1e38).
+// Both backends report through it.
+Status autoGridError(const Bounds& bounds, std::uint64_t memoryBudget, std::uint64_t triangles);
 
 // Resolves any GridSpec against bounds / meshes.
 Result<FrameGrid> resolveFrameGrid(const GridSpec& spec, const Bounds& bounds);

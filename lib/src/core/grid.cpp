@@ -185,6 +185,14 @@ Result<GridDesc> fitGrid(const Bounds& b, std::uint32_t resolution) {
         g.origin[i] = center - off;
     }
     g.cellSize = cell;
+    if (!(cell <= 0x1p62f)) {  // validateGrid would name only the cell size
+        char msg[240];
+        std::snprintf(msg, sizeof msg,
+                      "scene bounds are too large for a fitted grid: an extent of %g needs cells of %g, more than the "
+                      "largest a grid has (2^62 = %g; %u sub-cells span at most %g)",
+                      double(e), double(cell), 0x1p62, resolution, 0x1p60 * double(resolution - 1));
+        return Status(ErrorCode::InvalidArgument, msg);
+    }
     if (Status s = validateGrid(g); !s) return s;
     return g;
 }
@@ -285,6 +293,46 @@ Status autoGridBudgetError(std::uint64_t budget, std::uint64_t triangles) {
                                               "estimateGridBytes) is larger; raise the budget");
 }
 
+namespace {
+// The origin-anchored grid of cell size 2^h over `b`, as anchorGrid computes it without its
+// errors: false when an axis needs more than `maxDim` cells or lies 2^30 cells or more from the
+// origin, or the cell keys reach 2^32.
+bool anchoredFits(const Bounds& b, int h, std::uint64_t& cells) {
+    const std::int64_t maxDim = layout::BVX_MAX_SUBCELLS_PER_AXIS / kBrickDim;  // the snap is exact
+    const float H = std::ldexp(1.0f, h);
+    cells = 1;
+    layout::uvec3 dims(1, 1, 1);
+    if (!b.empty()) {
+        const float pad = H * 0.125f;
+        for (int i = 0; i < 3; ++i) {
+            const float qa = std::floor(sdiv(b.lo[i] - pad, H)), qc = std::floor(sdiv(b.hi[i] + pad, H));
+            if (!(std::fabs(qa) < 1073741824.0f && std::fabs(qc) < 1073741824.0f)) return false;
+            const std::int64_t d = std::int64_t(qc) - std::int64_t(qa) + 1;
+            if (d > maxDim) return false;
+            dims[i] = std::uint32_t(d);
+            cells *= std::uint64_t(d);
+        }
+    }
+    return layout::bvxKeySpace(dims) < (std::uint64_t(1) << 32);
+}
+}  // namespace
+
+Status autoGridError(const Bounds& b, std::uint64_t budget, std::uint64_t triangles) {
+    std::uint64_t cells = 0;
+    for (int h = -38; h <= 62; ++h)
+        if (anchoredFits(b, h, cells)) return autoGridBudgetError(budget, triangles);
+    // No cell size places the scene, whatever the budget: say so, with the range a grid holds.
+    char msg[400];
+    std::snprintf(msg, sizeof msg,
+                  "automatic grid: no grid can hold the scene (bounds (%g, %g, %g) to (%g, %g, %g)): a grid has cells of "
+                  "at most 2^62 (%g), at most %u along an axis, within 2^30 cells of the origin, so it holds coordinates "
+                  "within +-2^92 (%g) spanning at most %g along an axis (fewer with 2^32 cell keys); scale or move the scene",
+                  double(b.lo.x), double(b.lo.y), double(b.lo.z), double(b.hi.x), double(b.hi.y), double(b.hi.z), 0x1p62,
+                  unsigned(layout::BVX_MAX_SUBCELLS_PER_AXIS / kBrickDim), 0x1p92,
+                  0x1p62 * double(layout::BVX_MAX_SUBCELLS_PER_AXIS / kBrickDim));
+    return Status(ErrorCode::InvalidArgument, msg);
+}
+
 Result<AutoGrid> autoGrid(const Bounds& b, const EdgeHistogram& edges, std::uint64_t budget) {
     AutoGrid a;
     a.medianBin = edges.medianBin();
@@ -294,27 +342,10 @@ Result<AutoGrid> autoGrid(const Bounds& b, const EdgeHistogram& edges, std::uint
     k = std::max(k, -39);
     a.medianEdge = std::ldexp(1.0f, k);
     int h = k + 1;  // H = 2^h = 2L: sub-cells of L / 2
-    const std::int64_t maxDim = layout::BVX_MAX_SUBCELLS_PER_AXIS / kBrickDim;  // the snap is exact
     for (;; ++h, ++a.doublings) {
-        if (h > 62)
-            return autoGridBudgetError(budget, edges.total);
-        const float H = std::ldexp(1.0f, h);
-        // The anchored grid's dims for H, as anchorGrid computes them, without its errors.
+        if (h > 62) return autoGridError(b, budget, edges.total);
         std::uint64_t cells = 1;
-        layout::uvec3 dims(1, 1, 1);
-        bool fits = true;
-        if (!b.empty()) {
-            const float pad = H * 0.125f;
-            for (int i = 0; i < 3 && fits; ++i) {
-                const float qa = std::floor(sdiv(b.lo[i] - pad, H)), qc = std::floor(sdiv(b.hi[i] + pad, H));
-                fits = std::fabs(qa) < 1073741824.0f && std::fabs(qc) < 1073741824.0f;
-                const std::int64_t d = fits ? std::int64_t(qc) - std::int64_t(qa) + 1 : maxDim + 1;
-                fits = fits && d <= maxDim;
-                dims[i] = fits ? std::uint32_t(d) : 1;
-                cells *= std::uint64_t(std::max<std::int64_t>(d, 1));
-            }
-        }
-        if (!fits || layout::bvxKeySpace(dims) >= (std::uint64_t(1) << 32) || h < -38) continue;
+        if (h < -38 || !anchoredFits(b, h, cells)) continue;
         const float est = estimateGridBytes(cells, edges, h);
         a.estimateBytes = est < 1.8e19f ? std::uint64_t(est) : UINT64_MAX;
         if (est <= float(budget)) break;

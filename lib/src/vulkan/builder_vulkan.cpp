@@ -42,6 +42,24 @@ std::string statusText(std::uint32_t status) {
     return s;
 }
 
+// The frame's finite bounds from the bounds pass's ordered keys (grid.comp's decodeKey), for the
+// host to name why an automatic grid failed exactly as the CPU backend does.
+Bounds decodeBounds(const FrameInfo& info) {
+    Bounds b;
+    if (info.boundsKeys[0] == 0xFFFFFFFFu) return b;  // no finite triangle
+    auto decode = [](std::uint32_t k) {
+        const std::uint32_t bits = (k & 0x80000000u) ? (k & 0x7FFFFFFFu) : ~k;
+        float v;
+        std::memcpy(&v, &bits, 4);
+        return v;
+    };
+    for (int i = 0; i < 3; ++i) {
+        b.lo[i] = decode(info.boundsKeys[i]);
+        b.hi[i] = decode(info.boundsKeys[3 + i]);
+    }
+    return b;
+}
+
 class VulkanBuilder final : public Builder {
 public:
     ~VulkanBuilder() override {
@@ -303,9 +321,14 @@ private:
             const std::uint32_t status = f.info.status;
             if ((status & BVX_STATUS_GRID) && spec.automatic()) {  // autoGrid's error (the only one an automatic grid has)
                 const std::uint64_t accepted = f.triangles - std::min(f.triangles, f.info.rejected);
-                return autoGridBudgetError(f.memoryBudget, accepted);
+                return autoGridError(decodeBounds(f.info), f.memoryBudget, accepted);
             }
             if (status & BVX_STATUS_GRID) {
+                // The CPU backend's own message where the host, from the same bounds, finds it.
+                if (spec.fitted)
+                    if (Result<GridDesc> g = fitGrid(decodeBounds(f.info), spec.resolution); !g) return g.status();
+                if (spec.anchored())
+                    if (Result<FrameGrid> g = anchorGrid(decodeBounds(f.info), spec.cellSize, spec.anchor); !g) return g.status();
                 const bool exact = spec.anchored() && exactSnap(spec.cellSize, spec.anchor);
                 return Status(ErrorCode::InvalidArgument,
                               "grid: the frame's " + std::string(spec.anchored() ? "anchored" : "fitted") + " grid is invalid (more than " +
