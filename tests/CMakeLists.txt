@@ -227,6 +227,12 @@ if(BRICKVOX_BUILD_TOOLS)
            ${BRICKVOX_ASSETS} ${CMAKE_CURRENT_BINARY_DIR}/bad-inputs)
   set_tests_properties(Cli.BadInputs PROPERTIES PASS_REGULAR_EXPRESSION "ok: [0-9]+ bad inputs" SKIP_REGULAR_EXPRESSION "^SKIP:"
                        TIMEOUT 600)
+  # A --check that compared nothing fails (exit 1): a camera that sees nothing, replayed rays that hit nothing.
+  set(expect ${PROJECT_SOURCE_DIR}/samples/anim_viewer/expect.sh)
+  add_test(NAME Cli.TraceCheckComparedNothing COMMAND sh ${expect} 1 "check FAILED: nothing was compared: none of the 256 rays compared hit anything"
+           $<TARGET_FILE:brickvox_cli> trace ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb --camera 0,0,5,0,0,10,0,1,0,50 --size 16x16 --check)
+  add_test(NAME Cli.TraceReplayCheckComparedNothing COMMAND sh -c "\"$0\" trace --size 4x4 --write-rays \"$1/nothing-rays.bin\" > /dev/null && sh \"$2\" 1 'check FAILED: nothing was compared: none of the 16 rays' \"$0\" trace \"$3\" --rays \"$1/nothing-rays.bin\" --hits \"$1/nothing-hits.bin\" --check"
+           $<TARGET_FILE:brickvox_cli> ${CMAKE_CURRENT_BINARY_DIR} ${expect} ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb)
   add_test(NAME Cli.BenchBadResolution COMMAND ${bvx} bench --scene builtin --resolution 64)
   set_tests_properties(Cli.BenchBadResolution PROPERTIES PASS_REGULAR_EXPRESSION "--resolution must be 128..1024, got 64")
   add_test(NAME Cli.BenchSceneHelp COMMAND ${bvx} bench --scene builtin --help)

@@ -43,6 +43,7 @@ gltf tiny.gltf $Z $Z $Z 3727c5ac $Z $Z $Z 3727c5ac $Z # a triangle 10 micrometre
 head -c 100 "$cesium" > truncated.glb
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99\n' > badindex.obj
 printf 'v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n' > nan.obj
+printf 'v 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 2 3\n' > point.obj # one triangle without area: no ray hits it
 printf 'v 1e38 1e38 1e38\nv 1e38 1.1e38 1e38\nv 1e38 1e38 1.1e38\nf 1 2 3\n' > far.obj
 printf 'BVXR' > short.bin
 # ref FILE URI [BYTELENGTH]: the one-triangle glTF with its buffer in an external file URI.
@@ -156,6 +157,11 @@ row "scene is a device (never ends)" "/dev/zero: is a character device, not a re
 row "scene is a directory" "adir: is a directory, not a regular file" trace "$dir/adir"
 row "ray file of 4 bytes" "short.bin: truncated header \(4 bytes" trace --rays "$dir/short.bin" --hits "$dir/h.bin"
 row "ray file is a FIFO" "fifo: is a FIFO, not a regular file" trace --rays "$dir/fifo" --hits "$dir/h.bin"
+# Exit 0 means something was built or compared: an empty grid, a validation or benchmark of nothing.
+row "voxelize --validate on an empty grid" "CesiumMan.glb: --validate: nothing to compare: the grid holds no occupied sub-cell \(4672 triangles accepted, 4672 wholly outside the grid" voxelize "$cesium" --grid 100,100,100,1,4,4,4 --validate
+row "voxelize with every triangle outside the grid" "CesiumMan.glb: nothing was built: the grid holds no occupied sub-cell" voxelize "$cesium" --grid 100,100,100,1,4,4,4
+row "voxelize --frames, every frame empty" "nothing was built: the grid holds no occupied sub-cell in any of the 3 frames" voxelize "$cesium" --grid 100,100,100,1,4,4,4 --frames 0:1:0.5
+row "bench of a scene no ray hits (no shadow rays to time)" "nothing to compare: 3072 primary rays, 0 shadow and 0 AO rays .*no time or ratio of rays never traced is reported" bench --scene "$dir/point.obj" --resolution 128 --repeat 1 --size 64x48 --no-openvdb
 # Files a glTF refers to: the model file's checks, before anything is read or allocated.
 row "glTF buffer URI names a FIFO (would block)" "fifo-buffer.gltf: buffer 0 \(uri 'buf.fifo'\): is a FIFO, not a regular file" voxelize "$dir/fifo-buffer.gltf"
 row "glTF buffer URI names a directory" "dir-buffer.gltf: buffer 0 \(uri 'buf.dir'\): is a directory, not a regular file" voxelize "$dir/dir-buffer.gltf"

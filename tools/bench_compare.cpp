@@ -234,6 +234,14 @@ int runBenchScene(int argc, char** argv) {
     const bvx::Brickmap& map = (*scene)->builder().result();
     progress.update("rays");
     const RaySets rays = makeRays(map, last.vertices, width, height, unsigned(*ao), threads);
+    // Shadow and AO rays start at primary hits: with none, their times and ratios would be of
+    // rays never traced, reported as measured.
+    if (rays.primary.empty() || rays.shadow.empty() || (*ao > 0 && rays.ao.empty())) {
+        progress.done();
+        return fail("nothing to compare: " + std::to_string(rays.primary.size()) + " primary rays, " + std::to_string(rays.shadow.size()) +
+                    " shadow and " + std::to_string(rays.ao.size()) + " AO rays (they start where primary rays hit): no time or ratio "
+                    "of rays never traced is reported (a scene without area, or a camera that does not see it)");
+    }
     progress.update("tracing primary rays");
     const TraceTimes tp = measureTrace(map, last, rays.primary, false, width, height, unsigned(*repeat), threads);
     progress.update("tracing shadow rays");

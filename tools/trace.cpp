@@ -58,7 +58,8 @@ const char* kHelp =
     "  --out FILE.png     write the picture (written to a temporary name, then renamed; replaces only a\n"
     "                     regular file)\n"
     "  --check            trace every primary ray also by brute force over all triangles; exit status 1\n"
-    "                     on any mismatch (other hit/miss, or another triangle farther than 2 eps)\n"
+    "                     on any mismatch (other hit/miss, or another triangle farther than 2 eps), or\n"
+    "                     when it compared nothing (no ray, all capped, or none hit in either tracer)\n"
     "  --time T           animated SCENE (glTF animation, or an OBJ cage with --subdiv): trace the\n"
     "                     frame at T seconds, deformed as `brickvox voxelize --time` does\n"
     "  --subdiv L         OBJ cage: subdivide to level L, 1..4 (with --time)\n"
@@ -132,6 +133,27 @@ std::uint64_t countMismatches(const bvx::GridDesc& g, std::span<const bvx::Ray> 
     return bad;
 }
 
+// Why a --check that found no mismatch still compared nothing (empty if it compared something):
+// no ray, every ray capped (skipped), or no ray that hit anything in either tracer.
+std::string nothingCompared(std::size_t rays, std::span<const bvx::Hit> got, std::span<const bvx::Hit> want) {
+    std::size_t compared = 0, hit = 0;
+    for (std::size_t i = 0; i < rays; ++i) {
+        if (got[i].flags & bvx::kCapped) continue;
+        ++compared;
+        hit += ((got[i].flags | want[i].flags) & bvx::kHit) != 0;
+    }
+    if (rays == 0) return "there are no rays";
+    if (compared == 0) return "all " + std::to_string(rays) + " rays were capped by --max-steps";
+    if (hit == 0) return "none of the " + std::to_string(compared) + " rays compared hit anything in either tracer (an empty grid, or a camera that does not see the scene)";
+    return {};
+}
+
+// A --check that compared nothing fails (exit 1, as a failed check): it shows nothing.
+int checkedNothing(const std::string& why) {
+    std::fprintf(stderr, "brickvox trace: check FAILED: nothing was compared: %s\n", why.c_str());
+    return 1;
+}
+
 double since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -155,7 +177,7 @@ int replayRays(const Args& args, const std::vector<bvx::Ray>& rays, const TraceF
     }
     const double ms = median(times), bestMs = *std::min_element(times.begin(), times.end());
     std::uint64_t mismatches = 0;
-    std::string first;
+    std::string first, vacuous;
     if (args.has("check")) {  // brute force: closest hits as countMismatches, any hits by hit/miss
         std::vector<bvx::Hit> bf(rays.size());
         bvx::TraceOptions bo = opt;
@@ -167,6 +189,7 @@ int replayRays(const Args& args, const std::vector<bvx::Ray>& rays, const TraceF
             for (std::size_t i = 0; i < rays.size(); ++i)
                 mismatches += !(hits[i].flags & bvx::kCapped) && (hits[i].flags & (bvx::kHit | bvx::kInvalid)) != (bf[i].flags & (bvx::kHit | bvx::kInvalid));
         }
+        if (mismatches == 0) vacuous = nothingCompared(rays.size(), hits, bf);
     }
     if (bvx::Status s = writeHitFile(args.get("hits"), hits); !s) return fail(s.message());
     const double mrays = ms > 0 ? double(st.rays) / (ms * 1e3) : 0.0;
@@ -185,10 +208,11 @@ int replayRays(const Args& args, const std::vector<bvx::Ray>& rays, const TraceF
                     (unsigned long long)st.rays, args.get("rays").c_str(), opt.anyHit ? "any hit" : "closest hit", (unsigned long long)st.hits,
                     (unsigned long long)st.capped, (unsigned long long)st.invalid, ms, mrays, args.get("hits").c_str());
         if (repeat > 1) std::printf("timing     median of %u traces; best %.2f ms\n", repeat, bestMs);
-        if (args.has("check"))
+        if (args.has("check") && vacuous.empty())
             std::printf("check %s: %llu mismatches%s%s\n", mismatches ? "FAILED" : "passed", (unsigned long long)mismatches, first.empty() ? "" : ": ",
                         first.c_str());
     }
+    if (!vacuous.empty()) return checkedNothing(vacuous);
     return mismatches == 0 ? 0 : 1;
 }
 }  // namespace
@@ -371,7 +395,7 @@ int runTrace(int argc, char** argv) {
     if (bvx::Status s = shade(sp, rays, hits, costs, trace, img, info); !s) return fail("shading failed: " + s.message());
 
     std::uint64_t mismatches = 0;
-    std::string firstMismatch;
+    std::string firstMismatch, vacuous;
     double checkMs = 0;
     if (args.has("check")) {
         if (!json) std::fprintf(stderr, "checking %zu rays by brute force over %zu triangles...\n", rays.size(), map->triangles.size());
@@ -382,6 +406,7 @@ int runTrace(int argc, char** argv) {
         if (bvx::Status s = bvx::traceRaysBruteForce(*map, rays, bf, bo); !s) return fail("brute-force check failed: " + s.message());
         checkMs = since(t0);
         mismatches = countMismatches(g, rays, hits, bf, firstMismatch);
+        if (mismatches == 0) vacuous = nothingCompared(rays.size(), hits, bf);
     }
     if (args.has("out"))
         if (bvx::Status s = writePng(args.get("out"), img); !s) return fail(s.message());
@@ -450,11 +475,12 @@ int runTrace(int argc, char** argv) {
             std::printf("secondary  %llu %s rays in %.2f ms: %.3f Mrays/s\n", (unsigned long long)info.secondaryRays,
                         mode == Mode::Shaded ? "shadow" : "ao", info.secondaryMs,
                         info.secondaryMs > 0 ? double(info.secondaryRays) / (info.secondaryMs * 1e3) : 0.0);
-        if (args.has("check"))
+        if (args.has("check") && vacuous.empty())
             std::printf("check      %s: %llu mismatches in %zu rays (%.0f ms)%s%s\n", mismatches ? "FAILED" : "passed",
                         (unsigned long long)mismatches, rays.size(), checkMs, firstMismatch.empty() ? "" : ": ", firstMismatch.c_str());
         if (args.has("out")) std::printf("wrote      %s (%s)\n", args.get("out").c_str(), toString(mode));
     }
+    if (!vacuous.empty()) return checkedNothing(vacuous);
     return mismatches == 0 && vkMessages == 0 ? 0 : 1;
 }
 

@@ -270,7 +270,7 @@ int runVoxelize(int argc, char** argv) {
     const bool many = times.size() > 1;
     if (many) j.value("input", source).value("backend", backend).value("device", builder->deviceName()).beginArray("frames");
     Progress progress;  // on a terminal only: "frame k/N" while each frame of --frames builds
-    std::size_t frameNo = 0;
+    std::size_t frameNo = 0, builtFrames = 0;
     for (double time : times) {
         if (many) progress.update("frame %zu/%zu (t=%g)", ++frameNo, times.size(), time);
         if (frames) {
@@ -284,6 +284,19 @@ int runVoxelize(int argc, char** argv) {
         progress.done();
         const bvx::Brickmap& map = builder->result();
         const bvx::BuildStats& st = builder->stats();
+        // Exit 0 means something was built: an empty grid is refused before it is exported or
+        // validated (a validation of nothing would "pass" having checked 0 voxels).
+        if (st.occupiedSubCells == 0) {
+            const std::string what = std::to_string(st.acceptedTriangles) + " triangles accepted, " +
+                                     std::to_string(st.outsideTriangles) + " wholly outside the grid, " +
+                                     std::to_string(st.rejectedTriangles) + " non-finite";
+            if (args.has("validate"))
+                return fail(source + (many ? " at t=" + fmtNum(time) : "") +
+                            ": --validate: nothing to compare: the grid holds no occupied sub-cell (" + what + ")");
+            if (!many) return fail(source + ": nothing was built: the grid holds no occupied sub-cell (" + what + ")");
+        } else {
+            ++builtFrames;
+        }
 #ifdef BRICKVOX_WITH_OPENVDB
         if (args.has("out") && !many) {
             bvx::VdbExportOptions o;
@@ -426,6 +439,8 @@ int runVoxelize(int argc, char** argv) {
         j.endObject();
         std::printf("%s\n", j.str().c_str());
     }
+    if (builtFrames == 0)
+        return fail(source + ": nothing was built: the grid holds no occupied sub-cell in any of the " + std::to_string(times.size()) + " frames");
     return valid && vkMessages == 0 ? 0 : 1;
 }
 

@@ -60,6 +60,9 @@ if(BRICKVOX_BUILD_TESTS)
   # The check can fail: a scene that does not move (speed 0) is caught.
   add_test(NAME Viewer.CheckCatchesStillScene
            COMMAND ${expect} 1 "nothing moves" ${viewer} --headless --frames 3 --size 160x90 --speed 0 --out ${vout}/still --check)
+  # ... and a check that compares nothing fails too: one frame has none before it to show motion.
+  add_test(NAME Viewer.CheckNeedsTwoFrames
+           COMMAND ${expect} 1 "check FAILED: no frame had one before it to compare with" ${viewer} --headless --frames 1 --size 64x36 --out ${vout}/one --check)
   # The windowed viewer under Xvfb, and a screenshot of the display.
   add_test(NAME Viewer.WindowedXvfb COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/xvfb_test.sh ${viewer} ${vout}/xvfb)
   # Bad input: exit 2 and a message naming the problem.

@@ -45,7 +45,9 @@ void printFrameLine(const FrameReport& r) {
 std::string checkFailures(const std::map<int, FrameReport>& reports, double minAgreement) {
     std::string f;
     int moving = 0, compared = 0;
+    std::uint64_t rays = 0;  // shadow and AO rays compared with the CPU tracer, all frames
     for (const auto& [frame, r] : reports) {
+        rays += r.check.shadowRays + r.check.aoRays;
         const std::string name = "frame " + std::to_string(frame);
         if (!r.checked) {
             f += name + " was not checked; ";
@@ -59,6 +61,10 @@ std::string checkFailures(const std::map<int, FrameReport>& reports, double minA
         if (r.check.aoAgreement() < minAgreement) f += name + " AO agreement " + pct(r.check.aoAgreement()) + "; ";
     }
     if (compared > 0 && moving == 0) f += "no frame's G-buffer differs from the one before (nothing moves); ";
+    // Agreement over no rays, or motion with no frame before, would pass without comparing anything.
+    if (reports.empty()) f += "no frame was rendered; ";
+    else if (rays == 0) f += "no shadow or AO ray was compared with the CPU tracer in any frame (nothing to check); ";
+    if (!reports.empty() && compared == 0) f += "no frame had one before it to compare with (motion is checked from --frames 2); ";
     return f;
 }
 
