@@ -38,7 +38,8 @@
 //     pulls in fdiv.glsl's fdivRn, which needs GL_EXT_shader_explicit_arithmetic_types_int64)
 //   Hit bvxTraceClosest(BvxTraceGrid g, Ray r, uint maxSteps)   closest hit in [r.tmin, r.tmax]
 //   Hit bvxTraceAny(BvxTraceGrid g, Ray r, uint maxSteps)       any hit in [r.tmin, r.tmax] (shadows)
-//     maxSteps: cap on cell + sub-cell steps, 0 = none; a capped ray returns flags BVX_CAPPED.
+//     maxSteps: cap on cell + sub-cell steps + triangle tests, 0 = none; a capped ray returns
+//     flags BVX_CAPPED.
 //     Rays with a non-finite origin/direction/tmin/tmax or a zero direction give BVX_INVALID.
 //   uint bvxLookupBrick(BvxTraceGrid g, ivec3 cell)   the brick of a coarse cell inside the grid,
 //     or BVX_EMPTY (a walk down the tree; brickMask[brick] then gives its sub-cells)
@@ -231,14 +232,19 @@ Hit bvxMissHit(uint flags) {
 bool bvxCapped(uint maxSteps) { return maxSteps != 0u && bvxSteps >= maxSteps; }
 
 // Tests the triangles of occupied sub-cell `sub` (its index in subTriBegin); true when a hit was
-// accepted (written to hit).
-bool bvxTestSubCell(BvxTraceGrid g, Ray r, bool anyHit, uint sub, float lo, float hi, inout Hit hit) {
+// accepted (written to hit) or the step cap was reached (BVX_CAPPED): each test is a step.
+bool bvxTestSubCell(BvxTraceGrid g, Ray r, bool anyHit, uint maxSteps, uint sub, float lo, float hi, inout Hit hit) {
     uint begin = bvxSubTriBegin[sub], end = bvxSubTriBegin[sub + 1u];
     float bestT = BVX_TRACE_INF, bestU = 0.0, bestV = 0.0;
     uint best = 0xFFFFFFFFu;
     for (uint i = begin; i < end; ++i) {
         uint tri = bvxBrickTris[i];
         if (tri >= g.triangles) continue;
+        if (bvxCapped(maxSteps)) {
+            hit.flags = BVX_CAPPED;
+            return true;
+        }
+        bvxSteps++;
         bvxTraceCost.z++;
         float t, u, v;
         if (!bvxIntersectTriangle(bvxTriangles[tri], t, u, v)) continue;
@@ -287,7 +293,7 @@ bool bvxWalkBrick(BvxTraceGrid g, Ray r, bool anyHit, uint maxSteps, uint b, ive
             precise float hi = tSubExit + bvxWeps;
             // Rank of s among the brick's occupied sub-cells: the set mask bits below it.
             int below = s < 32u ? bitCount(mask.x & ((1u << s) - 1u)) : bitCount(mask.x) + bitCount(mask.y & ((1u << (s - 32u)) - 1u));
-            if (bvxTestSubCell(g, r, anyHit, bvxBrickSubBegin[b] + uint(below), lo, hi, hit)) return true;
+            if (bvxTestSubCell(g, r, anyHit, maxSteps, bvxBrickSubBegin[b] + uint(below), lo, hi, hit)) return true;
         }
         if (tSubExit >= bvxT1) return true;
         int a = bvxArgMin3(tMaxF);

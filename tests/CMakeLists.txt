@@ -233,6 +233,11 @@ if(BRICKVOX_BUILD_TOOLS)
            $<TARGET_FILE:brickvox_cli> trace ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb --camera 0,0,5,0,0,10,0,1,0,50 --size 16x16 --check)
   add_test(NAME Cli.TraceReplayCheckComparedNothing COMMAND sh -c "\"$0\" trace --size 4x4 --write-rays \"$1/nothing-rays.bin\" > /dev/null && sh \"$2\" 1 'check FAILED: nothing was compared: none of the 16 rays' \"$0\" trace \"$3\" --rays \"$1/nothing-rays.bin\" --hits \"$1/nothing-hits.bin\" --check"
            $<TARGET_FILE:brickvox_cli> ${CMAKE_CURRENT_BINARY_DIR} ${expect} ${BRICKVOX_ASSETS}/gltf/CesiumMan/CesiumMan.glb)
+  # The step cap bounds triangle tests too: 10^6 coincident triangles in one brick, 4096 rays capped
+  # at 256 steps take milliseconds (uncapped, each ray tests every triangle: about 40 s here).
+  add_test(NAME Cli.TraceStepCapBoundsTriangleTests COMMAND sh -c "awk 'BEGIN { print \"v 0 0 0\\nv 1 0 0\\nv 0 1 0\"; for (i = 0; i < 1000000; i++) print \"f 1 2 3\" }' > \"$1/pile.obj\" && sh \"$2\" 0 'primary    4096 rays, 0 hits, [0-9]+ capped' \"$0\" trace \"$1/pile.obj\" --resolution 4 --size 64x64 --max-steps 256"
+           $<TARGET_FILE:brickvox_cli> ${CMAKE_CURRENT_BINARY_DIR} ${expect})
+  set_tests_properties(Cli.TraceStepCapBoundsTriangleTests PROPERTIES TIMEOUT 30)
   add_test(NAME Cli.BenchBadResolution COMMAND ${bvx} bench --scene builtin --resolution 64)
   set_tests_properties(Cli.BenchBadResolution PROPERTIES PASS_REGULAR_EXPRESSION "--resolution must be 128..1024, got 64")
   add_test(NAME Cli.BenchSceneHelp COMMAND ${bvx} bench --scene builtin --help)

@@ -238,6 +238,49 @@ TEST(Trace, OriginsInsideBricksAndOnFaces) {
     expectAgree(map, rays, "inside bricks");
 }
 
+// Coincident triangles: every one in the same sub-cell lists, so only counting triangle tests
+// toward the step cap bounds a ray's work (a 12 MB OBJ of 10^6 of them took over a minute a frame).
+Mesh coincident(std::uint32_t n) {
+    Mesh m;
+    m.name = "coincident";
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    for (std::uint32_t k = 0; k < n; ++k) m.indices.insert(m.indices.end(), {0u, 1u, 2u});
+    return m;
+}
+
+std::vector<Ray> downOnto(int n) {
+    std::vector<Ray> rays;
+    for (int i = 0; i < n; ++i) rays.push_back({{0.1f + 0.005f * float(i), 0.2f, 1.0f}, 0.0f, {0, 0, -1}, INFINITY});
+    return rays;
+}
+
+TEST(Trace, StepCapCountsTriangleTests) {
+    const Mesh m = coincident(20000);
+    const MeshView v = m.view();
+    const Brickmap map = buildCpu({&v, 1}, GridSpec::fit(16));
+    const std::vector<Ray> rays = downOnto(64);
+    std::vector<Hit> hits(rays.size());
+    std::vector<RayCost> cost(rays.size());
+    ASSERT_TRUE(traceRays(map, rays, hits, {}, nullptr, cost).isOk());
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        EXPECT_EQ(hits[i].flags, kHit) << i;
+        EXPECT_GE(cost[i].triangleTests, 20000u) << i;
+    }
+    for (bool any : {false, true}) {
+        TraceOptions cap;
+        cap.maxSteps = 100;
+        cap.anyHit = any;
+        TraceStats st;
+        ASSERT_TRUE(traceRays(map, rays, hits, cap, &st, cost).isOk());
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            EXPECT_LE(cost[i].cells + cost[i].subCells + cost[i].triangleTests, 100u) << i;
+            // Closest hit must test the whole list: capped. Any hit stops at the first: a hit.
+            EXPECT_EQ(hits[i].flags, any ? kHit : kCapped) << i;
+        }
+        EXPECT_LE(st.triangleTests, 100u * rays.size());
+    }
+}
+
 TEST(Trace, StepCapIsCountedNotAMiss) {
     LOAD_ASSET(scene, "gltf/Suzanne/Suzanne.gltf");
     const auto views = scene.views();
@@ -259,7 +302,7 @@ TEST(Trace, StepCapIsCountedNotAMiss) {
     }
     EXPECT_GT(n, rays.size() / 4);
     EXPECT_EQ(cs.capped, n);
-    EXPECT_LE(cs.cellsVisited + cs.subCellsVisited, rays.size());
+    EXPECT_LE(cs.cellsVisited + cs.subCellsVisited + cs.triangleTests, rays.size());
     // A cap above every ray's cost changes nothing.
     TraceOptions big;
     big.maxSteps = 100000;
@@ -276,7 +319,7 @@ TEST(Trace, StepCapIsCountedNotAMiss) {
     EXPECT_TRUE(traceRays(map, rays, full, {}, nullptr, fc).isOk());
     EXPECT_TRUE(traceRays(map, rays, mh, mid).isOk());
     for (std::size_t i = 0; i < rays.size(); ++i) {
-        const std::uint32_t cost = fc[i].cells + fc[i].subCells;
+        const std::uint32_t cost = fc[i].cells + fc[i].subCells + fc[i].triangleTests;
         if (cost <= 20) {
             EXPECT_EQ(0, std::memcmp(&mh[i], &full[i], sizeof(Hit))) << i;
         } else {

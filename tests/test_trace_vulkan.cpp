@@ -120,6 +120,24 @@ TEST_F(VulkanTrace, CapInvalidAndCameraRays) {
     TraceOptions cap;
     cap.maxSteps = 24;
     expectSame(views, GridSpec::fit(128), rays, cap, "capped at 24");
+    // Triangle tests count toward the cap on the GPU as on the CPU: 5,000 coincident triangles.
+    Mesh same;
+    same.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    for (int k = 0; k < 5000; ++k) same.indices.insert(same.indices.end(), {0u, 1u, 2u});
+    Mesh single;  // beside it, so that capped closest-hit rays leave some hits to compare
+    single.positions = {{2, 0, 0}, {3, 0, 0}, {2, 1, 0}};
+    single.indices = {0, 1, 2};
+    const MeshView sv[2] = {same.view(0), single.view(1)};
+    std::vector<Ray> down;
+    for (int i = 0; i < 32; ++i) down.push_back({{0.1f + 0.01f * float(i) + (i % 2 ? 2.0f : 0.0f), 0.2f, 1.0f}, 0.0f, {0, 0, -1}, INFINITY});
+    for (std::uint32_t steps : {0u, 50u, 4000u}) {
+        for (bool any : {false, true}) {
+            TraceOptions o;
+            o.maxSteps = steps;
+            o.anyHit = any;
+            expectSame(sv, GridSpec::fit(16), down, o, "coincident, cap " + std::to_string(steps) + (any ? " any" : ""));
+        }
+    }
 }
 
 TEST_F(VulkanTrace, EmptyBrickmap) {

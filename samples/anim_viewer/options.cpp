@@ -61,7 +61,7 @@ const char* usage() {
            "  --speed X, --time T  playback speed (default 1) and start time in seconds (default 0)\n"
            "  --resolution N|auto  sub-cells along the grid's longest axis (16..2048, default 256), or auto:\n"
            "                     sized by the triangles (GridSpec::autoSized, 256 MB budget)\n"
-           "  --max-steps N      traversal step cap per ray (0 = none, default 512)\n"
+           "  --max-steps N      step cap per ray: cells + sub-cells + triangle tests (0 = none, default 512)\n"
            "  --ao-samples N     ambient-occlusion rays per pixel (0..8, default 2)\n"
            "  --view MODE        lit, normals, ao, shadows, reflections, heat, cells, bricks\n"
            "  --no-vsync         present without waiting for vertical sync (mailbox or immediate)\n"

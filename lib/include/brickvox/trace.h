@@ -23,7 +23,10 @@ inline constexpr std::uint32_t kNoTriangle = 0xFFFFFFFFu;
 
 struct TraceOptions {
     bool anyHit = false;         // stop at the first accepted hit (shadow / occlusion rays)
-    std::uint32_t maxSteps = 0;  // cap on coarse cells + sub-cells visited per ray; 0 = no cap
+    // Cap on the work of one ray: coarse cells + sub-cells visited + triangles tested (RayCost's
+    // cells + subCells + triangleTests); 0 = no cap. Triangle tests count so that a list of many
+    // coincident triangles is bounded too, not only the walk.
+    std::uint32_t maxSteps = 0;
     unsigned threads = 0;        // CPU worker threads; 0 = hardware concurrency (results do not depend on it)
 };
 
@@ -50,7 +53,7 @@ struct RayCost {
 // overflows on every axis), or whose tmin/tmax is NaN gets flags = kInvalid (a miss). A triangle
 // whose test overflows float for a ray (a huge direction or origin: an infinite determinant or
 // distance) is not hit by it, in the tracer and the oracle alike. A ray that
-// reaches options.maxSteps gets kCapped, never a silent miss. Hits beyond the grid are not found:
+// reaches options.maxSteps (cells + sub-cells + triangle tests) gets kCapped, never a silent miss. Hits beyond the grid are not found:
 // triangles are listed only where they lie inside the grid.
 // Preconditions, checked (InvalidArgument, nothing written): out.size() >= rays.size(); `costs`
 // empty or costs.size() >= rays.size(). Not checked: `map` is a complete build result.

@@ -337,7 +337,7 @@ private:
             if (mask >> s & 1u) {
                 // Occupied sub-cell `first + rank`: the rank of s among the brick's set mask bits.
                 const std::uint32_t i = first + std::uint32_t(std::popcount(mask & ((std::uint64_t(1) << s) - 1)));
-                if (testSubCell(r, w, i, tSub - w.eps, tSubExit + w.eps, res)) return Outcome::Done;
+                if (testSubCell(r, w, i, tSub - w.eps, tSubExit + w.eps, steps, res)) return Outcome::Done;
             }
             if (tSubExit >= w.t1) return Outcome::Done;
             const int a = argMin3(tMaxF);
@@ -350,8 +350,9 @@ private:
     }
 
     // Tests the triangles of occupied sub-cell `i` (brickSubBegin numbering); true when a hit was
-    // accepted (written to res).
-    bool testSubCell(const Ray& r, const Walk& w, std::uint32_t i, float lo, float hi, RayResult& res) const {
+    // accepted (written to res) or the step cap was reached (kCapped): each test is a step, so a
+    // list of 10^6 coincident triangles costs no more than the cap.
+    bool testSubCell(const Ray& r, const Walk& w, std::uint32_t i, float lo, float hi, std::uint32_t& steps, RayResult& res) const {
         const std::uint32_t begin = mMap.subTriBegin[i], end = mMap.subTriBegin[i + 1];
         if (!w.sheared) {
             const float o[3] = {r.origin.x, r.origin.y, r.origin.z};
@@ -363,6 +364,11 @@ private:
         std::uint32_t best = kNoTriangle;
         for (std::uint32_t i = begin; i < end; ++i) {
             const std::uint32_t tri = mMap.brickTris[i];
+            if (steps >= mCap) {
+                res.hit.flags = kCapped;
+                return true;
+            }
+            ++steps;
             ++res.cost.triangleTests;
             float t, u, v;
             if (!intersectTriangle(mMap.triangles[tri], sh, t, u, v)) continue;
