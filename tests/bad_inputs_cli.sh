@@ -58,6 +58,7 @@ mkfifo buf.fifo || exit 1
 mkdir buf.dir || exit 1
 truncate -s 2G buf.huge || exit 1 # sparse: 2 GB that a reader would have to read whole
 head -c 20 /dev/zero > buf.short
+truncate -s 5G big.gltf || exit 1 # sparse: over the 4 GiB a model may have, refused before it is read
 ref fifo-buffer.gltf buf.fifo
 ref dir-buffer.gltf buf.dir
 ref huge-buffer.gltf buf.huge
@@ -163,6 +164,7 @@ row "voxelize with every triangle outside the grid" "CesiumMan.glb: nothing was 
 row "voxelize --frames, every frame empty" "nothing was built: the grid holds no occupied sub-cell in any of the 3 frames" voxelize "$cesium" --grid 100,100,100,1,4,4,4 --frames 0:1:0.5
 row "bench of a scene no ray hits (no shadow rays to time)" "nothing to compare: 3072 primary rays, 0 shadow and 0 AO rays .*no time or ratio of rays never traced is reported" bench --scene "$dir/point.obj" --resolution 128 --repeat 1 --size 64x48 --no-openvdb
 # Files a glTF refers to: the model file's checks, before anything is read or allocated.
+row "glTF model file of 5 GB" "big.gltf: larger than 4 GiB \(5368709120 bytes\)" voxelize "$dir/big.gltf"
 row "glTF buffer URI names a FIFO (would block)" "fifo-buffer.gltf: buffer 0 \(uri 'buf.fifo'\): is a FIFO, not a regular file" voxelize "$dir/fifo-buffer.gltf"
 row "glTF buffer URI names a directory" "dir-buffer.gltf: buffer 0 \(uri 'buf.dir'\): is a directory, not a regular file" voxelize "$dir/dir-buffer.gltf"
 row "glTF buffer of 36 bytes whose URI names a 2 GB file" "huge-buffer.gltf: buffer 0 \(uri 'buf.huge'\): the file is 2147483648 bytes, but the buffer's byteLength is 36" voxelize "$dir/huge-buffer.gltf"
@@ -207,8 +209,8 @@ row "bench --plot a FIFO" "--plot .*fifo: is a FIFO, not a directory" bench --sc
 [ -p fifo ] && [ -p out.vdb.tmp ] || { echo "FAIL: the FIFO was replaced"; fails=$((fails + 1)); }
 [ -d adir ] || { echo "FAIL: the directory was replaced"; fails=$((fails + 1)); }
 [ ! -e x.vdb ] || { echo "FAIL: x.vdb was written"; fails=$((fails + 1)); }
-# A buffer URI naming a 2 GB file or a FIFO is refused at once, not read (10 s and 2 GB) or waited on.
-for m in huge-buffer fifo-buffer; do
+# A buffer URI naming a 2 GB file or a FIFO, and a 5 GB model, are refused at once, not read (10 s and 2 GB) or waited on.
+for m in huge-buffer fifo-buffer big; do
     t0=$(date +%s%N)
     timeout 5 "$bvx" voxelize "$dir/$m.gltf" > /dev/null 2>&1
     ms=$((($(date +%s%N) - t0) / 1000000))

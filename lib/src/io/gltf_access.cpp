@@ -761,6 +761,10 @@ Status parseFile(const std::string& path, tinygltf::Model& model, std::vector<st
     namespace fs = std::filesystem;
     std::ifstream in;
     if (Status s = detail::openRegularFile(path, in); !s) return s;
+    // The size limit before the read, not after: a 5 GB file would be read whole to be refused.
+    std::error_code ec;
+    if (const std::uintmax_t size = fs::file_size(path, ec); !ec && size > std::numeric_limits<unsigned int>::max())
+        return Status(ErrorCode::Unsupported, path + ": larger than 4 GiB (" + std::to_string(size) + " bytes)");
     std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (in.bad()) return Status(ErrorCode::IoError, path + ": read failed");
     return parseBytes(bytes, path, fs::path(path).parent_path().string(), model, warnings);
