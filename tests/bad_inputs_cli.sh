@@ -46,6 +46,7 @@ printf 'v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n' > nan.obj
 printf 'v 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 2 3\n' > point.obj # one triangle without area: no ray hits it
 printf 'v 1e38 1e38 1e38\nv 1e38 1.1e38 1e38\nv 1e38 1e38 1.1e38\nf 1 2 3\n' > far.obj
 printf 'BVXR' > short.bin
+printf 'BVXR\001\000\000\000\000\000\000\000\000\000\000\000' > norays.bin # a well-formed ray file of 0 rays
 # ref FILE URI [BYTELENGTH]: the one-triangle glTF with its buffer in an external file URI.
 ref() {
     printf '%s\n' '{"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"scene":0,"nodes":[{"mesh":0}],' \
@@ -162,6 +163,7 @@ row "ray file is a FIFO" "fifo: is a FIFO, not a regular file" trace --rays "$di
 row "voxelize --validate on an empty grid" "CesiumMan.glb: --validate: nothing to compare: the grid holds no occupied sub-cell \(4672 triangles accepted, 4672 wholly outside the grid" voxelize "$cesium" --grid 100,100,100,1,4,4,4 --validate
 row "voxelize with every triangle outside the grid" "CesiumMan.glb: nothing was built: the grid holds no occupied sub-cell" voxelize "$cesium" --grid 100,100,100,1,4,4,4
 row "voxelize --frames, every frame empty" "nothing was built: the grid holds no occupied sub-cell in any of the 3 frames" voxelize "$cesium" --grid 100,100,100,1,4,4,4 --frames 0:1:0.5
+row "ray file of 0 rays (nothing to trace)" "norays.bin: the ray file holds 0 rays: nothing to trace" trace --rays "$dir/norays.bin" --hits "$dir/h.bin" --check
 row "bench of a scene no ray hits (no shadow rays to time)" "nothing to compare: 3072 primary rays, 0 shadow and 0 AO rays .*no time or ratio of rays never traced is reported" bench --scene "$dir/point.obj" --resolution 128 --repeat 1 --size 64x48 --no-openvdb
 # Files a glTF refers to: the model file's checks, before anything is read or allocated.
 row "glTF model file of 5 GB" "big.gltf: larger than 4 GiB \(5368709120 bytes\)" voxelize "$dir/big.gltf"

@@ -286,6 +286,8 @@ int runTrace(int argc, char** argv) {
         auto r = readRayFile(args.get("rays"));
         if (!r) return fail(r.status().message());
         fileRays = std::move(*r);
+        // Exit 0 means something was traced: a hit file of no rays is no result.
+        if (fileRays.empty()) return fail(args.get("rays") + ": the ray file holds 0 rays: nothing to trace");
     }
 
     const bool json = args.has("json");
