@@ -43,7 +43,27 @@ gltf tiny.gltf $Z $Z $Z 3727c5ac $Z $Z $Z 3727c5ac $Z # a triangle 10 micrometre
 head -c 100 "$cesium" > truncated.glb
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99\n' > badindex.obj
 printf 'v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n' > nan.obj
+printf 'v 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 2 3\n' > point.obj # one triangle without area: no ray hits it
+printf 'v 1e38 1e38 1e38\nv 1e38 1.1e38 1e38\nv 1e38 1e38 1.1e38\nf 1 2 3\n' > far.obj
 printf 'BVXR' > short.bin
+printf 'BVXR\001\000\000\000\000\000\000\000\000\000\000\000' > norays.bin # a well-formed ray file of 0 rays
+# ref FILE URI [BYTELENGTH]: the one-triangle glTF with its buffer in an external file URI.
+ref() {
+    printf '%s\n' '{"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"scene":0,"nodes":[{"mesh":0}],' \
+        '"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],' \
+        '"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"}],' \
+        '"bufferViews":[{"buffer":0,"byteLength":36}],' \
+        "\"buffers\":[{\"byteLength\":${3:-36},\"uri\":\"$2\"}]}" > "$1"
+}
+mkfifo buf.fifo || exit 1
+mkdir buf.dir || exit 1
+truncate -s 2G buf.huge || exit 1 # sparse: 2 GB that a reader would have to read whole
+head -c 20 /dev/zero > buf.short
+truncate -s 5G big.gltf || exit 1 # sparse: over the 4 GiB a model may have, refused before it is read
+ref fifo-buffer.gltf buf.fifo
+ref dir-buffer.gltf buf.dir
+ref huge-buffer.gltf buf.huge
+ref short-buffer.gltf buf.short
 mkfifo fifo out.vdb.tmp || exit 1
 mkdir adir || exit 1
 ln -s /dev/null devnull # a link to a device: replacing it must be refused (the link is what would go)
@@ -125,7 +145,10 @@ row "truncated .glb" "truncated.glb: Invalid glTF binary" voxelize "$dir/truncat
 row "NaN vertex (static)" "nan.gltf: mesh 'mesh0' primitive 0: vertex 1 has a non-finite world position" voxelize "$dir/nan.gltf"
 row "NaN vertex with --time" "nan.gltf: mesh 'mesh0#0': vertex 1 has a non-finite position" voxelize "$dir/nan.gltf" --time 0.5
 row "infinite vertex with --time (trace)" "inf.gltf: mesh 'mesh0#0': vertex 1 has a non-finite position" trace "$dir/inf.gltf" --time 0.5 --size 8x8
-row "FLT_MAX vertex with --time" "huge.gltf: build failed at t=0.5: automatic grid: no cell size fits the memory budget" voxelize "$dir/huge.gltf" --time 0.5
+row "FLT_MAX vertex with --time" "huge.gltf: build failed at t=0.5: automatic grid: no grid can hold the scene \(bounds \(0, 0, 0\) to \(3.40282e\+38, 1, 0\)\).*coordinates within \+-2\^92" voxelize "$dir/huge.gltf" --time 0.5
+row "OBJ vertices near 1e38 (no grid holds them)" "far.obj: build failed: automatic grid: no grid can hold the scene \(bounds \(1e\+38, 1e\+38, 1e\+38\) to \(1e\+38, 1.1e\+38, 1.1e\+38\)\)" voxelize "$dir/far.obj"
+row "OBJ vertices near 1e38 on the GPU" "far.obj: build failed: automatic grid: no grid can hold the scene \(bounds \(1e\+38, 1e\+38, 1e\+38\) to \(1e\+38, 1.1e\+38, 1.1e\+38\)\)" voxelize "$dir/far.obj" --backend vulkan
+row "OBJ vertices near 1e38, fitted grid" "far.obj: build failed: scene bounds are too large for a fitted grid: an extent of 1e\+37 needs cells of" trace "$dir/far.obj" --size 8x8
 row "FLT_MAX vertex, fitted grid" "huge.gltf: build failed: scene bounds are too large for a fitted grid" trace "$dir/huge.gltf" --size 8x8
 row "FLT_MAX vertex, 2 instances" "huge.gltf: --instances 2: the model's extent 3.40282e\+38 is too large to place the copies side by side" voxelize "$dir/huge.gltf" --instances 2
 row "OBJ face index out of range" "badindex.obj:4: face index 99 out of range" voxelize "$dir/badindex.obj"
@@ -135,6 +158,18 @@ row "scene is a device (never ends)" "/dev/zero: is a character device, not a re
 row "scene is a directory" "adir: is a directory, not a regular file" trace "$dir/adir"
 row "ray file of 4 bytes" "short.bin: truncated header \(4 bytes" trace --rays "$dir/short.bin" --hits "$dir/h.bin"
 row "ray file is a FIFO" "fifo: is a FIFO, not a regular file" trace --rays "$dir/fifo" --hits "$dir/h.bin"
+# Exit 0 means something was built or compared: an empty grid, a validation or benchmark of nothing.
+row "voxelize --validate on an empty grid" "CesiumMan.glb: --validate: nothing to compare: the grid holds no occupied sub-cell \(4672 triangles accepted, 4672 wholly outside the grid" voxelize "$cesium" --grid 100,100,100,1,4,4,4 --validate
+row "voxelize with every triangle outside the grid" "CesiumMan.glb: nothing was built: the grid holds no occupied sub-cell" voxelize "$cesium" --grid 100,100,100,1,4,4,4
+row "voxelize --frames, every frame empty" "nothing was built: the grid holds no occupied sub-cell in any of the 3 frames" voxelize "$cesium" --grid 100,100,100,1,4,4,4 --frames 0:1:0.5
+row "ray file of 0 rays (nothing to trace)" "norays.bin: the ray file holds 0 rays: nothing to trace" trace --rays "$dir/norays.bin" --hits "$dir/h.bin" --check
+row "bench of a scene no ray hits (no shadow rays to time)" "nothing to compare: 3072 primary rays, 0 shadow and 0 AO rays .*no time or ratio of rays never traced is reported" bench --scene "$dir/point.obj" --resolution 128 --repeat 1 --size 64x48 --no-openvdb
+# Files a glTF refers to: the model file's checks, before anything is read or allocated.
+row "glTF model file of 5 GB" "big.gltf: larger than 4 GiB \(5368709120 bytes\)" voxelize "$dir/big.gltf"
+row "glTF buffer URI names a FIFO (would block)" "fifo-buffer.gltf: buffer 0 \(uri 'buf.fifo'\): is a FIFO, not a regular file" voxelize "$dir/fifo-buffer.gltf"
+row "glTF buffer URI names a directory" "dir-buffer.gltf: buffer 0 \(uri 'buf.dir'\): is a directory, not a regular file" voxelize "$dir/dir-buffer.gltf"
+row "glTF buffer of 36 bytes whose URI names a 2 GB file" "huge-buffer.gltf: buffer 0 \(uri 'buf.huge'\): the file is 2147483648 bytes, but the buffer's byteLength is 36" voxelize "$dir/huge-buffer.gltf"
+row "glTF buffer file shorter than its byteLength" "short-buffer.gltf: buffer 0 \(uri 'buf.short'\): the file is 20 bytes, but the buffer's byteLength is 36" trace "$dir/short-buffer.gltf" --size 8x8
 # Outputs that are not regular files: refused before anything is built, nothing replaced.
 row "--out a link to /dev/null" "--out .*devnull: is a character device; only a regular file is replaced" voxelize --out "$dir/devnull"
 row "--out a FIFO" "--out .*fifo: is a FIFO; only a regular file is replaced" trace --out "$dir/fifo"
@@ -175,6 +210,13 @@ row "bench --plot a FIFO" "--plot .*fifo: is a FIFO, not a directory" bench --sc
 [ -p fifo ] && [ -p out.vdb.tmp ] || { echo "FAIL: the FIFO was replaced"; fails=$((fails + 1)); }
 [ -d adir ] || { echo "FAIL: the directory was replaced"; fails=$((fails + 1)); }
 [ ! -e x.vdb ] || { echo "FAIL: x.vdb was written"; fails=$((fails + 1)); }
+# A buffer URI naming a 2 GB file or a FIFO, and a 5 GB model, are refused at once, not read (10 s and 2 GB) or waited on.
+for m in huge-buffer fifo-buffer big; do
+    t0=$(date +%s%N)
+    timeout 5 "$bvx" voxelize "$dir/$m.gltf" > /dev/null 2>&1
+    ms=$((($(date +%s%N) - t0) / 1000000))
+    if [ "$ms" -lt 1000 ]; then echo "ok [$m.gltf refused in $ms ms]"; else echo "FAIL: $m.gltf took $ms ms"; fails=$((fails + 1)); fi
+done
 # The model 10 micrometres across validates (below OpenVDB's smallest voxel, so validated scaled by a power of two).
 if "$bvx" voxelize "$dir/tiny.gltf" --validate 2>&1 | grep -q "validation passed: missed 0, spurious 0"; then
     echo "ok [tiny model validates]"

@@ -60,6 +60,9 @@ if(BRICKVOX_BUILD_TESTS)
   # The check can fail: a scene that does not move (speed 0) is caught.
   add_test(NAME Viewer.CheckCatchesStillScene
            COMMAND ${expect} 1 "nothing moves" ${viewer} --headless --frames 3 --size 160x90 --speed 0 --out ${vout}/still --check)
+  # ... and a check that compares nothing fails too: one frame has none before it to show motion.
+  add_test(NAME Viewer.CheckNeedsTwoFrames
+           COMMAND ${expect} 1 "check FAILED: no frame had one before it to compare with" ${viewer} --headless --frames 1 --size 64x36 --out ${vout}/one --check)
   # The windowed viewer under Xvfb, and a screenshot of the display.
   add_test(NAME Viewer.WindowedXvfb COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/xvfb_test.sh ${viewer} ${vout}/xvfb)
   # Bad input: exit 2 and a message naming the problem.
@@ -69,6 +72,9 @@ if(BRICKVOX_BUILD_TESTS)
   add_test(NAME Viewer.BadOption COMMAND ${expect} 2 "--size: expected WxH" ${viewer} --size 10x --headless --frames 1 --out ${vout}/bad)
   add_test(NAME Viewer.SizeOverLimit COMMAND ${expect} 2 "--size: expected WxH with 16..8192" ${viewer} --size 9000x100 --headless --frames 1 --out ${vout}/bad)
   add_test(NAME Viewer.HeadlessNeedsFrames COMMAND ${expect} 2 "--headless needs --frames" ${viewer} --headless --out ${vout}/bad)
+  # Models by reference and without substance: a buffer that is a FIFO, a directory or 2 GB; no mesh; no animation.
+  add_test(NAME Viewer.BadModels COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bad_models_test.sh ${viewer} ${vout}/bad-models)
+  set_tests_properties(Viewer.BadModels PROPERTIES PASS_REGULAR_EXPRESSION "all bad models handled" TIMEOUT 300)
   add_test(NAME Viewer.NoDisplay COMMAND env -u DISPLAY -u WAYLAND_DISPLAY ${expect} 2 "--headless" ${viewer} --frames 1)
   set_tests_properties(Viewer.HeadlessBuiltinCheck Viewer.HeadlessCesiumManCheck Viewer.WindowedXvfb PROPERTIES TIMEOUT 600)
   set_tests_properties(Viewer.WindowedXvfb PROPERTIES COST 70)  # a long test: started first by ctest -jN
