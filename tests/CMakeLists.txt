@@ -252,7 +252,7 @@ if(BRICKVOX_BUILD_TOOLS)
   add_test(NAME Cli.BenchBadResolution COMMAND ${bvx} bench --scene builtin --resolution 64)
   set_tests_properties(Cli.BenchBadResolution PROPERTIES PASS_REGULAR_EXPRESSION "--resolution must be 128..1024, got 64")
   add_test(NAME Cli.BenchSceneHelp COMMAND ${bvx} bench --scene builtin --help)
-  set_tests_properties(Cli.BenchSceneHelp PROPERTIES PASS_REGULAR_EXPRESSION "usage: brickvox bench --scene crowd.subdiv.builtin.FILE")
+  set_tests_properties(Cli.BenchSceneHelp PROPERTIES PASS_REGULAR_EXPRESSION "usage: brickvox bench --scene crowd.subdiv.builtin.stadium.town.FILE")
   # The comparison's JSON keys on a small run (the built-in scene, small picture, no OpenVDB: seconds).
   add_test(NAME Cli.BenchSceneJson COMMAND ${bvx} bench --scene builtin --resolution 128 --repeat 1 --size 128x96 --no-openvdb --json)
   set_tests_properties(Cli.BenchSceneJson PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION

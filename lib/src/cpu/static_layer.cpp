@@ -71,6 +71,17 @@ Status StaticLayer::ensureEntries(const FrameParts& parts, const FrameGrid& grid
     map.grid = grid.grid;
     stageBricks(entries, map, &keys);
     if (Status s = stageFine(entries, threads, map); !s) return s;
+    // The map is what the frames merge: the entries and pieces go (the town: some 250 MB), their
+    // counts stay.
+    const std::uint64_t outside = entries.outside;
+    entries = CoarseEntries{};
+    entries.outside = outside;
+    for (auto* v : {&tris.pieces, &tris.extra}) *v = {};
+    tris.pieceCount = {};
+    tris.rejectedFlag = {};
+    tris.extraBegin = {};
+    tris.blockExtra = {};
+    tris.blockClipped = {};
     mGrid = grid;
     mEntriesValid = true;
     ++builds;

@@ -49,8 +49,8 @@ public:
     Bounds bounds;
     EdgeHistogram edges;
     bool hasEdges = false;
-    FrameTriangles tris;     // the static part's setup (records in part order)
-    CoarseEntries entries;   // its sorted entries (frame triangle indices)
+    FrameTriangles tris;     // the static part's setup: its records (in part order) and counts
+    CoarseEntries entries;   // its coarse stage's counts (the entries themselves are let go)
     Brickmap map;            // its bricks and lists (no `triangles`)
     std::vector<std::uint64_t> keys;  // its bricks' cell keys
     std::uint64_t builds = 0;  // times the entries were made (tests, statistics)
