@@ -19,21 +19,21 @@
 namespace {
 
 struct Options {
-    int buildings = 1000, tess = 10, characters = 20, frames = 10;
+    int buildings = 1000, tess = 10, characters = 20, frames = 16, warmup = 6;
     float cellSize = 0.5f;
     unsigned threads = 0;
     std::string assets = BRICKVOX_ASSETS;
 };
 
 const char* kHelp =
-    "usage: bench_static_world [--buildings N] [--tess T] [--characters N] [--frames N] [--cell-size H]\n"
-    "                          [--threads N] [--assets DIR]\n"
+    "usage: bench_static_world [--buildings N] [--tess T] [--characters N] [--frames N] [--warmup N]\n"
+    "                          [--cell-size H] [--threads N] [--assets DIR]\n"
     "Times the CPU build of a procedural town (N buildings of 10 T^2 triangles each and a ground of\n"
     "20000, static) with N CesiumMan characters walking (dynamic), per frame: with the static layer,\n"
-    "the characters alone, and a full build; prints medians from frame 2 on (frame 0 makes the layer,\n"
-    "frames 0 and 1 fill the builders' two results) and ratios. Defaults: 1000 buildings,\n"
-    "T = 10 (about 1M triangles), 20 characters, 10 frames (3..1000), cells of 0.5 (sub-cells of 0.125), all\n"
-    "threads, assets from $BRICKVOX_ASSETS or the build's ../shared/assets.\n"
+    "the characters alone, and a full build; prints the medians of the frames after the warm-up (frame 0\n"
+    "makes the layer; the first frames fault in the builders' results) and their ratios. Defaults: 1000\n"
+    "buildings, T = 10 (about 1M triangles), 20 characters, 16 frames of which 6 warm up, cells of 0.5\n"
+    "(sub-cells of 0.125), all threads, assets from $BRICKVOX_ASSETS or the build's ../shared/assets.\n"
     "exit status: 0 measured and equal, 1 a layered frame differed from the full build, 2 bad usage or input\n";
 
 double median(std::vector<double> v) {
@@ -64,7 +64,8 @@ int main(int argc, char** argv) {
         else if (a == "--tess" && intOk && n >= 1 && n <= 100) o.tess = int(n);
 
         else if (a == "--characters" && intOk && n <= 1000) o.characters = int(n);
-        else if (a == "--frames" && intOk && n >= 3 && n <= 1000) o.frames = int(n);
+        else if (a == "--frames" && intOk && n >= 1 && n <= 1000) o.frames = int(n);
+        else if (a == "--warmup" && intOk && n <= 1000) o.warmup = int(n);
         else if (a == "--threads" && intOk && n <= 1024) o.threads = unsigned(n);
         else if (a == "--cell-size" && (o.cellSize = std::strtof(v, &end), end && *end == 0 && o.cellSize > 0 && std::isfinite(o.cellSize))) {
         } else if (a == "--assets") o.assets = v;
@@ -90,6 +91,10 @@ int main(int argc, char** argv) {
     auto layered = bvx::Builder::create(desc), alone = bvx::Builder::create(desc), full = bvx::Builder::create(desc);
     if (!layered || !alone || !full) {
         std::fprintf(stderr, "bench_static_world: %s\n", layered.status().message().c_str());
+        return 2;
+    }
+    if (o.warmup >= o.frames) {
+        std::fprintf(stderr, "bench_static_world: --warmup %d leaves none of the %d frames to measure\n", o.warmup, o.frames);
         return 2;
     }
     const bvx::GridSpec spec = bvx::GridSpec::anchoredAt(o.cellSize);
@@ -130,8 +135,9 @@ int main(int argc, char** argv) {
                 std::fprintf(stderr, "bench_static_world: frame %d: %s\n", f, st.message().c_str());
                 return 2;
             }
-            // Frame 0 makes the layer; frames 0 and 1 first touch the pages of the builders' two results.
-            if (f >= 2) times->push_back(b->stats().hostMs);
+            // Frame 0 makes the layer; the first frames also fault in and grow the pages of the
+            // builders' two results (measured: frames 1-5 cost 2-15x the later ones in all three).
+            if (f >= o.warmup) times->push_back(b->stats().hostMs);
         }
         const bvx::Brickmap &a = (*layered)->result(), &b = (*full)->result();
         const bool same = a.cellTris == b.cellTris && a.brickTris == b.brickTris && a.brickCell == b.brickCell &&
