@@ -18,6 +18,7 @@ add_library(brickvox
   src/io/builtin_animated.cpp
   src/io/stadium.cpp
   src/io/town.cpp
+  src/io/output_file.cpp
   src/vulkan/builder_vulkan.cpp
   src/vulkan/frame.cpp
   src/vulkan/frame_record.cpp

@@ -238,6 +238,10 @@ if(BRICKVOX_BUILD_TOOLS)
            ${BRICKVOX_ASSETS} ${CMAKE_CURRENT_BINARY_DIR}/bad-inputs)
   set_tests_properties(Cli.BadInputs PROPERTIES PASS_REGULAR_EXPRESSION "ok: [0-9]+ bad inputs" SKIP_REGULAR_EXPRESSION "^SKIP:"
                        TIMEOUT 600)
+  # The output discipline (bvx::OutputFile): a full disk, links, outputs that are inputs.
+  add_test(NAME Cli.Outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/outputs_cli.sh $<TARGET_FILE:brickvox_cli>
+           ${BRICKVOX_ASSETS} ${CMAKE_CURRENT_BINARY_DIR}/outputs)
+  set_tests_properties(Cli.Outputs PROPERTIES PASS_REGULAR_EXPRESSION "ok: outputs" TIMEOUT 600)
   # A --check that compared nothing fails (exit 1): a camera that sees nothing, replayed rays that hit nothing.
   set(expect ${PROJECT_SOURCE_DIR}/samples/anim_viewer/expect.sh)
   add_test(NAME Cli.TraceCheckComparedNothing COMMAND sh ${expect} 1 "check FAILED: nothing was compared: none of the 256 rays compared hit anything"

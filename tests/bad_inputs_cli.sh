@@ -174,7 +174,6 @@ row "glTF buffer file shorter than its byteLength" "short-buffer.gltf: buffer 0 
 row "--out a link to /dev/null" "--out .*devnull: is a character device; only a regular file is replaced" voxelize --out "$dir/devnull"
 row "--out a FIFO" "--out .*fifo: is a FIFO; only a regular file is replaced" trace --out "$dir/fifo"
 row "--out a directory" "--out .*adir: is a directory; only a regular file is replaced" voxelize --out "$dir/adir"
-row "--out whose temporary name is a FIFO" "--out .*out.vdb: its temporary name .*out.vdb.tmp is a FIFO; remove it" voxelize --out "$dir/out.vdb"
 row "--out in a missing directory" "--out /nonexistent-dir/x.vdb: directory /nonexistent-dir does not exist" voxelize --out /nonexistent-dir/x.vdb
 row "--hits a directory" "--hits .*adir: is a directory; only a regular file is replaced" trace --rays "$dir/rays.bin" --hits "$dir/adir"
 row "--write-rays a link to /dev/null" "--write-rays .*devnull: is a character device" trace --write-rays "$dir/devnull"

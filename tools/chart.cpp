@@ -12,6 +12,8 @@
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 #include <stb/stb_easy_font.h>
 
+#include <brickvox/output_file.h>
+
 #include "input_limits.h"
 #pragma GCC diagnostic pop
 
@@ -73,9 +75,14 @@ bvx::Status save(const std::string& path, const Canvas& c) {
     std::error_code ec;
     const std::filesystem::path dir = std::filesystem::path(path).parent_path();
     if (!dir.empty()) std::filesystem::create_directories(dir, ec);
-    if (!stbi_write_png(path.c_str(), kW, kH, 3, c.rgb.data(), kW * 3))
-        return bvx::Status(bvx::ErrorCode::IoError, path + ": cannot write the PNG");
-    return bvx::Status::ok();
+    std::vector<std::uint8_t> png;  // encoded in memory, then written whole or not at all
+    auto append = [](void* ctx, void* data, int size) {
+        auto* v = static_cast<std::vector<std::uint8_t>*>(ctx);
+        v->insert(v->end(), static_cast<std::uint8_t*>(data), static_cast<std::uint8_t*>(data) + size);
+    };
+    if (!stbi_write_png_to_func(append, &png, kW, kH, 3, c.rgb.data(), kW * 3))
+        return bvx::Status(bvx::ErrorCode::IoError, path + ": cannot encode the PNG");
+    return bvx::writeFileAtomically(path, png);
 }
 
 void header(Canvas& c, const std::string& title, const std::string& note) {

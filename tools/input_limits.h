@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 #include <system_error>
 
 #include <unistd.h>
@@ -77,10 +79,25 @@ inline std::string checkInputFile(const std::string& path) {
     return {};
 }
 
-// An output file of `option`: written to a temporary name beside it and renamed over it, so it
-// must be a regular file if it exists (symbolic links followed: the link is what gets replaced,
-// but a link to a device is refused as the device), so must the temporary, and its directory
-// must exist.
+// An output file of `option`: written to a fresh temporary beside it and renamed over it
+// (bvx::OutputFile), so it must be a regular file if it exists (a symbolic link is what gets
+// replaced, but a link to a device is refused as the device), and its directory must exist.
+// An output that is the same file as one of `others` (inputs of the run, or its other outputs: the
+// option or role and the path of each): the message refusing it, else empty. Existing files are
+// compared by identity (a link or another spelling of the same file counts), others by path.
+inline std::string checkOutputDistinct(const std::string& option, const std::string& path,
+                                       const std::vector<std::pair<std::string, std::string>>& others) {
+    namespace fs = std::filesystem;
+    for (const auto& [what, other] : others) {
+        if (other.empty()) continue;
+        std::error_code ec;
+        const bool same = fs::exists(path, ec) && fs::exists(other, ec) ? fs::equivalent(path, other, ec)
+                                                                         : fs::weakly_canonical(path, ec) == fs::weakly_canonical(other, ec);
+        if (same && !ec) return option + " " + path + ": is the same file as " + what + " " + other + "; refusing to replace it";
+    }
+    return {};
+}
+
 inline std::string checkOutputFile(const std::string& option, const std::string& path) {
     namespace fs = std::filesystem;
     if (path.empty()) return option + " needs a file name, got ''";
@@ -88,16 +105,8 @@ inline std::string checkOutputFile(const std::string& option, const std::string&
     const auto st = fs::status(path, ec);
     if (!ec && st.type() != fs::file_type::not_found && st.type() != fs::file_type::regular)
         return option + " " + path + ": is " + std::string(fileKind(st.type())) + "; only a regular file is replaced";
-    // The temporary names the tools write first (FILE.tmp; .FILE.tmp for PNGs): a FIFO there would block.
+    // (The temporary is a fresh, random name made with O_EXCL | O_NOFOLLOW: bvx::OutputFile.)
     const fs::path parent = fs::path(path).parent_path();
-    std::string dotName = ".";  // (built by appends: GCC 12 warns falsely on "." + string)
-    dotName += fs::path(path).filename().string();
-    dotName += ".tmp";
-    for (const fs::path& tmp : {fs::path(path + ".tmp"), parent / dotName}) {
-        const auto ts = fs::status(tmp, ec);
-        if (!ec && ts.type() != fs::file_type::not_found && ts.type() != fs::file_type::regular)
-            return option + " " + path + ": its temporary name " + tmp.string() + " is " + std::string(fileKind(ts.type())) + "; remove it";
-    }
     if (!parent.empty()) {
         const auto ps = fs::status(parent, ec);
         if (ec || ps.type() == fs::file_type::not_found) return option + " " + path + ": directory " + parent.string() + " does not exist";

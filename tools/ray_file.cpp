@@ -9,6 +9,8 @@
 #include <fstream>
 #include <iterator>
 
+#include <brickvox/output_file.h>
+
 #include "input_limits.h"
 
 namespace bvxtool {
@@ -33,17 +35,7 @@ std::vector<unsigned char> header(const char magic[4], std::uint64_t count) {
 
 bvx::Status writeAll(const std::string& path, const std::vector<unsigned char>& bytes) {
     if (std::string e = checkOutputFile("output", path); !e.empty()) return bvx::Status(bvx::ErrorCode::InvalidArgument, e);
-    const std::string tmp = path + ".tmp";  // written aside, then renamed: no half-written file
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) return bvx::Status(bvx::ErrorCode::IoError, path + ": cannot create: " + std::strerror(errno));
-        out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-        if (!out.flush()) return bvx::Status(bvx::ErrorCode::IoError, path + ": write failed");
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) return bvx::Status(bvx::ErrorCode::IoError, path + ": cannot rename " + tmp + " to it: " + ec.message());
-    return bvx::Status::ok();
+    return bvx::writeFileAtomically(path, bytes);  // whole or not at all
 }
 
 // Reads `path` and checks its header against `magic` and the record size; returns the records' bytes.

@@ -10,6 +10,8 @@
 #include <glm/geometric.hpp>
 #include <stb/stb_image_write.h>  // implementation in libstb
 
+#include <brickvox/output_file.h>
+
 #include "input_limits.h"
 
 namespace bvxtool {
@@ -169,20 +171,15 @@ bvx::Status shade(const ShadeParams& p, std::span<const Ray> primary, std::span<
 bvx::Status writePng(const std::string& path, const Image& img) {
     namespace fs = std::filesystem;
     if (std::string e = checkOutputFile("--out", path); !e.empty()) return bvx::Status(bvx::ErrorCode::InvalidArgument, e);
-    const fs::path target(path);
-    std::string name = ".";  // (built by appends: GCC 12 warns falsely on "." + string)
-    name += target.filename().string();
-    name += ".tmp";
-    const fs::path tmp = target.parent_path() / name;
-    if (!stbi_write_png(tmp.string().c_str(), int(img.width), int(img.height), 3, img.rgb.data(), int(img.width * 3)))
-        return bvx::Status(bvx::ErrorCode::IoError, "cannot write " + tmp.string());
-    std::error_code ec;
-    fs::rename(tmp, target, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        return bvx::Status(bvx::ErrorCode::IoError, "cannot rename " + tmp.string() + " to " + path + ": " + ec.message());
-    }
-    return bvx::Status::ok();
+    // Encoded in memory, then written whole or not at all (bvx::OutputFile).
+    std::vector<std::uint8_t> png;
+    auto append = [](void* ctx, void* data, int size) {
+        auto* v = static_cast<std::vector<std::uint8_t>*>(ctx);
+        v->insert(v->end(), static_cast<std::uint8_t*>(data), static_cast<std::uint8_t*>(data) + size);
+    };
+    if (!stbi_write_png_to_func(append, &png, int(img.width), int(img.height), 3, img.rgb.data(), int(img.width * 3)))
+        return bvx::Status(bvx::ErrorCode::IoError, path + ": cannot encode the PNG");
+    return bvx::writeFileAtomically(path, png);
 }
 
 }  // namespace bvxtool

@@ -233,9 +233,19 @@ int runTrace(int argc, char** argv) {
     }
     if (args.positional().size() > 1) return fail("expected at most one SCENE, got " + std::to_string(args.positional().size()));
     if (!args.positional().empty() && args.positional()[0].empty()) return fail("SCENE is an empty file name");
-    for (const char* o : {"out", "write-rays", "hits"})
-        if (args.has(o))
-            if (std::string e = checkOutputFile(std::string("--") + o, args.get(o)); !e.empty()) return fail(e);
+    {
+        // Outputs: regular files (or new), none the same file as an input or another output.
+        std::vector<std::pair<std::string, std::string>> seen;
+        if (!args.positional().empty()) seen.push_back({"SCENE", args.positional()[0]});
+        if (args.has("rays")) seen.push_back({"--rays", args.get("rays")});
+        for (const char* o : {"out", "write-rays", "hits"})
+            if (args.has(o)) {
+                const std::string opt = std::string("--") + o;
+                if (std::string e = checkOutputFile(opt, args.get(o)); !e.empty()) return fail(e);
+                if (std::string e = checkOutputDistinct(opt, args.get(o), seen); !e.empty()) return fail(e);
+                seen.push_back({opt, args.get(o)});
+            }
+    }
     float animTime = 0;
     const bool animated = args.has("time");
     if (animated) {

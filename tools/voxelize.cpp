@@ -196,6 +196,8 @@ int runVoxelize(int argc, char** argv) {
     }
     if (args.has("out")) {
         if (std::string e = checkOutputFile("--out", args.get("out")); !e.empty()) return fail(e);
+        if (!args.positional().empty())
+            if (std::string e = checkOutputDistinct("--out", args.get("out"), {{"SCENE", args.positional()[0]}}); !e.empty()) return fail(e);
         if (args.has("frames")) return fail("--out writes one frame: it does not apply with --frames");
     }
     if (args.has("cells") && !args.has("out")) return fail("--cells applies with --out only");

@@ -5,13 +5,19 @@
 #include <cstdlib>
 
 #include <stb/stb_image_write.h>
+#include <brickvox/output_file.h>
 
 namespace viewer {
 
 bvx::Status writePng(const std::string& path, const Rgba8Image& img) {
-    if (!stbi_write_png(path.c_str(), int(img.width), int(img.height), 4, img.pixels.data(), int(img.width * 4)))
-        return bvx::Status(bvx::ErrorCode::IoError, path + ": cannot write the PNG file");
-    return bvx::Status::ok();
+    std::vector<std::uint8_t> png;  // encoded in memory, then written whole or not at all
+    auto append = [](void* ctx, void* data, int size) {
+        auto* v = static_cast<std::vector<std::uint8_t>*>(ctx);
+        v->insert(v->end(), static_cast<std::uint8_t*>(data), static_cast<std::uint8_t*>(data) + size);
+    };
+    if (!stbi_write_png_to_func(append, &png, int(img.width), int(img.height), 4, img.pixels.data(), int(img.width * 4)))
+        return bvx::Status(bvx::ErrorCode::IoError, path + ": cannot encode the PNG");
+    return bvx::writeFileAtomically(path, png);
 }
 
 Rgba8Image thumbnail(const Rgba8Image& img, std::uint32_t maxWidth) {

@@ -18,6 +18,8 @@
 // as the export's transform, without losing float precision to a far-away world origin.
 #include "brickvox/vdb.h"
 
+#include "brickvox/output_file.h"
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -162,8 +164,11 @@ std::string describe(const std::exception& e) {
 Status exportVdb(const Brickmap& map, const std::string& path, const VdbExportOptions& opts) {
     if (path.empty()) return Status(ErrorCode::InvalidArgument, "exportVdb: empty path");
     if (Status s = checkMap(map); !s) return s.prefixed(path + ": ");
-    const std::string tmp = path + ".tmp";
-    std::error_code ec;
+    // Written by OpenVDB (by name) into a fresh temporary, read back whole (its stream's write errors,
+    // a full disk, would otherwise pass unseen), then renamed over `path` (OutputFile).
+    auto out = OutputFile::create(path);
+    if (!out) return out.status();
+    const std::string tmp = out->temporaryPath();
     try {
         openvdb::initialize();
         const GridDesc& g = map.grid;
@@ -216,23 +221,23 @@ Status exportVdb(const Brickmap& map, const std::string& path, const VdbExportOp
             file.write(grids, fileMeta);
             file.close();
         }
+        {
+            openvdb::io::File check(tmp);
+            check.open(false);
+            const auto back = check.getGrids();
+            check.close();
+            if (!back || back->size() != grids.size())
+                return Status(ErrorCode::IoError, path + ": the VDB file read back has " + std::to_string(back ? back->size() : 0) +
+                                                      " grids, not " + std::to_string(grids.size()) + " (a write failed)");
+        }
     } catch (const std::bad_alloc&) {
-        std::filesystem::remove(tmp, ec);
         return Status(ErrorCode::OutOfMemory, path + ": out of memory while writing the VDB file");
     } catch (const std::exception& e) {
-        std::filesystem::remove(tmp, ec);
-        return Status(ErrorCode::IoError, path + ": " + describe(e));
+        return Status(ErrorCode::IoError, path + ": " + describe(e) + " (writing or reading back the VDB file)");
     } catch (...) {
-        std::filesystem::remove(tmp, ec);
         return Status(ErrorCode::IoError, path + ": unknown error while writing the VDB file");
     }
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        std::error_code ec2;
-        std::filesystem::remove(tmp, ec2);
-        return Status(ErrorCode::IoError, path + ": cannot rename " + tmp + " to it: " + ec.message());
-    }
-    return Status::ok();
+    return out->commit();
 }
 
 Result<ValidationCounts> validateOccupancy(const Brickmap& map) {
