@@ -68,8 +68,9 @@ mkfifo fifo out.vdb.tmp || exit 1
 mkdir adir || exit 1
 ln -s /dev/null devnull # a link to a device: replacing it must be refused (the link is what would go)
 
-# A good ray file for the --hits rows.
+# A good ray file for the --hits rows, and a model to name as an output.
 "$bvx" trace --size 8x8 --write-rays rays.bin > /dev/null 2>&1 || { echo "FAIL: cannot write a ray file"; exit 1; }
+cp "$assets/gltf/Box/Box.glb" box.glb || exit 1
 
 fails=0 rows=0
 [ "$table" = --table ] && printf '| input | command | what it gets |\n|---|---|---|\n'
@@ -174,6 +175,8 @@ row "glTF buffer file shorter than its byteLength" "short-buffer.gltf: buffer 0 
 row "--out a link to /dev/null" "--out .*devnull: is a character device; only a regular file is replaced" voxelize --out "$dir/devnull"
 row "--out a FIFO" "--out .*fifo: is a FIFO; only a regular file is replaced" trace --out "$dir/fifo"
 row "--out a directory" "--out .*adir: is a directory; only a regular file is replaced" voxelize --out "$dir/adir"
+row "--out that is the SCENE" "--out .*box.glb: is the same file as SCENE .*box.glb; refusing to replace it" voxelize "$dir/box.glb" --out "$dir/box.glb"
+row "--hits that is the --rays file" "--hits .*rays.bin: is the same file as --rays .*rays.bin; refusing to replace it" trace --rays "$dir/rays.bin" --hits "$dir/rays.bin"
 row "--out in a missing directory" "--out /nonexistent-dir/x.vdb: directory /nonexistent-dir does not exist" voxelize --out /nonexistent-dir/x.vdb
 row "--hits a directory" "--hits .*adir: is a directory; only a regular file is replaced" trace --rays "$dir/rays.bin" --hits "$dir/adir"
 row "--write-rays a link to /dev/null" "--write-rays .*devnull: is a character device" trace --write-rays "$dir/devnull"
