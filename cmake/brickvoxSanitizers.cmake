@@ -14,13 +14,13 @@
 #   runtime ("ASan runtime does not come first"): the script preloads the runtime first.
 # - ASan's detect_stack_use_after_return costs ~40% more CPU on the heavy tests (a fake frame per
 #   call): left at its default (off) to keep .ci/run within its time.
-# - TSan (not in CI: time): the internally multi-threaded and concurrently callable parts, i.e.
+# - TSan (in .ci/run): the internally multi-threaded and concurrently callable parts, i.e.
 #   the CPU builder's parallelBlocks stages, traceRays/traceRaysBruteForce with threads, builders and
 #   callers on distinct threads, SubdivSurface, DynamicScene on both backends:
 #     cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" \
 #       -DBRICKVOX_SANITIZE=thread -DBRICKVOX_BUILD_SAMPLES=OFF -DBRICKVOX_BUILD_BENCH=OFF
-#     cmake --build build-tsan -j2 --target test_build test_trace test_auto_grid test_naive_voxelizer test_subdiv test_dynamic_scene
-#     ctest --test-dir build-tsan -j2 -R '^(Build|Trace|Assets/TraceAssets|AutoGrid|NaiveVoxelizer|Subdiv|SubdivBadInput|SubdivObj|DynamicScene)\.'
+#     cmake --build build-tsan -j2 --target test_build test_trace test_auto_grid test_naive_voxelizer test_subdiv test_dynamic_scene test_static_layer
+#     ctest --test-dir build-tsan -j2 -R '^(Build|Trace|Assets/TraceAssets|AutoGrid|NaiveVoxelizer|Subdiv|SubdivBadInput|SubdivObj|DynamicScene|StaticLayer)\.'
 #   70 tests, clean (tsan.supp: TBB/OpenVDB only), ~2 min build + ~1.5 min on 2 cores.
 if(NOT BRICKVOX_SANITIZE)
   return()
