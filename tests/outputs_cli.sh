@@ -85,4 +85,9 @@ ln -s rays.bin rays-link.bin
 refuse "--hits a link to the --rays file" trace --rays rays-link.bin --hits rays.bin
 cmp -s model.glb model-before.glb || fail "the input was replaced"
 
+# A report to a full stdout (/dev/full) is an error, not a success with half a report.
+out=$("$bvx" voxelize "$model" --resolution 32 --json 2>&1 > /dev/full)
+rc=$?
+[ "$rc" -ne 0 ] && echo "$out" | grep -q "cannot write to standard output: No space left on device" || fail "stdout to /dev/full: exit $rc: $out"
+
 if [ "$fails" -eq 0 ]; then echo "ok: outputs"; else echo "FAIL: $fails output checks"; exit 1; fi

@@ -1,4 +1,5 @@
 // brickvox: the command-line tool. One subcommand per job.
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -35,7 +36,14 @@ int main(int argc, char** argv) {
     // No exception leaves a command: one line naming it, exit status 2 (a bad request or a failed
     // build, as the commands' own errors). The commands check their limits first; this is the net.
     try {
-        return run(argc, argv);
+        const int rc = run(argc, argv);
+        // What went to stdout (the report, --json) must have reached it: a full disk or a closed
+        // pipe is an error, not a success with half a report.
+        if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+            std::fprintf(stderr, "brickvox %s: cannot write to standard output: %s\n", cmd.c_str(), std::strerror(errno));
+            return rc == 0 ? 1 : rc;
+        }
+        return rc;
     } catch (const std::bad_alloc&) {
         std::fprintf(stderr, "brickvox %s: out of memory (the request is too large for this machine)\n", cmd.c_str());
     } catch (const std::exception& e) {

@@ -63,6 +63,9 @@ if(BRICKVOX_BUILD_TESTS)
   # ... and a check that compares nothing fails too: one frame has none before it to show motion.
   add_test(NAME Viewer.CheckNeedsTwoFrames
            COMMAND ${expect} 1 "check FAILED: no frame had one before it to compare with" ${viewer} --headless --frames 1 --size 64x36 --out ${vout}/one --check)
+  # Links inside --out DIR at the names of its frames are replaced, not written through.
+  add_test(NAME Viewer.OutDirLinksNotFollowed COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_links_test.sh ${viewer} ${vout}/links)
+  set_tests_properties(Viewer.OutDirLinksNotFollowed PROPERTIES PASS_REGULAR_EXPRESSION "ok: links in --out DIR not followed")
   # The windowed viewer under Xvfb, and a screenshot of the display.
   add_test(NAME Viewer.WindowedXvfb COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/xvfb_test.sh ${viewer} ${vout}/xvfb)
   # Bad input: exit 2 and a message naming the problem.

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -517,5 +519,11 @@ int main(int argc, char** argv) {
         return 0;
     }
     viewer::App app;
-    return app.run(opt);
+    const int rc = app.run(opt);
+    // The report (--json) must have reached stdout: a full disk or a closed pipe is an error.
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+        std::fprintf(stderr, "brickvox-viewer: cannot write to standard output: %s\n", std::strerror(errno));
+        return rc == 0 ? 1 : rc;
+    }
+    return rc;
 }
