@@ -37,7 +37,6 @@ add_library(brickvox
   src/io/gltf_access.cpp
   src/anim/gltf_anim.cpp
   src/anim/animation.cpp
-  src/anim/skin_vulkan.cpp
 )
 include(src/vulkan/vulkan.cmake)
 add_dependencies(brickvox brickvox_shaders)

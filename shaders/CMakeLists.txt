@@ -47,7 +47,6 @@ brickvox_shader(assemble assemble.comp)
 brickvox_shader(deform deform.comp)
 brickvox_shader(trace trace.comp)
 brickvox_shader(subdiv subdiv.comp)
-brickvox_shader(skin skin.comp)
 # Radix sort (lib/src/vulkan/radix_sort.cpp): one source, a variant per pass.
 brickvox_shader(radix_args radix.comp RADIX_MODE=0)
 brickvox_shader(radix_hist radix.comp RADIX_MODE=1)

@@ -189,7 +189,6 @@ if(BRICKVOX_WITH_OPENVDB)
   target_link_libraries(test_animation PRIVATE brickvox::vdb)
   target_compile_definitions(test_animation PRIVATE BVX_TEST_VDB=1)
 endif()
-brickvox_test(test_skin_vulkan)
 
 if(BRICKVOX_BUILD_TOOLS)
   # Animated input through the command line: a skinned frame on the GPU, validated with the CPU-deformed

@@ -12,12 +12,14 @@
 #include "brickvox/io.h"
 #include "brickvox/trace.h"
 #include "brickvox/trace_vulkan.h"
+#include "soup.h"
 #include "trace_rays.h"
 #include "vk_test.h"
 #include "vulkan/builder_context.h"
 #include "vulkan/context.h"
 
 using namespace bvx;
+using bvxtest::Soup;
 
 namespace {
 
@@ -215,3 +217,81 @@ TEST_F(VulkanTrace, BadArguments) {
 }
 
 }  // namespace
+
+// An engine binds the ten result ranges as the header documents them, as they are: every range is
+// non-empty (a count of 0 still spans kMinRangeBytes), for a one-level map (no nodeRecords), a
+// multi-level one and an empty frame, on the record path too; the validation layer judges the writes.
+TEST_F(VulkanTrace, ResultRangesBindAsTheyAre) {
+    auto ctx = vk::builderContext(*sVk);
+    ASSERT_NE(ctx, nullptr);
+    VkDevice dev = ctx->device();
+    VkDescriptorSetLayoutBinding bindings[10];
+    for (std::uint32_t i = 0; i < 10; ++i) bindings[i] = {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+    VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    li.bindingCount = 10;
+    li.pBindings = bindings;
+    VkDescriptorSetLayout layout = VK_NULL_HANDLE;
+    ASSERT_EQ(vkCreateDescriptorSetLayout(dev, &li, nullptr, &layout), VK_SUCCESS);
+    VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 10};
+    VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    pi.maxSets = 1;
+    pi.poolSizeCount = 1;
+    pi.pPoolSizes = &ps;
+    VkDescriptorPool pool = VK_NULL_HANDLE;
+    ASSERT_EQ(vkCreateDescriptorPool(dev, &pi, nullptr, &pool), VK_SUCCESS);
+    VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    ai.descriptorPool = pool;
+    ai.descriptorSetCount = 1;
+    ai.pSetLayouts = &layout;
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    ASSERT_EQ(vkAllocateDescriptorSets(dev, &ai, &set), VK_SUCCESS);
+
+    Soup one;  // one triangle: a one-level tree, no nodeRecords
+    one.pos = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    const Scene builtin = builtinScene();
+    const auto views = builtin.views();
+    Soup outside = one;  // all outside a fixed grid: no entries, no bricks
+    for (auto& p : outside.pos) p += glm::vec3(100.0f);
+    const MeshView ov = outside.view(), oneView = one.view();
+    struct Case {
+        const char* what;
+        std::vector<MeshView> meshes;
+        GridSpec spec;
+        std::uint32_t minLevels;
+    } cases[] = {{"one level", {oneView}, GridSpec::fit(16), 1},
+                 {"several levels", views, GridSpec::fit(2048), 2},
+                 {"empty", {ov}, GridSpec::fixed(GridDesc{{0, 0, 0}, 1.0f, {4, 4, 4}, 0}), 1}};
+    for (const Case& c : cases) {
+        ASSERT_TRUE(sVk->build(c.meshes, c.spec).isOk()) << c.what;
+        const VulkanBrickmapBuffers& b = *sVk->vulkanBuffers();
+        EXPECT_GE(layout::bvxTreeLevels(b.grid.dims), c.minLevels) << c.what;
+        if (c.minLevels == 1 && std::string(c.what) == "one level") EXPECT_EQ(b.nodes, 0u) << c.what;
+        const VulkanBufferRange* r[10] = {&b.topNodes, &b.cellTriBegin, &b.cellTris,        &b.brickCell,   &b.brickMask,
+                                          &b.brickSubBegin, &b.brickTris, &b.triangleRecords, &b.subTriBegin, &b.nodeRecords};
+        VkDescriptorBufferInfo info[10];
+        VkWriteDescriptorSet w[10];
+        for (std::uint32_t i = 0; i < 10; ++i) {
+            EXPECT_GT(r[i]->size, 0u) << c.what << ": range " << i << " is empty";
+            info[i] = {r[i]->buffer, r[i]->offset, r[i]->size};  // as handed out: no VK_WHOLE_SIZE
+            w[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+            w[i].dstSet = set;
+            w[i].dstBinding = i;
+            w[i].descriptorCount = 1;
+            w[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            w[i].pBufferInfo = &info[i];
+        }
+        vkUpdateDescriptorSets(dev, 10, w, 0, nullptr);
+        EXPECT_EQ(bvxtest::validationMessages().load(), 0) << c.what;
+        // The host copy still has the exact sizes.
+        const Brickmap& m = sVk->result();
+        EXPECT_EQ(m.nodes.size(), b.nodes) << c.what;
+        EXPECT_EQ(m.cellTris.size(), b.cellEntries) << c.what;
+        EXPECT_EQ(m.brickCell.size(), b.bricks) << c.what;
+        EXPECT_EQ(m.topNodes.size(), std::size_t(layout::bvxTopDims(m.grid.dims, layout::bvxTreeLevels(m.grid.dims)).x) *
+                                         layout::bvxTopDims(m.grid.dims, layout::bvxTreeLevels(m.grid.dims)).y *
+                                         layout::bvxTopDims(m.grid.dims, layout::bvxTreeLevels(m.grid.dims)).z)
+            << c.what;
+    }
+    vkDestroyDescriptorPool(dev, pool, nullptr);
+    vkDestroyDescriptorSetLayout(dev, layout, nullptr);
+}

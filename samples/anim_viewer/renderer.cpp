@@ -47,7 +47,7 @@ void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags srcStage, VkAccessF
 }
 
 VkDescriptorBufferInfo bufferInfo(const bvx::VulkanBufferRange& r) {
-    return {r.buffer, r.offset, r.size ? r.size : VK_WHOLE_SIZE};
+    return {r.buffer, r.offset, r.size};  // the builder's ranges are never empty
 }
 
 }  // namespace

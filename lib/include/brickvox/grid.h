@@ -140,7 +140,4 @@ Status autoGridError(const Bounds& bounds, std::uint64_t memoryBudget, std::uint
 Result<FrameGrid> resolveFrameGrid(const GridSpec& spec, const Bounds& bounds);
 Result<FrameGrid> resolveFrameGrid(const GridSpec& spec, std::span<const MeshView> meshes);
 
-// Resolves a GridSpec against the frame's meshes.
-Result<GridDesc> resolveGrid(const GridSpec& spec, std::span<const MeshView> meshes);
-
 }  // namespace bvx

@@ -54,8 +54,9 @@ void pinVulkanModules();
 namespace bvx {
 
 // One result buffer of the Vulkan backend: bind [offset, offset + size) of `buffer` as a storage
-// buffer; its elements are as in brickvox_layout.h / Brickmap. An empty list has size 0, which a
-// descriptor cannot name: bind VK_WHOLE_SIZE then (the buffer itself is never empty).
+// buffer; its elements are as in brickvox_layout.h / Brickmap. The builder's ranges are never empty,
+// so each binds as it is: a list with no elements (a one-level tree's nodeRecords, an empty frame's
+// lists) spans 16 bytes that hold nothing; its count (VulkanBrickmapBuffers) is 0.
 struct VulkanBufferRange {
     VkBuffer buffer = VK_NULL_HANDLE;
     VkDeviceSize offset = 0;

@@ -392,10 +392,4 @@ Result<FrameGrid> resolveFrameGrid(const GridSpec& spec, std::span<const MeshVie
     return resolveFrameGrid(spec, computeBounds(meshes));
 }
 
-Result<GridDesc> resolveGrid(const GridSpec& spec, std::span<const MeshView> meshes) {
-    Result<FrameGrid> f = resolveFrameGrid(spec, meshes);
-    if (!f) return f.status();
-    return f->grid;
-}
-
 }  // namespace bvx

@@ -129,7 +129,7 @@ struct VulkanTracer::Impl {
         const layout::uvec3 top = layout::bvxTopDims(map.grid.dims, layout::bvxTreeLevels(map.grid.dims));
         const VkDeviceSize need[kMapBindings] = {VkDeviceSize(top.x) * top.y * top.z * sizeof(TreeNode), (VkDeviceSize(map.bricks) + 1) * 4,
                                                  VkDeviceSize(map.cellEntries) * 4,
-                                                 VkDeviceSize(map.bricks) * 4, VkDeviceSize(map.bricks) * 8,
+                                                 VkDeviceSize(map.bricks) * 8, VkDeviceSize(map.bricks) * 8,
                                                  (VkDeviceSize(map.bricks) + 1) * 4, VkDeviceSize(map.subCellEntries) * 4,
                                                  VkDeviceSize(map.triangles) * sizeof(TriRecord),
                                                  (VkDeviceSize(map.occupiedSubCells) + 1) * 4, VkDeviceSize(map.nodes) * sizeof(TreeNode)};

@@ -457,7 +457,12 @@ private:
         mCurrent = int(slot);
         mDownloaded = false;
         const FrameResources& f = mFrames[slot];
-        auto range = [&](std::uint32_t b, VkDeviceSize bytes) { return VulkanBufferRange{f.buffers[b].buffer, 0, bytes}; };
+        // Never empty, so that each range binds as it is (Vulkan refuses a descriptor of size 0): an
+        // exact range whose count is 0 spans kMinRangeBytes the shaders do not read (every buffer has
+        // at least that, and nodeRecords the node capacity, beyond their contents).
+        auto range = [&](std::uint32_t b, VkDeviceSize bytes) {
+            return VulkanBufferRange{f.buffers[b].buffer, 0, std::max<VkDeviceSize>(bytes, kMinRangeBytes)};
+        };
         mBuffers = VulkanBrickmapBuffers{};
         mBuffers.frameInfo = range(BVX_B_INFO, sizeof(FrameInfo));
         mBuffers.frameIndex = f.frameIndex;
@@ -478,7 +483,8 @@ private:
             const std::uint64_t nodes = std::min<std::uint64_t>(I.nodes, f.capacity.nodeCap);
             mBuffers.nodes = std::uint32_t(nodes);
             mBuffers.topNodes = range(BVX_B_TREE, std::uint64_t(top.x) * top.y * top.z * sizeof(TreeNode));
-            mBuffers.nodeRecords = VulkanBufferRange{f.buffers[BVX_B_TREE].buffer, kTopBytes, nodes * sizeof(TreeNode)};
+            mBuffers.nodeRecords = VulkanBufferRange{f.buffers[BVX_B_TREE].buffer, kTopBytes,
+                                                     std::max<VkDeviceSize>(nodes * sizeof(TreeNode), kMinRangeBytes)};
             mBuffers.cellTriBegin = range(BVX_B_CELL_TRI_BEGIN, (bricks + 1) * 4);
             mBuffers.cellTris = range(BVX_B_CELL_TRIS, entries * 4);
             mBuffers.brickCell = range(BVX_B_BRICK_CELL, bricks * 8);
@@ -516,10 +522,23 @@ private:
                                             &mBuffers.brickTris, &mBuffers.triangleRecords, &mBuffers.subTriBegin,
                                             &mBuffers.nodeRecords};
         constexpr int kParts = int(std::size(parts));
+        // The bytes each holds (the ranges span at least kMinRangeBytes, also where the count is 0).
+        const VulkanBrickmapBuffers& c = mBuffers;
+        const uvec3 topDims = bvxTopDims(c.grid.dims, bvxTreeLevels(c.grid.dims));
+        const VkDeviceSize exact[kParts] = {VkDeviceSize(topDims.x) * topDims.y * topDims.z * sizeof(TreeNode),
+                                            (VkDeviceSize(c.bricks) + 1) * 4,
+                                            VkDeviceSize(c.cellEntries) * 4,
+                                            VkDeviceSize(c.bricks) * 8,
+                                            VkDeviceSize(c.bricks) * 8,
+                                            (VkDeviceSize(c.bricks) + 1) * 4,
+                                            VkDeviceSize(c.subCellEntries) * 4,
+                                            VkDeviceSize(c.triangles) * sizeof(TriRecord),
+                                            (VkDeviceSize(c.occupiedSubCells) + 1) * 4,
+                                            VkDeviceSize(c.nodes) * sizeof(TreeNode)};
         VkDeviceSize total = 0, offsets[kParts];
         for (int i = 0; i < kParts; ++i) {
             offsets[i] = total;
-            total += (parts[i]->size + 15) / 16 * 16;
+            total += (exact[i] + 15) / 16 * 16;
         }
         if (!mStaging.buffer || mStaging.size < total) {
             destroyBuffer(*mCtx, mStaging);
@@ -530,16 +549,16 @@ private:
         VkCommandBuffer cmd = mSubmitter->begin();
         if (cmd == VK_NULL_HANDLE) return Status(ErrorCode::DeviceError, "the builder's command buffer is still in use");
         for (int i = 0; i < kParts; ++i) {
-            if (parts[i]->size == 0) continue;
-            VkBufferCopy c{parts[i]->offset, offsets[i], parts[i]->size};
-            vkCmdCopyBuffer(cmd, parts[i]->buffer, mStaging.buffer, 1, &c);
+            if (exact[i] == 0) continue;
+            VkBufferCopy copy{parts[i]->offset, offsets[i], exact[i]};
+            vkCmdCopyBuffer(cmd, parts[i]->buffer, mStaging.buffer, 1, &copy);
         }
         memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
         if (Status s = mSubmitter->submitAndWait(); !s) return s;
         const auto* base = static_cast<const std::uint8_t*>(mStaging.mapped);
         auto take = [&](auto& vec, int i) {
             using T = typename std::remove_reference_t<decltype(vec)>::value_type;
-            vec.resize(parts[i]->size / sizeof(T));
+            vec.resize(exact[i] / sizeof(T));
             if (!vec.empty()) std::memcpy(vec.data(), base + offsets[i], vec.size() * sizeof(T));
         };
         Brickmap m;

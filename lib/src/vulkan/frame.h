@@ -34,6 +34,9 @@ inline constexpr const char* kPassNames[kStamps - 1] = {"grid", "setup", "coarse
 // Every frame buffer has this many bytes past its capacity, filled with kGuardWord when the buffer
 // is made: a guard band that no pass may touch (checked by the tests after overflowing frames).
 inline constexpr VkDeviceSize kGuardBytes = 64;
+// The smallest range VulkanBrickmapBuffers hands out (a count of 0 still binds): every frame buffer
+// has at least these bytes before its guard band.
+inline constexpr VkDeviceSize kMinRangeBytes = 16;
 inline constexpr std::uint32_t kGuardWord = 0xB0B0B0B0u;  // start, after setup, coarse, bricks, fine
 inline constexpr std::uint32_t kScanSets = 5;
 // The tree binding (BVX_B_TREE) holds topNodes (BVX_TOP_MAX TreeNodes), then the lower levels'.
