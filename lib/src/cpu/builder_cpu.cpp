@@ -32,6 +32,17 @@ public:
 private:
     using clock = std::chrono::steady_clock;
 
+    // Records each stage's wall time into the frame's statistics, from the end of the stage before.
+    struct Laps {
+        BuildStats& st;
+        clock::time_point t0;
+        void operator()(const char* stage) {
+            const auto t1 = clock::now();
+            st.stages.push_back({stage, std::chrono::duration<double, std::milli>(t1 - t0).count()});
+            t0 = t1;
+        }
+    };
+
     // The frame's grid from its bounds (and, for an automatic grid, its edge histogram).
     Result<FrameGrid> frameGrid(const GridSpec& spec, const Bounds& bounds, const EdgeHistogram& edges, BuildStats& st) const {
         if (!spec.automatic()) return resolveFrameGrid(spec, bounds);
@@ -56,13 +67,8 @@ private:
 
     Status buildFull(std::span<const MeshView> meshes, const GridSpec& spec) {
         const auto start = clock::now();
-        auto t0 = start;
         BuildStats st;
-        auto lap = [&](const char* stage) {
-            auto t1 = clock::now();
-            st.stages.push_back({stage, std::chrono::duration<double, std::milli>(t1 - t0).count()});
-            t0 = t1;
-        };
+        Laps lap{st, start};
         // The frame's bounds (and for an automatic grid its edge histogram) in one parallel pass.
         Bounds bounds;
         EdgeHistogram edges;
@@ -90,13 +96,8 @@ private:
     // dynamic meshes built into a map of their own, and the two maps merged brick by brick.
     Status buildLayered(std::span<const MeshView> meshes, const GridSpec& spec) {
         const auto start = clock::now();
-        auto t0 = start;
         BuildStats st;
-        auto lap = [&](const char* stage) {
-            auto t1 = clock::now();
-            st.stages.push_back({stage, std::chrono::duration<double, std::milli>(t1 - t0).count()});
-            t0 = t1;
-        };
+        Laps lap{st, start};
         FrameParts& parts = mParts;
         parts.split(meshes);
         if (!mStatic.sameMeshes(meshes) || (spec.automatic() && !mStatic.hasEdges)) {
@@ -159,8 +160,7 @@ private:
         return Status::ok();
     }
 
-    template <typename Lap>
-    Status finish(const CoarseEntries& entries, Brickmap& map, Lap&& lap, std::vector<std::uint64_t>* keys = nullptr) {
+    Status finish(const CoarseEntries& entries, Brickmap& map, Laps& lap, std::vector<std::uint64_t>* keys = nullptr) {
         stageBricks(entries, map, keys);
         lap("bricks");
         if (Status s = stageFine(entries, mThreads, map); !s) return s;
